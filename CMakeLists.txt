@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.22)
+project(meshoffset VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MESHOFFSET_TESTS "Build the GoogleTest suite" ON)
+option(MESHOFFSET_BENCH "Build the benchmarks (extra dependencies)" OFF)
+
+find_package(glm REQUIRED)
+find_package(TBB REQUIRED)
+find_package(OpenMesh REQUIRED)
+find_package(nanoflann REQUIRED)
+find_package(Vulkan REQUIRED)
+find_package(ZLIB REQUIRED)
+
+# Warnings are per target, never in the global flags.
+function(meshoffset_warnings target)
+    target_compile_options(${target} PRIVATE -Wall -Wextra -Wshadow -Wno-missing-field-initializers)
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(render)
+add_subdirectory(tools)
+if(MESHOFFSET_TESTS)
+    enable_testing()
+    add_subdirectory(tests)
+endif()
+if(MESHOFFSET_BENCH)
+    add_subdirectory(bench)
+endif()

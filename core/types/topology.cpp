@@ -1,0 +1,73 @@
+#include "types/topology.h"
+
+#include <algorithm>
+
+namespace meshoffset {
+
+MeshTopology build_topology(const Mesh& mesh)
+{
+    MeshTopology topo;
+    const size_t nf = mesh.triangles.size();
+    struct HalfEdge {
+        uint32_t a, b, face, slot;
+    };
+    std::vector<HalfEdge> half;
+    half.reserve(3 * nf);
+    for (uint32_t f = 0; f < nf; ++f) {
+        const auto& t = mesh.triangles[f];
+        for (uint32_t i = 0; i < 3; ++i) {
+            const uint32_t a = t[i], b = t[(i + 1) % 3];
+            if (a != b) half.push_back({std::min(a, b), std::max(a, b), f, i});
+        }
+    }
+    // Sorting by (a, b, face) makes edge numbering independent of anything but the input.
+    std::sort(half.begin(), half.end(), [](const HalfEdge& x, const HalfEdge& y) {
+        if (x.a != y.a) return x.a < y.a;
+        if (x.b != y.b) return x.b < y.b;
+        return x.face < y.face;
+    });
+    topo.face_edges.assign(nf, {kNone, kNone, kNone});
+    for (size_t i = 0; i < half.size();) {
+        size_t j = i;
+        MeshTopology::Edge e;
+        e.v = {half[i].a, half[i].b};
+        const auto id = static_cast<uint32_t>(topo.edges.size());
+        for (; j < half.size() && half[j].a == half[i].a && half[j].b == half[i].b; ++j) {
+            if (e.face_count < 2) e.faces[e.face_count] = half[j].face;
+            ++e.face_count;
+            topo.face_edges[half[j].face][half[j].slot] = id;
+        }
+        topo.edges.push_back(e);
+        i = j;
+    }
+
+    topo.vertex_offsets.assign(mesh.positions.size() + 1, 0);
+    for (const auto& t : mesh.triangles)
+        for (uint32_t v : t) ++topo.vertex_offsets[v + 1];
+    for (size_t v = 0; v < mesh.positions.size(); ++v)
+        topo.vertex_offsets[v + 1] += topo.vertex_offsets[v];
+    topo.vertex_faces.resize(topo.vertex_offsets.back());
+    std::vector<uint32_t> fill(topo.vertex_offsets.begin(), topo.vertex_offsets.end() - 1);
+    for (uint32_t f = 0; f < nf; ++f) {
+        const auto& t = mesh.triangles[f];
+        for (int i = 0; i < 3; ++i) {
+            // A repeated index must not list the face twice around one vertex.
+            bool seen = false;
+            for (int k = 0; k < i; ++k) seen |= t[k] == t[i];
+            if (!seen) topo.vertex_faces[fill[t[i]]++] = f;
+        }
+    }
+    // Faces with a repeated index leave unused slots; compact them away.
+    std::vector<uint32_t> offsets(mesh.positions.size() + 1, 0);
+    std::vector<uint32_t> faces;
+    faces.reserve(topo.vertex_faces.size());
+    for (size_t v = 0; v < mesh.positions.size(); ++v) {
+        for (uint32_t k = topo.vertex_offsets[v]; k < fill[v]; ++k) faces.push_back(topo.vertex_faces[k]);
+        offsets[v + 1] = static_cast<uint32_t>(faces.size());
+    }
+    topo.vertex_offsets = std::move(offsets);
+    topo.vertex_faces = std::move(faces);
+    return topo;
+}
+
+} // namespace meshoffset

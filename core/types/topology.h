@@ -1,0 +1,36 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "types/mesh.h"
+
+namespace meshoffset {
+
+
+
+//! Edge/face/vertex adjacency of a Mesh.
+//! Invariants: edges are unique undirected (v[0] < v[1]); face_edges[f][i] is the edge from
+//! triangles[f][i] to triangles[f][(i+1)%3]; an edge used by more than two faces keeps its first
+//! two in `faces` and its true count in `face_count`.
+struct MeshTopology {
+    struct Edge {
+        std::array<uint32_t, 2> v{kNone, kNone};
+        std::array<uint32_t, 2> faces{kNone, kNone};
+        uint32_t face_count = 0;
+    };
+    std::vector<Edge> edges;
+    std::vector<std::array<uint32_t, 3>> face_edges;
+    // Faces around each vertex, CSR: faces of v are vertex_faces[vertex_offsets[v] .. [v+1]).
+    std::vector<uint32_t> vertex_offsets;
+    std::vector<uint32_t> vertex_faces;
+
+    bool is_boundary(uint32_t e) const { return edges[e].face_count == 1; }
+    bool is_manifold_edge(uint32_t e) const { return edges[e].face_count == 2; }
+};
+
+//! Build adjacency. Triangles with a repeated index are skipped for edges.
+MeshTopology build_topology(const Mesh& mesh);
+
+} // namespace meshoffset

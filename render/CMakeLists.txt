@@ -1,0 +1,6 @@
+add_library(meshoffset_render STATIC
+    vk_context.cpp
+)
+target_include_directories(meshoffset_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(meshoffset_render PUBLIC meshoffset_core PRIVATE Vulkan::Vulkan)
+meshoffset_warnings(meshoffset_render)

@@ -1,0 +1,25 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+add_executable(meshoffset_tests
+    support/test_util.cpp
+    validate_mesh_test.cpp
+    cli_test.cpp
+    mesh_io_test.cpp
+)
+target_include_directories(meshoffset_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(meshoffset_tests PRIVATE meshoffset_core GTest::gtest_main TBB::tbb)
+target_compile_definitions(meshoffset_tests PRIVATE
+    MESHOFFSET_CLI="$<TARGET_FILE:meshoffset>"
+    MESHOFFSET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(meshoffset_tests meshoffset)
+meshoffset_warnings(meshoffset_tests)
+gtest_discover_tests(meshoffset_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(meshoffset_render_tests vk_context_test.cpp)
+target_link_libraries(meshoffset_render_tests PRIVATE meshoffset_render GTest::gtest_main)
+meshoffset_warnings(meshoffset_render_tests)
+gtest_discover_tests(meshoffset_render_tests DISCOVERY_TIMEOUT 60)
+
+# core/ must never include Vulkan: only render/ -> core/ is allowed.
+add_test(NAME core_does_not_include_vulkan
+         COMMAND sh -c "! grep -rniE '#[[:space:]]*include[[:space:]]*[<\"](vulkan|render/)' '${PROJECT_SOURCE_DIR}/core'")

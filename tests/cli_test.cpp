@@ -1,0 +1,130 @@
+// Bad input -> one line on stderr, a distinct documented exit code, the input untouched, and
+// no output (or temporary) file left behind.
+
+#include <cstring>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "error.h"
+#include "shapes.h"
+#include "support/test_util.h"
+#include "write_mesh.h"
+
+using namespace meshoffset;
+
+namespace {
+
+int lines(const std::string& s)
+{
+    int n = 0;
+    for (char c : s) n += c == '\n';
+    return n;
+}
+
+class CliBadInput : public ::testing::Test {
+protected:
+    void SetUp() override
+    {
+        write_mesh(shapes::cube(), dir.path("cube.off"));
+        Mesh open = shapes::cube();
+        open.triangles.pop_back();
+        write_mesh(open, dir.path("open.off"));
+        test::write_file(dir.path("nonmanifold.off"),
+                         "OFF\n5 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n0 0 -1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n3 0 2 3\n");
+        test::write_file(dir.path("nan.off"), "OFF\n4 4 0\n0 0 0\n1 0 0\nnan 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3 2\n");
+        test::write_file(dir.path("empty.stl"), "");
+        test::write_file(dir.path("corrupt.off"), "OFF\n8 12 0\n0 0 0\n1 zero 0\n");
+        test::write_file(dir.path("model.xyz"), "0 0 0\n");
+        // A binary STL with a NaN corner: binary files carry NaN where text parsers give up.
+        std::string stl(84 + 50, '\0');
+        const uint32_t one = 1;
+        std::memcpy(&stl[80], &one, 4);
+        const float v[12] = {0, 0, 1, 0, 0, 0, 1, 0, 0, std::numeric_limits<float>::quiet_NaN(), 1, 0};
+        std::memcpy(&stl[84], v, sizeof v);
+        test::write_file(dir.path("nan.stl"), stl);
+        before = dir.files();
+        cube_bytes = test::read_file(dir.path("cube.off"));
+    }
+
+    void expect_failure(const std::string& args, ExitCode code)
+    {
+        SCOPED_TRACE(args);
+        const test::CliRun r = test::run_cli(args);
+        EXPECT_EQ(r.exit_code, int(code)) << r.err;
+        EXPECT_EQ(lines(r.err), 1) << r.err;
+        EXPECT_EQ(r.err.rfind("meshoffset: ", 0), 0u) << r.err;
+        EXPECT_EQ(dir.files(), before) << "a file was created or removed";
+        EXPECT_EQ(test::read_file(dir.path("cube.off")), cube_bytes) << "the input changed";
+    }
+
+    std::string p(const std::string& name) { return dir.path(name); }
+
+    test::TempDir dir;
+    std::vector<std::string> before;
+    std::string cube_bytes;
+};
+
+TEST_F(CliBadInput, EachCaseHasItsExitCode)
+{
+    const std::string out = " " + p("out.off");
+    expect_failure("offset " + p("missing.off") + out + " -d 0.1", ExitCode::input_missing);
+    expect_failure("offset " + p("empty.stl") + out + " -d 0.1", ExitCode::input_corrupt);
+    expect_failure("offset " + p("corrupt.off") + out + " -d 0.1", ExitCode::input_corrupt);
+    expect_failure("offset " + p("model.xyz") + out + " -d 0.1", ExitCode::input_corrupt);
+    expect_failure("offset " + p("nan.stl") + out + " -d 0.1", ExitCode::input_nonfinite);
+    expect_failure("offset " + p("open.off") + out + " -d 0.1", ExitCode::input_topology);
+    expect_failure("offset " + p("nonmanifold.off") + out + " -d 0.1", ExitCode::input_topology);
+    expect_failure("offset " + p("cube.off") + out + " -d 0", ExitCode::bad_distance);
+    expect_failure("offset " + p("cube.off") + out + " -d -1", ExitCode::bad_distance);
+    expect_failure("offset " + p("cube.off") + out + " -d nan", ExitCode::bad_distance);
+    expect_failure("offset " + p("cube.off") + out + " -d inf", ExitCode::bad_distance);
+    expect_failure("offset " + p("cube.off") + out + " -d 0.1x", ExitCode::bad_distance);
+    expect_failure("offset " + p("cube.off") + out + " -d 100", ExitCode::bad_distance);
+    expect_failure("offset " + p("cube.off") + out + " -d 0.1 -t 0", ExitCode::bad_distance);
+    expect_failure("offset " + p("cube.off") + " " + p("cube.off") + " -d 0.1", ExitCode::output_path);
+    expect_failure("offset " + p("cube.off") + " " + p("nodir/out.off") + " -d 0.1", ExitCode::output_path);
+    expect_failure("offset " + p("cube.off") + " " + p("out.png") + " -d 0.1", ExitCode::output_path);
+    expect_failure("offset " + p("cube.off") + out, ExitCode::usage);
+    expect_failure("frobnicate", ExitCode::usage);
+}
+
+TEST_F(CliBadInput, NanInTextIsReported)
+{
+    // Text readers may reject "nan" as unparsable or read it as NaN; either way the user is told.
+    const test::CliRun r = test::run_cli("offset " + p("nan.off") + " " + p("out.off") + " -d 0.1");
+    EXPECT_TRUE(r.exit_code == int(ExitCode::input_nonfinite) || r.exit_code == int(ExitCode::input_corrupt)) << r.err;
+    EXPECT_EQ(lines(r.err), 1);
+}
+
+TEST(Cli, HelpListsSubcommandsAndExitCodes)
+{
+    const test::CliRun r = test::run_cli("--help");
+    EXPECT_EQ(r.exit_code, 0);
+    for (const char* word : {"info", "offset", "Exit codes", "input is open"})
+        EXPECT_NE(r.out.find(word), std::string::npos) << word;
+    const test::CliRun o = test::run_cli("offset --help");
+    for (const char* word : {"--distance", "--tolerance", "--seed", "--stats", "--no-prefilter", "--threads"})
+        EXPECT_NE(o.out.find(word), std::string::npos) << word;
+}
+
+TEST(Cli, InfoReportsTheTestShapes)
+{
+    test::TempDir dir;
+    for (const std::string name : {"torus", "box-with-cavity"}) {
+        ASSERT_EQ(test::run_cli("shape " + name + " " + dir.path(name + ".ply")).exit_code, 0);
+        const test::CliRun r = test::run_cli("info --json " + dir.path(name + ".ply"));
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+        EXPECT_NE(r.out.find("\"closed_manifold\": true"), std::string::npos) << r.out;
+        EXPECT_NE(r.out.find(name == "torus" ? "\"genus\": 1" : "\"components\": 2"), std::string::npos) << r.out;
+    }
+}
+
+TEST(Cli, InfoOnTheBundledSample)
+{
+    const test::CliRun r = test::run_cli(std::string("info ") + MESHOFFSET_SOURCE_DIR + "/samples/part.off");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("closed manifold:       yes"), std::string::npos) << r.out;
+}
+
+} // namespace
