@@ -5,6 +5,20 @@ add_library(meshoffset_core STATIC
     load_mesh.cpp
     write_mesh.cpp
     shapes.cpp
+    parallel.cpp
+    geom/point_triangle.cpp
+    index/triangle_grid.cpp
+    spacing.cpp
+    sample_surface.cpp
+    offset_sheets.cpp
+    trim_exact.cpp
+    trim_points.cpp
+    assign_normals.cpp
+    poisson_decimate.cpp
+    ball_pivot_interior.cpp
+    patch_holes.cpp
+    pipeline.cpp
+    write_cloud.cpp
 )
 target_include_directories(meshoffset_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(meshoffset_core

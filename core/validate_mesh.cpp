@@ -52,6 +52,23 @@ Box bounding_box(const Mesh& mesh)
     return b;
 }
 
+void weld_unreferenced(Mesh& mesh)
+{
+    std::vector<uint32_t> remap(mesh.positions.size(), kNone);
+    std::vector<glm::dvec3> pos;
+    for (const auto& t : mesh.triangles)
+        for (uint32_t v : t)
+            if (remap[v] == kNone) remap[v] = 0;
+    for (size_t v = 0; v < mesh.positions.size(); ++v)
+        if (remap[v] != kNone) {
+            remap[v] = uint32_t(pos.size());
+            pos.push_back(mesh.positions[v]);
+        }
+    for (auto& t : mesh.triangles)
+        for (auto& v : t) v = remap[v];
+    mesh.positions = std::move(pos);
+}
+
 MeshReport validate_mesh(const Mesh& mesh)
 {
     MeshReport r;

@@ -1,19 +1,28 @@
 // meshoffset: positive offsets of closed triangle meshes (interior ball pivoting).
 // The only place that catches errors, prints one line and picks the exit code.
 
+#include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <memory>
 #include <filesystem>
 #include <iostream>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
+#include <unistd.h>
+
+#include <tbb/global_control.h>
+
 #include "cli_options.h"
+#include "pipeline.h"
 #include "error.h"
 #include "load_mesh.h"
 #include "shapes.h"
 #include "validate_mesh.h"
 #include "vk_context.h"
+#include "write_cloud.h"
 #include "write_mesh.h"
 
 using namespace meshoffset;
@@ -30,6 +39,61 @@ struct Args {
 };
 
 void print_warning(const std::string& msg) { std::fprintf(stderr, "meshoffset: warning: %s\n", msg.c_str()); }
+
+//! One line per stage on stderr, only on a terminal (a batch log wants the JSON, not this).
+class TerminalProgress : public Progress {
+public:
+    void stage(const std::string& name) override
+    {
+        t0_ = std::chrono::steady_clock::now();
+        std::fprintf(stderr, "  %-26s", (name + " ...").c_str());
+        std::fflush(stderr);
+    }
+    void done(const std::string& summary) override
+    {
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+        std::fprintf(stderr, " %7.2f s  %s\n", s, summary.c_str());
+    }
+
+private:
+    std::chrono::steady_clock::time_point t0_;
+};
+
+struct Prepared {
+    LoadResult in;
+    OffsetOptions options;
+};
+
+//! Everything an offset-like command checks before it starts work.
+Prepared prepare_offset(const Args& a, const std::string& out_ext)
+{
+    const auto dist_arg = cli::parse_distance(a.distance, "--distance");
+    const auto tol_arg = a.tolerance.empty() ? cli::DistanceArg{1e-3, true} : cli::parse_distance(a.tolerance, "--tolerance");
+    Prepared p{load_mesh(a.input), {}};
+    require_closed_manifold(p.in.report);
+    if (p.in.flipped) print_warning("input was inverted (negative volume); flipped it outward");
+    const double diag = p.in.report.box.diagonal();
+    p.options.distance = cli::resolve_distance(dist_arg, diag, a.force, "--distance");
+    p.options.tolerance = cli::resolve_distance(tol_arg, diag, false, "--tolerance");
+    if (a.resolution < 0 || !std::isfinite(a.resolution))
+        throw InputError(ExitCode::bad_distance, "--resolution must be a positive number");
+    p.options.resolution = a.resolution;
+    p.options.seed = a.seed;
+    check_output_path(a.output, a.input, out_ext);
+    if (!a.stats.empty()) {
+        check_output_path(a.stats, a.input, "json");
+        if (std::filesystem::weakly_canonical(a.stats) == std::filesystem::weakly_canonical(a.output))
+            throw InputError(ExitCode::output_path, "--stats and the output are the same file");
+    }
+    return p;
+}
+
+std::unique_ptr<tbb::global_control> thread_limit(int threads)
+{
+    if (threads < 0) throw InputError(ExitCode::usage, "--threads must be >= 0");
+    if (threads == 0) return nullptr;
+    return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(threads));
+}
 
 int run_info(const Args& a)
 {
@@ -52,16 +116,40 @@ int run_info(const Args& a)
 
 int run_offset(const Args& a)
 {
-    const auto dist_arg = cli::parse_distance(a.distance, "--distance");
-    LoadResult in = load_mesh(a.input);
-    require_closed_manifold(in.report);
-    if (in.flipped) print_warning("input was inverted (negative volume); flipped it outward");
-    const double diag = in.report.box.diagonal();
-    const double d = cli::resolve_distance(dist_arg, diag, a.force, "--distance");
-    if (!a.tolerance.empty()) cli::resolve_distance(cli::parse_distance(a.tolerance, "--tolerance"), diag, false, "--tolerance");
-    check_output_path(a.output, a.input);
-    (void)d;
-    throw InputError(ExitCode::internal, "the offset pipeline is not implemented yet; input and options are valid");
+    Prepared p = prepare_offset(a, "");
+    const auto limit = thread_limit(a.threads);
+    TerminalProgress progress;
+    Hooks hooks;
+    hooks.progress = !a.quiet && isatty(2) ? &progress : nullptr;
+    const OffsetResult r = offset_mesh(p.in.mesh, p.options, hooks);
+    if (!a.stats.empty()) write_text_atomic(a.stats, r.stats.json());
+    if (!r.ok()) {
+        const std::string what = "result is not watertight: " + std::to_string(r.stats.boundary_edges) +
+                                 " boundary edges, " + std::to_string(r.stats.nonmanifold_edges) +
+                                 " non-manifold edges, " + std::to_string(r.stats.nonmanifold_vertices) +
+                                 " non-manifold vertices";
+        if (!a.keep_defective) throw InputError(ExitCode::defective_result, what + " (not written; --keep-defective writes it)");
+        write_mesh(r.mesh, a.output);
+        throw InputError(ExitCode::defective_result, what + " (written anyway: --keep-defective)");
+    }
+    write_mesh(r.mesh, a.output);
+    if (!a.quiet)
+        std::fprintf(stderr, "meshoffset: wrote %s (%zu triangles, %.2f s)\n", a.output.c_str(), r.mesh.num_triangles(),
+                     r.stats.seconds);
+    return 0;
+}
+
+int run_cloud(const Args& a)
+{
+    Prepared p = prepare_offset(a, "ply");
+    const auto limit = thread_limit(a.threads);
+    TerminalProgress progress;
+    Hooks hooks;
+    hooks.progress = !a.quiet && isatty(2) ? &progress : nullptr;
+    const CloudResult r = make_offset_cloud(p.in.mesh, p.options, hooks);
+    if (!a.stats.empty()) write_text_atomic(a.stats, r.stats.json());
+    write_text_atomic(a.output, cloud_ply(r.cloud));
+    return 0;
 }
 
 int run_shape(const Args& a)
@@ -116,6 +204,18 @@ int main(int argc, char** argv)
     off->add_flag("-q,--quiet", a.quiet, "no progress lines");
     off->add_flag("--keep-defective", a.keep_defective, "write the result even if it fails the watertight checks");
 
+    auto* cloud = app.add_subcommand("cloud", "Write the final offset point cloud (normals, crease tag) as PLY");
+    cloud->add_option("IN", a.input, "input mesh")->required();
+    cloud->add_option("OUT", a.output, "output .ply")->required();
+    cloud->add_option("-d,--distance", a.distance, "offset distance, absolute or \"2%\" of the diagonal")->required();
+    cloud->add_option("-t,--tolerance", a.tolerance, "accuracy promise; default 0.1% of the diagonal");
+    cloud->add_option("--resolution", a.resolution, "point spacing r in world units");
+    cloud->add_option("--threads", a.threads, "worker threads (default: all cores)");
+    cloud->add_option("--seed", a.seed, "seed of the randomised stages");
+    cloud->add_option("--stats", a.stats, "write per-stage statistics as JSON");
+    cloud->add_flag("--force", a.force, "accept a distance larger than 10x the bbox diagonal");
+    cloud->add_flag("-q,--quiet", a.quiet, "no progress lines");
+
     auto* shape = app.add_subcommand("shape", "Write one of the built-in test shapes");
     std::string shape_names;
     for (const auto& n : shapes::names()) shape_names += (shape_names.empty() ? "" : ", ") + n;
@@ -141,6 +241,7 @@ int main(int argc, char** argv)
     try {
         if (info->parsed()) return run_info(a);
         if (off->parsed()) return run_offset(a);
+        if (cloud->parsed()) return run_cloud(a);
         if (shape->parsed()) return run_shape(a);
         if (device->parsed()) return run_device(a);
     } catch (const InputError& e) {

@@ -34,4 +34,7 @@ struct Box {
 
 Box bounding_box(const Mesh& mesh);
 
+//! Remove vertices no triangle uses, renumbering the rest in order.
+void weld_unreferenced(Mesh& mesh);
+
 } // namespace meshoffset

@@ -1,0 +1,33 @@
+#pragma once
+// Normals of the cloud to triangulate. Sheet points take their exact sheet normal. A crease
+// point takes the normalised mean of the normals of every sheet that meets there, found from the
+// closest features of M within d + gather (DESIGN.md: not from neighbour averaging, the paper's
+// weak point, §4.2-4.3).
+
+#include "index/triangle_grid.h"
+#include "types/clouds.h"
+
+namespace meshoffset {
+
+struct NormalOptions {
+    double distance = 0; // d, world units
+    double gather = 0;   // features with distance <= d + gather meet at a crease point, world units
+};
+
+struct NormalResult {
+    OrientedCloud cloud;          // valid sheet points first, then crease points
+    size_t sheet_points = 0, crease_points = 0;
+    size_t dropped_opposed = 0;   // crease points whose sheets face each other (mean normal ~ 0)
+};
+
+//! Unit normals of the sheets meeting at \p x: one per distinct direction (x - c)/|x - c| over
+//! the triangles within \p radius, with near-identical directions (shared edges/vertices) merged.
+std::vector<glm::dvec3> meeting_normals(const TriangleGrid& grid, const glm::dvec3& x, double radius);
+
+//! Below this length the mean of the meeting normals has no direction (two sheets face each other).
+inline constexpr double kMinMeanNormal = 1e-3;
+
+NormalResult assign_normals(const TriangleGrid& grid, const OffsetCloud& cloud, const ValidMask& valid,
+                            const TrimPoints& creases, const NormalOptions& options);
+
+} // namespace meshoffset

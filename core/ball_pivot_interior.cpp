@@ -1,0 +1,261 @@
+// Paper §4.1-4.2, Algorithm 4; pivoting as in Bernardini et al. 1999 and Digne 2014 (paper ref.
+// [10]). The cloud's normals are negated internally, so that the textbook rule "the ball lies
+// on the side the normals point to" rolls it inside; triangles are reversed on output.
+// Deviation: the paper's serial front; slabs in parallel are not done here.
+#include "ball_pivot_interior.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <optional>
+#include <unordered_map>
+
+#include <glm/geometric.hpp>
+
+#include "error.h"
+
+namespace meshoffset {
+namespace {
+
+// Points closer to the ball centre than rho * (1 - kInside) are inside it. Relative, so that
+// points exactly on the sphere (co-spherical samples) do not block each other.
+constexpr double kInside = 1e-9;
+// Normal compatibility (paper §4.2): each vertex normal must agree with the triangle normal.
+constexpr double kMinNormalDot = 0.0;
+
+struct PointGrid {
+    double cell;
+    std::unordered_map<uint64_t, std::vector<uint32_t>> cells;
+    const std::vector<glm::dvec3>* pts;
+
+    static uint64_t key(const glm::ivec3& c)
+    {
+        return (uint64_t(uint32_t(c.x) & 0x1fffff) << 42) | (uint64_t(uint32_t(c.y) & 0x1fffff) << 21) |
+               uint64_t(uint32_t(c.z) & 0x1fffff);
+    }
+    glm::ivec3 cell_of(const glm::dvec3& p) const
+    {
+        return {int(std::floor(p.x / cell)), int(std::floor(p.y / cell)), int(std::floor(p.z / cell))};
+    }
+    PointGrid(const std::vector<glm::dvec3>& p, double c) : cell(c), pts(&p)
+    {
+        for (uint32_t i = 0; i < p.size(); ++i) cells[key(cell_of(p[i]))].push_back(i);
+    }
+    template <class F> void within(const glm::dvec3& q, double radius, F&& f) const
+    {
+        const glm::ivec3 lo = cell_of(q - glm::dvec3(radius)), hi = cell_of(q + glm::dvec3(radius));
+        const double r2 = radius * radius;
+        for (int z = lo.z; z <= hi.z; ++z)
+            for (int y = lo.y; y <= hi.y; ++y)
+                for (int x = lo.x; x <= hi.x; ++x) {
+                    auto it = cells.find(key({x, y, z}));
+                    if (it == cells.end()) continue;
+                    for (uint32_t i : it->second) {
+                        const glm::dvec3 v = (*pts)[i] - q;
+                        if (glm::dot(v, v) <= r2) f(i);
+                    }
+                }
+    }
+};
+
+//! Centre of the ball of radius rho through a, b, c on the side of the normal (b-a)x(c-a).
+std::optional<glm::dvec3> ball_centre(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c, double rho)
+{
+    const glm::dvec3 ab = b - a, ac = c - a, n = glm::cross(ab, ac);
+    const double n2 = glm::dot(n, n);
+    if (n2 <= 1e-30 * glm::dot(ab, ab) * glm::dot(ac, ac)) return std::nullopt; // collinear
+    const glm::dvec3 to_cc = (glm::cross(n, ab) * glm::dot(ac, ac) + glm::cross(ac, n) * glm::dot(ab, ab)) / (2 * n2);
+    const double h2 = rho * rho - glm::dot(to_cc, to_cc);
+    if (h2 <= 0) return std::nullopt;
+    return a + to_cc + std::sqrt(h2) * n / std::sqrt(n2);
+}
+
+class Pivoter {
+public:
+    Pivoter(const OrientedCloud& cloud, const BallPivotOptions& o)
+        : p_(cloud.position), o_(o), grid_(cloud.position, 2 * std::max(o.radius, o.max_radius))
+    {
+        n_.resize(cloud.size());
+        for (size_t i = 0; i < cloud.size(); ++i) n_[i] = -cloud.normal[i]; // ball on the inner side
+        used_.assign(cloud.size(), 0);
+        boundary_count_.assign(cloud.size(), 0);
+    }
+
+    BallPivotResult run()
+    {
+        BallPivotResult res;
+        rho_ = o_.radius;
+        for (uint32_t s = 0; s < p_.size(); ++s) {
+            if (used_[s]) continue;
+            if (!seed(s)) continue;
+            ++res.seeds;
+            expand();
+        }
+        // Later passes: a larger ball over the edges that failed (paper §4.1).
+        const int passes = o_.max_radius > o_.radius ? std::max(1, o_.passes) : 1;
+        for (int k = 1; k < passes; ++k) {
+            rho_ = o_.radius * std::pow(o_.max_radius / o_.radius, double(k) / (passes - 1));
+            std::vector<FrontEdge> retry;
+            retry.swap(failed_);
+            for (auto& e : retry)
+                if (is_boundary(e.a, e.b)) front_.push_back(e);
+            expand();
+            for (uint32_t s = 0; s < p_.size(); ++s)
+                if (!used_[s] && seed(s)) {
+                    ++res.seeds;
+                    expand();
+                }
+        }
+        for (const auto& e : failed_) res.failed_edges += is_boundary(e.a, e.b);
+        for (uint8_t u : used_) res.unused_points += !u;
+        res.mesh.positions = p_;
+        res.mesh.triangles.reserve(tris_.size());
+        for (const auto& t : tris_) res.mesh.triangles.push_back({t[0], t[2], t[1]}); // back to outward
+        return res;
+    }
+
+private:
+    struct FrontEdge {
+        uint32_t a, b, opposite; // directed a->b as in its triangle (a, b, opposite)
+    };
+
+    static uint64_t dkey(uint32_t a, uint32_t b) { return (uint64_t(a) << 32) | b; }
+    bool has(uint32_t a, uint32_t b) const { return directed_.count(dkey(a, b)) != 0; }
+    bool is_boundary(uint32_t a, uint32_t b) const { return has(a, b) && !has(b, a); }
+
+    bool compatible(uint32_t a, uint32_t b, uint32_t c) const
+    {
+        const glm::dvec3 n = glm::cross(p_[b] - p_[a], p_[c] - p_[a]);
+        return glm::dot(n, n_[a]) > kMinNormalDot && glm::dot(n, n_[b]) > kMinNormalDot &&
+               glm::dot(n, n_[c]) > kMinNormalDot;
+    }
+
+    bool empty_ball(const glm::dvec3& z, uint32_t a, uint32_t b, uint32_t c) const
+    {
+        bool empty = true;
+        const double lim = rho_ * rho_ * (1 - kInside);
+        grid_.within(z, rho_, [&](uint32_t i) {
+            if (i == a || i == b || i == c) return;
+            const glm::dvec3 v = p_[i] - z;
+            if (glm::dot(v, v) < lim) empty = false;
+        });
+        return empty;
+    }
+
+    //! A vertex may take a new triangle unless it is already surrounded (interior).
+    bool available(uint32_t v) const { return !used_[v] || boundary_count_[v] > 0; }
+
+    //! The new triangle's directed edges must not exist yet (manifold, consistent).
+    bool can_add(uint32_t a, uint32_t b, uint32_t c) const { return !has(a, b) && !has(b, c) && !has(c, a); }
+
+    void add_triangle(uint32_t a, uint32_t b, uint32_t c)
+    {
+        tris_.push_back({a, b, c});
+        const uint32_t v[3] = {a, b, c};
+        for (int i = 0; i < 3; ++i) {
+            const uint32_t x = v[i], y = v[(i + 1) % 3];
+            directed_.emplace(dkey(x, y), 1);
+            used_[x] = 1;
+            if (has(y, x)) { // glued: the reverse was on the front
+                --boundary_count_[x];
+                --boundary_count_[y];
+            } else {
+                ++boundary_count_[x];
+                ++boundary_count_[y];
+                front_.push_back({x, y, v[(i + 2) % 3]});
+            }
+        }
+    }
+
+    bool seed(uint32_t s)
+    {
+        std::vector<uint32_t> nb;
+        grid_.within(p_[s], 2 * rho_, [&](uint32_t i) {
+            if (i != s && !used_[i]) nb.push_back(i);
+        });
+        std::sort(nb.begin(), nb.end(), [&](uint32_t x, uint32_t y) {
+            const double dx = glm::dot(p_[x] - p_[s], p_[x] - p_[s]), dy = glm::dot(p_[y] - p_[s], p_[y] - p_[s]);
+            return dx != dy ? dx < dy : x < y;
+        });
+        for (size_t i = 0; i < nb.size(); ++i)
+            for (size_t j = i + 1; j < nb.size(); ++j) {
+                uint32_t a = s, b = nb[i], c = nb[j];
+                if (glm::dot(glm::cross(p_[b] - p_[a], p_[c] - p_[a]), n_[a]) < 0) std::swap(b, c);
+                if (!compatible(a, b, c)) continue;
+                const auto z = ball_centre(p_[a], p_[b], p_[c], rho_);
+                if (!z || !empty_ball(*z, a, b, c)) continue;
+                add_triangle(a, b, c);
+                return true;
+            }
+        return false;
+    }
+
+    //! The first point the ball touches when it rolls over edge a->b away from `opposite`.
+    std::optional<uint32_t> pivot(const FrontEdge& e) const
+    {
+        const glm::dvec3 A = p_[e.a], B = p_[e.b], m = 0.5 * (A + B);
+        const auto z0 = ball_centre(A, B, p_[e.opposite], rho_);
+        if (!z0) return std::nullopt;
+        const glm::dvec3 axis = glm::normalize(B - A);
+        glm::dvec3 x = *z0 - m;
+        x = glm::normalize(x - glm::dot(x, axis) * axis);
+        const glm::dvec3 y = glm::cross(axis, x); // rolling away from `opposite`
+        double best = 1e300;
+        std::optional<uint32_t> hit;
+        grid_.within(m, 2 * rho_, [&](uint32_t k) {
+            if (k == e.a || k == e.b || k == e.opposite) return;
+            // New triangle (b, a, k): the edge reversed.
+            const auto z = ball_centre(B, A, p_[k], rho_);
+            if (!z) return;
+            const glm::dvec3 v = *z - m;
+            double ang = std::atan2(glm::dot(v, y), glm::dot(v, x));
+            if (ang < 0) ang += 2 * std::numbers::pi;
+            if (ang < best || (ang == best && k < *hit)) {
+                if (!compatible(e.b, e.a, k)) return;
+                best = ang;
+                hit = k;
+            }
+        });
+        if (!hit) return std::nullopt;
+        const auto z = ball_centre(B, A, p_[*hit], rho_);
+        if (!empty_ball(*z, e.a, e.b, *hit)) return std::nullopt;
+        return hit;
+    }
+
+    void expand()
+    {
+        while (!front_.empty()) {
+            const FrontEdge e = front_.back();
+            front_.pop_back();
+            if (!is_boundary(e.a, e.b)) continue;
+            const auto k = pivot(e);
+            if (k && available(*k) && can_add(e.b, e.a, *k)) {
+                add_triangle(e.b, e.a, *k);
+            } else {
+                failed_.push_back(e);
+            }
+        }
+    }
+
+    const std::vector<glm::dvec3>& p_;
+    std::vector<glm::dvec3> n_;
+    BallPivotOptions o_;
+    PointGrid grid_;
+    double rho_ = 0;
+    std::vector<uint8_t> used_;
+    std::vector<int> boundary_count_;
+    std::unordered_map<uint64_t, uint8_t> directed_;
+    std::vector<std::array<uint32_t, 3>> tris_;
+    std::vector<FrontEdge> front_, failed_;
+};
+
+} // namespace
+
+BallPivotResult ball_pivot_interior(const OrientedCloud& cloud, const BallPivotOptions& options)
+{
+    if (!(options.radius > 0)) throw InputError(ExitCode::bad_distance, "ball radius must be > 0");
+    Pivoter p(cloud, options);
+    return p.run();
+}
+
+} // namespace meshoffset

@@ -1,0 +1,29 @@
+#pragma once
+// Interior ball pivoting (paper §4): the Ball-Pivoting Algorithm of Bernardini et al. with the
+// ball rolled inside the offset solid (centre against the normals), where every sharp crease
+// of the offset is convex. Passes with a growing radius retry the edges that failed.
+
+#include <cstdint>
+
+#include "types/clouds.h"
+#include "types/mesh.h"
+
+namespace meshoffset {
+
+struct BallPivotOptions {
+    double radius = 0;      // rho, world units; spacing r < rho < d
+    double max_radius = 0;  // last pass radius, world units (< d); 0 = radius only
+    int passes = 3;         // radii grow geometrically from radius to max_radius
+};
+
+struct BallPivotResult {
+    Mesh mesh;                // CCW seen from outside (normals agree with the cloud's)
+    size_t seeds = 0;         // seed triangles (one or more per connected part)
+    size_t failed_edges = 0;  // front edges no pass could close
+    size_t unused_points = 0; // cloud points in no triangle
+};
+
+//! \pre cloud normals unit and outward   \throw InputError if radius <= 0
+BallPivotResult ball_pivot_interior(const OrientedCloud& cloud, const BallPivotOptions& options);
+
+} // namespace meshoffset

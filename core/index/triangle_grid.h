@@ -1,0 +1,41 @@
+#pragma once
+// Uniform grid over the triangles of a mesh, for distance queries within a fixed radius.
+// Paper §3.3 uses a voxel grid of offset-distance resolution; we do the same (cell >= d).
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "geom/point_triangle.h"
+#include "types/mesh.h"
+
+namespace meshoffset {
+
+class TriangleGrid {
+public:
+    //! \param cell cell edge in world units (>= the largest query radius keeps queries to 27 cells)
+    TriangleGrid(const Mesh& mesh, double cell);
+
+    //! True if some triangle is strictly closer to \p p than \p radius (early exit).
+    bool any_closer(const glm::dvec3& p, double radius) const;
+    //! Squared distance to the nearest triangle within \p radius, or +inf when none is.
+    double distance2_within(const glm::dvec3& p, double radius) const;
+    //! Calls fn(triangle, closest) for every triangle whose distance to \p p is <= radius.
+    void for_each_within(const glm::dvec3& p, double radius,
+                         const std::function<void(uint32_t, const ClosestPoint&)>& fn) const;
+
+    double cell() const { return cell_; }
+
+private:
+    template <class F> bool visit(const glm::dvec3& p, double radius, F&& f) const;
+
+    const Mesh& mesh_;
+    double cell_;
+    glm::dvec3 origin_;
+    int dims_[3];
+    std::vector<uint32_t> offsets_; // CSR over cells
+    std::vector<uint32_t> items_;
+    std::vector<glm::dvec3> lo_, hi_; // triangle AABBs
+};
+
+} // namespace meshoffset

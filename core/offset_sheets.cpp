@@ -1,0 +1,168 @@
+// Paper §3 (offset point cloud), §3.1; deviation: patches cover the full normal cone of each
+// convex edge/vertex widened by one spacing, instead of an estimated extent.
+#include "offset_sheets.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <glm/geometric.hpp>
+
+namespace meshoffset {
+namespace {
+
+struct Arc {
+    glm::dvec3 u{0}, w{0}; // n(phi) = cos(phi) u + sin(phi) w; n(0) = n0, n(alpha) = n1
+    double alpha = 0;
+};
+
+struct Cap {
+    glm::dvec3 axis{0}, e1{0}, e2{0};
+    double angle = 0; // half-angle of the cone, radians
+};
+
+uint32_t opposite_vertex(const std::array<uint32_t, 3>& t, uint32_t a, uint32_t b)
+{
+    for (uint32_t v : t)
+        if (v != a && v != b) return v;
+    return t[0];
+}
+
+void orthonormal_frame(const glm::dvec3& n, glm::dvec3& e1, glm::dvec3& e2)
+{
+    const glm::dvec3 h = std::abs(n.x) < 0.6 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
+    e1 = glm::normalize(glm::cross(n, h));
+    e2 = glm::cross(n, e1);
+}
+
+} // namespace
+
+std::vector<glm::dvec3> face_normals(const Mesh& mesh)
+{
+    std::vector<glm::dvec3> n(mesh.triangles.size());
+    for (size_t f = 0; f < n.size(); ++f) {
+        const auto& t = mesh.triangles[f];
+        const glm::dvec3 a = mesh.positions[t[0]], b = mesh.positions[t[1]], c = mesh.positions[t[2]];
+        n[f] = glm::normalize(glm::cross(b - a, c - a));
+    }
+    return n;
+}
+
+std::vector<uint8_t> convex_edges(const Mesh& mesh, const MeshTopology& topo, const std::vector<glm::dvec3>& normals)
+{
+    std::vector<uint8_t> convex(topo.edges.size(), 0);
+    for (size_t e = 0; e < topo.edges.size(); ++e) {
+        const auto& ed = topo.edges[e];
+        if (ed.face_count != 2) continue;
+        const glm::dvec3 a = mesh.positions[ed.v[0]];
+        const glm::dvec3 c = mesh.positions[opposite_vertex(mesh.triangles[ed.faces[1]], ed.v[0], ed.v[1])];
+        const double h = glm::dot(normals[ed.faces[0]], c - a);
+        convex[e] = h < -kFlatSine * glm::length(c - a);
+    }
+    return convex;
+}
+
+SheetResult make_offset_sheets(const Mesh& mesh, const MeshTopology& topo, const Samples& samples,
+                               const SheetOptions& o)
+{
+    const double d = o.distance;
+    const double step = o.spacing / d;  // patch angle between samples, radians
+    const double widen = step;          // "a little wider than needed" (paper §3)
+    const auto normals = face_normals(mesh);
+    const auto convex = convex_edges(mesh, topo, normals);
+
+    std::vector<Arc> arcs(topo.edges.size());
+    SheetResult res;
+    for (size_t e = 0; e < topo.edges.size(); ++e) {
+        if (!convex[e]) continue;
+        ++res.convex_edges;
+        const auto& ed = topo.edges[e];
+        const glm::dvec3 n0 = normals[ed.faces[0]], n1 = normals[ed.faces[1]];
+        Arc& arc = arcs[e];
+        arc.u = n0;
+        const glm::dvec3 w = n1 - glm::dot(n1, n0) * n0;
+        arc.w = glm::normalize(w);
+        arc.alpha = std::atan2(glm::dot(n1, arc.w), glm::dot(n1, n0));
+    }
+    std::vector<Cap> caps(mesh.positions.size());
+    std::vector<uint8_t> convex_vertex(mesh.positions.size(), 0);
+    for (const auto& ed : topo.edges)
+        if (convex[&ed - topo.edges.data()]) convex_vertex[ed.v[0]] = convex_vertex[ed.v[1]] = 1;
+    for (uint32_t v = 0; v < mesh.positions.size(); ++v) {
+        if (!convex_vertex[v]) continue;
+        ++res.convex_vertices;
+        glm::dvec3 m(0);
+        for (uint32_t k = topo.vertex_offsets[v]; k < topo.vertex_offsets[v + 1]; ++k) m += normals[topo.vertex_faces[k]];
+        Cap& cap = caps[v];
+        cap.axis = glm::length(m) > 1e-12 ? glm::normalize(m) : normals[topo.vertex_faces[topo.vertex_offsets[v]]];
+        for (uint32_t k = topo.vertex_offsets[v]; k < topo.vertex_offsets[v + 1]; ++k)
+            cap.angle = std::max(cap.angle, std::acos(std::clamp(glm::dot(cap.axis, normals[topo.vertex_faces[k]]), -1.0, 1.0)));
+        cap.angle = std::min(cap.angle + widen, std::numbers::pi);
+        orthonormal_frame(cap.axis, cap.e1, cap.e2);
+    }
+
+    OffsetCloud& cloud = res.cloud;
+    auto emit_arc = [&](const glm::dvec3& base, uint32_t e) {
+        const Arc& arc = arcs[e];
+        const double span = arc.alpha + 2 * widen;
+        const int k = std::max(1, int(std::ceil(span / step)));
+        for (int j = 0; j <= k; ++j) {
+            const double phi = -widen + span * j / k;
+            cloud.push(base, std::cos(phi) * arc.u + std::sin(phi) * arc.w, d, {SheetKind::cylinder, e});
+            ++res.cylinder_points;
+        }
+    };
+    auto emit_cap = [&](uint32_t v) {
+        const Cap& cap = caps[v];
+        const double area = 2 * std::numbers::pi * (1 - std::cos(cap.angle)); // on the unit sphere
+        const int n = std::max(1, int(std::ceil(area / (step * step))));
+        const double golden = std::numbers::pi * (3 - std::sqrt(5.0));
+        for (int i = 0; i < n; ++i) {
+            const double z = 1 - (1 - std::cos(cap.angle)) * (i + 0.5) / n;
+            const double rr = std::sqrt(std::max(0.0, 1 - z * z)), a = golden * i;
+            const glm::dvec3 dir = z * cap.axis + rr * (std::cos(a) * cap.e1 + std::sin(a) * cap.e2);
+            cloud.push(mesh.positions[v], dir, d, {SheetKind::sphere, v});
+            ++res.sphere_points;
+        }
+    };
+    auto emit_plane = [&](const glm::dvec3& base, uint32_t f) {
+        cloud.push(base, normals[f], d, {SheetKind::plane, f});
+        ++res.plane_points;
+    };
+
+    for (size_t i = 0; i < samples.size(); ++i) {
+        const glm::dvec3 p = samples.position[i];
+        const FeatureRef ft = samples.feature[i];
+        switch (ft.kind) {
+        case FeatureKind::face: emit_plane(p, ft.entity); break;
+        case FeatureKind::edge: {
+            const auto& ed = topo.edges[ft.entity];
+            for (int k = 0; k < 2 && k < int(ed.face_count); ++k) emit_plane(p, ed.faces[k]);
+            if (convex[ft.entity]) emit_arc(p, ft.entity);
+            break;
+        }
+        case FeatureKind::vertex: {
+            const uint32_t v = ft.entity;
+            for (uint32_t k = topo.vertex_offsets[v]; k < topo.vertex_offsets[v + 1]; ++k)
+                emit_plane(p, topo.vertex_faces[k]);
+            if (!convex_vertex[v]) break;
+            // Each incident convex edge gets its ring at this end; edges are found through the
+            // faces, and each is listed by two of them, so keep the first sighting only.
+            std::vector<uint32_t> done;
+            for (uint32_t k = topo.vertex_offsets[v]; k < topo.vertex_offsets[v + 1]; ++k)
+                for (uint32_t e : topo.face_edges[topo.vertex_faces[k]]) {
+                    const auto& ed = topo.edges[e];
+                    if (!convex[e] || (ed.v[0] != v && ed.v[1] != v)) continue;
+                    if (std::find(done.begin(), done.end(), e) != done.end()) continue;
+                    done.push_back(e);
+                    emit_arc(p, e);
+                }
+            emit_cap(v);
+            break;
+        }
+        }
+    }
+    return res;
+}
+
+} // namespace meshoffset

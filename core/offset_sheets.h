@@ -1,0 +1,40 @@
+#pragma once
+// Offset sheets (paper §3, DESIGN.md "Facts"): face samples moved by d along the face normal,
+// cylinder patches around convex edges over the arc between the two face normals, sphere patches
+// at vertices with a convex edge over the cap of their face normals; patches are widened by one
+// sample spacing, and exact trimming removes what lies closer than d.
+
+#include <vector>
+
+#include "sample_surface.h"
+#include "types/clouds.h"
+#include "types/mesh.h"
+#include "types/topology.h"
+
+namespace meshoffset {
+
+struct SheetOptions {
+    double distance = 0; // d, world units; > 0
+    double spacing = 0;  // arc-length spacing of patch samples, world units (the dense spacing)
+};
+
+struct SheetResult {
+    OffsetCloud cloud;
+    size_t plane_points = 0, cylinder_points = 0, sphere_points = 0;
+    size_t convex_edges = 0, convex_vertices = 0;
+};
+
+SheetResult make_offset_sheets(const Mesh& mesh, const MeshTopology& topo, const Samples& samples,
+                               const SheetOptions& options);
+
+//! Unit face normals (right-hand rule, outward for a CCW mesh).
+std::vector<glm::dvec3> face_normals(const Mesh& mesh);
+
+//! True where the dihedral angle at the edge is convex seen from outside (the two face normals
+//! diverge). Flat edges (to kFlatSine) are not convex.
+std::vector<uint8_t> convex_edges(const Mesh& mesh, const MeshTopology& topo, const std::vector<glm::dvec3>& normals);
+
+//! Sine of the dihedral deviation below which an edge counts as flat.
+inline constexpr double kFlatSine = 1e-9;
+
+} // namespace meshoffset

@@ -1,0 +1,177 @@
+// The stages in the order of the paper (DESIGN.md pipeline table).
+#include "pipeline.h"
+
+#include <chrono>
+#include <fstream>
+#include <sstream>
+
+#include "assign_normals.h"
+#include "ball_pivot_interior.h"
+#include "index/triangle_grid.h"
+#include "offset_sheets.h"
+#include "patch_holes.h"
+#include "poisson_decimate.h"
+#include "sample_surface.h"
+#include "spacing.h"
+#include "trim_exact.h"
+#include "trim_points.h"
+#include "types/topology.h"
+#include "validate_mesh.h"
+
+namespace meshoffset {
+namespace {
+
+// Bisection to the crease stops at this fraction of the tolerance ("well below t").
+constexpr double kCreasePrecisionOfTolerance = 1e-3;
+
+size_t peak_rss_kb()
+{
+    std::ifstream in("/proc/self/status");
+    std::string line;
+    while (std::getline(in, line))
+        if (line.rfind("VmHWM:", 0) == 0) return std::stoul(line.substr(6));
+    return 0;
+}
+
+class StageTimer {
+public:
+    StageTimer(OffsetStats& stats, Progress* progress) : stats_(stats), progress_(progress) {}
+    void begin(const std::string& name)
+    {
+        name_ = name;
+        if (progress_) progress_->stage(name);
+        t0_ = std::chrono::steady_clock::now();
+    }
+    void end(size_t points, const std::string& summary)
+    {
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+        stats_.stages.push_back({name_, s, points, peak_rss_kb()});
+        stats_.seconds += s;
+        if (progress_) progress_->done(summary);
+    }
+
+private:
+    OffsetStats& stats_;
+    Progress* progress_;
+    std::string name_;
+    std::chrono::steady_clock::time_point t0_;
+};
+
+} // namespace
+
+std::string OffsetStats::json() const
+{
+    std::ostringstream s;
+    s.precision(9);
+    s << "{\n  \"distance\": " << distance << ",\n  \"tolerance\": " << tolerance << ",\n  \"spacing\": " << spacing
+      << ",\n  \"dense_spacing\": " << dense_spacing << ",\n  \"ball_radius\": " << ball_radius
+      << ",\n  \"spacing_capped\": " << (spacing_capped ? "true" : "false") << ",\n  \"dense_points\": " << dense_points
+      << ",\n  \"valid_points\": " << valid_points << ",\n  \"near_points\": " << near_points
+      << ",\n  \"crease_points\": " << crease_points << ",\n  \"dropped_opposed\": " << dropped_opposed
+      << ",\n  \"cloud_points\": " << cloud_points << ",\n  \"prefilter\": \"" << prefilter
+      << "\",\n  \"prefilter_valid\": " << prefilter_valid << ",\n  \"triangles\": " << triangles
+      << ",\n  \"failed_edges\": " << failed_edges << ",\n  \"holes_patched\": " << holes_patched
+      << ",\n  \"largest_hole\": " << largest_hole << ",\n  \"boundary_edges\": " << boundary_edges
+      << ",\n  \"nonmanifold_edges\": " << nonmanifold_edges << ",\n  \"nonmanifold_vertices\": " << nonmanifold_vertices
+      << ",\n  \"seconds\": " << seconds << ",\n  \"stages\": [";
+    for (size_t i = 0; i < stages.size(); ++i)
+        s << (i ? "," : "") << "\n    {\"name\": \"" << stages[i].name << "\", \"seconds\": " << stages[i].seconds
+          << ", \"points\": " << stages[i].points << ", \"peak_rss_kb\": " << stages[i].peak_rss_kb << "}";
+    s << "\n  ]\n}\n";
+    return s.str();
+}
+
+CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Hooks& hooks)
+{
+    CloudResult res;
+    OffsetStats& st = res.stats;
+    StageTimer timer(st, hooks.progress);
+    const Spacing s = choose_spacing({.distance = o.distance, .tolerance = o.tolerance, .resolution = o.resolution});
+    st.distance = s.distance, st.tolerance = s.tolerance, st.spacing = s.final, st.dense_spacing = s.dense;
+    st.ball_radius = s.ball, st.spacing_capped = s.capped;
+
+    timer.begin("dense sampling");
+    const MeshTopology topo = build_topology(mesh);
+    const Samples samples = sample_surface(mesh, topo, {.spacing = s.dense, .seed = o.seed});
+    timer.end(samples.size(), std::to_string(samples.size()) + " surface samples");
+
+    timer.begin("offset sheets");
+    const SheetResult sheets = make_offset_sheets(mesh, topo, samples, {.distance = s.distance, .spacing = s.dense});
+    const OffsetCloud& cloud = sheets.cloud;
+    st.dense_points = cloud.size();
+    timer.end(cloud.size(), std::to_string(cloud.size()) + " sheet points");
+
+    ValidMask surely;
+    if (hooks.prefilter) {
+        timer.begin("surfel prefilter");
+        PrefilterOutcome pf = hooks.prefilter(cloud, {.distance = s.distance, .spacing = s.dense, .slack = s.trim_slack});
+        if (pf.error.empty() && pf.surely_valid.size() == cloud.size()) {
+            surely = std::move(pf.surely_valid);
+            st.prefilter = pf.backend;
+        } else {
+            st.prefilter = "none (" + (pf.error.empty() ? std::string("wrong mask size") : pf.error) + ")";
+        }
+        for (uint8_t b : surely) st.prefilter_valid += b;
+        timer.end(st.prefilter_valid, std::to_string(st.prefilter_valid) + " points surely valid");
+    } else {
+        st.prefilter = "none";
+    }
+
+    timer.begin("exact trim");
+    const TriangleGrid grid(mesh, s.distance);
+    const TrimResult trim = trim_exact(grid, cloud, surely, {.distance = s.distance, .slack = s.trim_slack, .search = s.final});
+    st.valid_points = trim.valid_count, st.near_points = trim.near_count;
+    timer.end(trim.valid_count, std::to_string(trim.valid_count) + " valid points");
+
+    timer.begin("trim-boundary points");
+    const TrimPointResult creases =
+        find_trim_points(mesh, topo, grid, cloud, trim,
+                         {.distance = s.distance, .slack = s.trim_slack, .search = s.final,
+                          .precision = kCreasePrecisionOfTolerance * s.tolerance});
+    timer.end(creases.points.size(), std::to_string(creases.points.size()) + " crease points");
+
+    timer.begin("normals");
+    NormalResult oriented = assign_normals(grid, cloud, trim.valid, creases.points,
+                                           {.distance = s.distance, .gather = 2 * s.trim_slack});
+    st.crease_points = oriented.crease_points, st.dropped_opposed = oriented.dropped_opposed;
+    timer.end(oriented.cloud.size(), std::to_string(oriented.crease_points) + " crease normals");
+
+    timer.begin("poisson-disk decimation");
+    PoissonResult even = poisson_decimate(oriented.cloud, {.spacing = s.final, .seed = o.seed});
+    res.cloud = std::move(even.cloud);
+    st.cloud_points = res.cloud.size();
+    timer.end(res.cloud.size(), std::to_string(res.cloud.size()) + " points at spacing r");
+    return res;
+}
+
+OffsetResult offset_mesh(const Mesh& mesh, const OffsetOptions& o, const Hooks& hooks)
+{
+    CloudResult cloud = make_offset_cloud(mesh, o, hooks);
+    OffsetResult res;
+    res.stats = std::move(cloud.stats);
+    OffsetStats& st = res.stats;
+    StageTimer timer(st, hooks.progress);
+
+    timer.begin("interior ball pivoting");
+    const BallPivotResult bpa = ball_pivot_interior(
+        cloud.cloud, {.radius = st.ball_radius, .max_radius = kMaxBallOfDistance * st.distance, .passes = 3});
+    st.failed_edges = bpa.failed_edges;
+    timer.end(bpa.mesh.num_triangles(), std::to_string(bpa.mesh.num_triangles()) + " triangles, " +
+                                            std::to_string(bpa.failed_edges) + " failed edges");
+
+    timer.begin("hole patching");
+    PatchResult closed = patch_holes(bpa.mesh);
+    st.holes_patched = closed.holes_patched, st.largest_hole = closed.largest_patched;
+    weld_unreferenced(closed.mesh);
+    const MeshReport rep = validate_mesh(closed.mesh);
+    st.triangles = closed.mesh.num_triangles();
+    st.boundary_edges = rep.boundary_edges, st.nonmanifold_edges = rep.nonmanifold_edges;
+    st.nonmanifold_vertices = rep.nonmanifold_vertices;
+    timer.end(st.triangles, std::to_string(closed.holes_patched) + " holes patched, " +
+                                std::to_string(rep.boundary_edges) + " boundary edges left");
+    res.mesh = std::move(closed.mesh);
+    res.cloud = std::move(cloud.cloud);
+    return res;
+}
+
+} // namespace meshoffset

@@ -1,0 +1,67 @@
+#pragma once
+// offset_mesh(): the stages of the paper in order (DESIGN.md pipeline table).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "prefilter.h"
+#include "progress.h"
+#include "types/clouds.h"
+#include "types/mesh.h"
+
+namespace meshoffset {
+
+struct OffsetOptions {
+    double distance = 0;   // d, world units; > 0
+    double tolerance = 0;  // t, world units; > 0 (the CLI defaults it to 1e-3 of the diagonal)
+    double resolution = 0; // r override, world units; 0 = from the tolerance
+    uint64_t seed = 1;     // same seed -> same output at any thread count
+};
+
+struct StageStats {
+    std::string name;
+    double seconds = 0;
+    size_t points = 0;     // what the stage produced (points, or triangles for meshing stages)
+    size_t peak_rss_kb = 0;
+};
+
+struct OffsetStats {
+    std::vector<StageStats> stages;
+    double distance = 0, tolerance = 0, spacing = 0, dense_spacing = 0, ball_radius = 0;
+    bool spacing_capped = false;
+    size_t dense_points = 0, valid_points = 0, near_points = 0, crease_points = 0, cloud_points = 0;
+    size_t dropped_opposed = 0, prefilter_valid = 0;
+    std::string prefilter; // what ran, or why none did
+    size_t triangles = 0, failed_edges = 0, holes_patched = 0, largest_hole = 0;
+    size_t boundary_edges = 0, nonmanifold_edges = 0, nonmanifold_vertices = 0;
+    double seconds = 0;
+
+    std::string json() const;
+};
+
+struct CloudResult {
+    OrientedCloud cloud; // decimated, with normals and crease tags
+    OffsetStats stats;
+};
+
+struct OffsetResult {
+    Mesh mesh;
+    OrientedCloud cloud;
+    OffsetStats stats;
+    bool ok() const { return stats.boundary_edges == 0 && stats.nonmanifold_edges == 0 && stats.nonmanifold_vertices == 0; }
+};
+
+struct Hooks {
+    Prefilter prefilter;          // may be empty: every point is trimmed exactly
+    Progress* progress = nullptr; // may be null
+};
+
+//! Stages up to the uniform oriented cloud (sampling .. Poisson-disk decimation).
+//! \pre mesh is closed, 2-manifold, outward oriented   \throw InputError for bad options
+CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& options, const Hooks& hooks = {});
+
+//! The whole offset: cloud, interior ball pivoting, hole patching, checks.
+OffsetResult offset_mesh(const Mesh& mesh, const OffsetOptions& options, const Hooks& hooks = {});
+
+} // namespace meshoffset

@@ -1,0 +1,29 @@
+#pragma once
+// Poisson-disk decimation (paper §3.2, Alg. 1). Deviations: removal is gated by normal
+// agreement (keeps both walls of a narrow channel, §3.5), and crease points go first and keep
+// each other at half the spacing, so that the crease stays densely sampled.
+
+#include <cstdint>
+
+#include "types/clouds.h"
+
+namespace meshoffset {
+
+struct PoissonOptions {
+    double spacing = 0;           // r, world units; required, > 0
+    double crease_spacing = 0;    // between two crease points, world units; 0 = spacing / 2
+    double min_normal_dot = 0;    // neighbours with n.n' <= this are kept (the other wall)
+    uint64_t seed = 1;            // same seed -> same output at any thread count
+};
+
+struct PoissonResult {
+    OrientedCloud cloud;
+    size_t removed = 0;
+};
+
+//! Greedy dart throwing in a seeded random order (crease points first): a point is kept unless
+//! a kept point with agreeing normal lies closer than the spacing.
+//! \pre in arrays all of in.size()   \throw InputError if spacing <= 0
+PoissonResult poisson_decimate(const OrientedCloud& in, const PoissonOptions& options);
+
+} // namespace meshoffset

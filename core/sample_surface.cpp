@@ -1,0 +1,62 @@
+// Paper §3.1; R2 sequence from Roberts (paper ref. [29]), folded into the triangle.
+#include "sample_surface.h"
+
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+#include "error.h"
+#include "random.h"
+
+namespace meshoffset {
+
+Samples sample_surface(const Mesh& mesh, const MeshTopology& topo, const SampleOptions& o)
+{
+    if (!(o.spacing > 0)) throw InputError(ExitCode::bad_distance, "sampling spacing must be > 0");
+    const double inv_cell = 1.0 / (o.spacing * o.spacing);
+    double expected = double(mesh.positions.size());
+    for (const auto& t : mesh.triangles) {
+        const glm::dvec3 a = mesh.positions[t[0]], b = mesh.positions[t[1]], c = mesh.positions[t[2]];
+        expected += 0.5 * glm::length(glm::cross(b - a, c - a)) * inv_cell;
+    }
+    for (const auto& e : topo.edges) expected += glm::length(mesh.positions[e.v[1]] - mesh.positions[e.v[0]]) / o.spacing;
+    if (expected > kMaxSamples)
+        throw InputError(ExitCode::bad_distance, "tolerance too fine for this part: about " +
+                                                     std::to_string(size_t(expected)) + " samples needed");
+
+    Samples s;
+    s.position.reserve(size_t(expected) + mesh.triangles.size());
+    s.feature.reserve(s.position.capacity());
+    for (uint32_t f = 0; f < mesh.triangles.size(); ++f) {
+        const auto& t = mesh.triangles[f];
+        const glm::dvec3 a = mesh.positions[t[0]], b = mesh.positions[t[1]], c = mesh.positions[t[2]];
+        const double area = 0.5 * glm::length(glm::cross(b - a, c - a));
+        // Fractional counts are resolved by a per-face hash so that many tiny faces still get
+        // their share on average.
+        const double want = area * inv_cell;
+        const size_t n = size_t(want) + (hash01(o.seed, f) < want - std::floor(want) ? 1 : 0);
+        const double u0 = hash01(o.seed ^ 0xA5A5A5A5ull, f), v0 = hash01(o.seed ^ 0x5A5A5A5Aull, f);
+        for (size_t i = 0; i < n; ++i) {
+            double u = std::fmod(u0 + kR2a1 * double(i + 1), 1.0), v = std::fmod(v0 + kR2a2 * double(i + 1), 1.0);
+            if (u + v > 1) u = 1 - u, v = 1 - v;
+            s.position.push_back(a + u * (b - a) + v * (c - a));
+            s.feature.push_back({FeatureKind::face, f});
+        }
+    }
+    for (uint32_t e = 0; e < topo.edges.size(); ++e) {
+        const glm::dvec3 a = mesh.positions[topo.edges[e].v[0]], b = mesh.positions[topo.edges[e].v[1]];
+        const size_t n = size_t(std::ceil(glm::length(b - a) / o.spacing));
+        for (size_t i = 1; i < n; ++i) {
+            s.position.push_back(a + (double(i) / double(n)) * (b - a));
+            s.feature.push_back({FeatureKind::edge, e});
+        }
+    }
+    for (uint32_t v = 0; v < mesh.positions.size(); ++v) {
+        if (topo.vertex_offsets[v] == topo.vertex_offsets[v + 1]) continue;
+        s.position.push_back(mesh.positions[v]);
+        s.feature.push_back({FeatureKind::vertex, v});
+    }
+    return s;
+}
+
+} // namespace meshoffset

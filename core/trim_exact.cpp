@@ -1,0 +1,44 @@
+// Paper §3.3, Algorithm 2, with an early exit as soon as one triangle is too close.
+#include "trim_exact.h"
+
+#include "error.h"
+#include "parallel.h"
+
+namespace meshoffset {
+
+TrimResult trim_exact(const TriangleGrid& grid, const OffsetCloud& cloud, const ValidMask& surely_valid,
+                      const TrimOptions& o)
+{
+    MO_ASSERT(surely_valid.empty() || surely_valid.size() == cloud.size());
+    const size_t n = cloud.size();
+    TrimResult r;
+    r.valid.assign(n, 0);
+    r.state.assign(n, TrimState::deep);
+    const double limit = o.distance - o.slack;
+    const double deep = std::max(0.0, limit - o.search);
+    parallel_for(n, [&](size_t b, size_t e) {
+        for (size_t i = b; i < e; ++i) {
+            if (!surely_valid.empty() && surely_valid[i]) {
+                r.valid[i] = 1;
+                r.state[i] = TrimState::valid;
+                continue;
+            }
+            const glm::dvec3 p = cloud.position[i];
+            if (grid.any_closer(p, deep)) continue;
+            if (grid.any_closer(p, limit)) {
+                r.state[i] = TrimState::near;
+                continue;
+            }
+            r.valid[i] = 1;
+            r.state[i] = TrimState::valid;
+        }
+    });
+    for (size_t i = 0; i < n; ++i) {
+        r.valid_count += r.valid[i];
+        r.near_count += r.state[i] == TrimState::near;
+        r.skipped += !surely_valid.empty() && surely_valid[i];
+    }
+    return r;
+}
+
+} // namespace meshoffset

@@ -1,0 +1,29 @@
+#pragma once
+// Exact trim (paper §3.3, Alg. 2): a sheet point is valid iff its distance to M is at least
+// d - trim_slack. Points the prefilter already marked valid are not tested again.
+
+#include "index/triangle_grid.h"
+#include "types/clouds.h"
+
+namespace meshoffset {
+
+struct TrimOptions {
+    double distance = 0;     // d, world units
+    double slack = 0;        // trim_slack, world units (Spacing::trim_slack)
+    double search = 0;       // crease search length r, world units: invalid points closer than
+                             // d - slack - search to M cannot reach a valid point and are "deep"
+};
+
+enum class TrimState : uint8_t { deep = 0, near = 1, valid = 2 };
+
+struct TrimResult {
+    ValidMask valid;                 // 1 = valid
+    std::vector<TrimState> state;    // per point
+    size_t valid_count = 0, near_count = 0, skipped = 0; // skipped: known valid beforehand
+};
+
+//! \param surely_valid empty, or one byte per point: 1 = already known valid (prefilter)
+TrimResult trim_exact(const TriangleGrid& grid, const OffsetCloud& cloud, const ValidMask& surely_valid,
+                      const TrimOptions& options);
+
+} // namespace meshoffset

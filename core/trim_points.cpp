@@ -1,0 +1,125 @@
+// Paper §3.4, Algorithm 3. Deviation: segments are limited to the sheet's own domain (a plane
+// point stays over its face, a cylinder point over its edge), so a search never "finds" a
+// boundary beyond where the sheet ends.
+#include "trim_points.h"
+
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+#include "offset_sheets.h"
+#include "parallel.h"
+
+namespace meshoffset {
+namespace {
+
+void frame(const glm::dvec3& n, glm::dvec3& e1, glm::dvec3& e2)
+{
+    const glm::dvec3 h = std::abs(n.x) < 0.6 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
+    e1 = glm::normalize(glm::cross(n, h));
+    e2 = glm::cross(n, e1);
+}
+
+glm::dvec3 rotate(const glm::dvec3& v, const glm::dvec3& axis, double angle)
+{
+    // Rodrigues' formula; axis is unit.
+    const double c = std::cos(angle), s = std::sin(angle);
+    return v * c + glm::cross(axis, v) * s + axis * glm::dot(axis, v) * (1 - c);
+}
+
+bool inside_triangle(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c,
+                     const glm::dvec3& n)
+{
+    // Relative slack: a point on an edge of the face counts as inside.
+    const double eps = -1e-12 * glm::dot(glm::cross(b - a, c - a), n);
+    return glm::dot(glm::cross(b - a, p - a), n) >= eps && glm::dot(glm::cross(c - b, p - b), n) >= eps &&
+           glm::dot(glm::cross(a - c, p - c), n) >= eps;
+}
+
+} // namespace
+
+TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, const TriangleGrid& grid,
+                                 const OffsetCloud& cloud, const TrimResult& trim, const TrimPointOptions& o)
+{
+    const double d = o.distance, limit = d - o.slack;
+    const auto normals = face_normals(mesh);
+    auto valid_at = [&](const glm::dvec3& x) { return !grid.any_closer(x, limit); };
+
+    // A segment is a map s in [0, 1] -> point on the sheet; s = 0 is the invalid point.
+    struct Found {
+        glm::dvec3 p[6];
+        int n = 0;
+        int bisections = 0;
+    };
+    std::vector<Found> found(cloud.size());
+    parallel_for(cloud.size(), [&](size_t b, size_t e) {
+        for (size_t i = b; i < e; ++i) {
+            if (trim.state[i] != TrimState::near) continue;
+            Found& f = found[i];
+            const SheetRef sh = cloud.sheet[i];
+            const glm::dvec3 base = cloud.base[i], n = cloud.normal[i];
+            auto bisect = [&](auto&& at, double length) {
+                if (!valid_at(at(1.0))) return;
+                double lo = 0, hi = 1; // lo invalid, hi valid
+                while ((hi - lo) * length > o.precision) {
+                    const double mid = 0.5 * (lo + hi);
+                    (valid_at(at(mid)) ? hi : lo) = mid;
+                }
+                if (f.n < 6) f.p[f.n++] = at(hi);
+                ++f.bisections;
+            };
+            if (sh.kind == SheetKind::plane) {
+                const auto& t = mesh.triangles[sh.entity];
+                const glm::dvec3 A = mesh.positions[t[0]], B = mesh.positions[t[1]], C = mesh.positions[t[2]];
+                glm::dvec3 e1, e2;
+                frame(n, e1, e2);
+                for (const glm::dvec3 dir : {e1, -e1, e2, -e2}) {
+                    // Clip the segment to the face so it stays on this sheet.
+                    double len = o.search;
+                    if (!inside_triangle(base + len * dir, A, B, C, n)) {
+                        double lo = 0, hi = len;
+                        for (int k = 0; k < 40; ++k) {
+                            const double mid = 0.5 * (lo + hi);
+                            (inside_triangle(base + mid * dir, A, B, C, n) ? lo : hi) = mid;
+                        }
+                        len = lo;
+                    }
+                    if (len <= o.precision) continue;
+                    bisect([&](double s) { return base + (s * len) * dir + d * n; }, len);
+                }
+            } else if (sh.kind == SheetKind::cylinder) {
+                const auto& ed = topo.edges[sh.entity];
+                const glm::dvec3 A = mesh.positions[ed.v[0]], B = mesh.positions[ed.v[1]];
+                const double L = glm::length(B - A);
+                const glm::dvec3 axis = (B - A) / L;
+                const double at0 = glm::dot(base - A, axis);
+                for (const double sgn : {1.0, -1.0}) {
+                    const double len = std::min(o.search, sgn > 0 ? L - at0 : at0);
+                    if (len > o.precision)
+                        bisect([&](double s) { return base + (sgn * s * len) * axis + d * n; }, len);
+                    const double ang = sgn * o.search / d;
+                    bisect([&](double s) { return base + d * rotate(n, axis, s * ang); }, o.search);
+                }
+            } else {
+                glm::dvec3 e1, e2;
+                frame(n, e1, e2);
+                const double ang = o.search / d;
+                for (const glm::dvec3 axis : {e1, e2})
+                    for (const double sgn : {1.0, -1.0})
+                        bisect([&](double s) { return base + d * rotate(n, axis, sgn * s * ang); }, o.search);
+            }
+        }
+    });
+    TrimPointResult res;
+    for (size_t i = 0; i < cloud.size(); ++i) {
+        res.searched += trim.state[i] == TrimState::near;
+        res.bisections += size_t(found[i].bisections);
+        for (int k = 0; k < found[i].n; ++k) {
+            res.points.position.push_back(found[i].p[k]);
+            res.points.sheet.push_back(cloud.sheet[i]);
+        }
+    }
+    return res;
+}
+
+} // namespace meshoffset

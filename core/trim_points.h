@@ -1,0 +1,31 @@
+#pragma once
+// Trim-boundary (crease) points, paper §3.4, Alg. 3: from each invalid point near the trim
+// boundary, segments along the point's own sheet (two tangent lines on a plane; the axis line
+// and the circular arc on a cylinder; two great arcs on a sphere) whose far end is valid are
+// bisected to the valid/invalid boundary.
+
+#include "index/triangle_grid.h"
+#include "trim_exact.h"
+#include "types/clouds.h"
+#include "types/mesh.h"
+#include "types/topology.h"
+
+namespace meshoffset {
+
+struct TrimPointOptions {
+    double distance = 0;  // d, world units
+    double slack = 0;     // trim slack, world units (same as trim_exact)
+    double search = 0;    // segment length, world units (the final spacing r)
+    double precision = 0; // bisection stops below this, world units (well below t)
+};
+
+struct TrimPointResult {
+    TrimPoints points;
+    size_t searched = 0;   // invalid points whose segments were tried
+    size_t bisections = 0; // segments bisected
+};
+
+TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, const TriangleGrid& grid,
+                                 const OffsetCloud& cloud, const TrimResult& trim, const TrimPointOptions& options);
+
+} // namespace meshoffset

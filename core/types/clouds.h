@@ -1,0 +1,66 @@
+#pragma once
+// Point clouds flowing between the stages, as struct-of-arrays.
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+namespace meshoffset {
+
+enum class SheetKind : uint8_t {
+    plane = 0,    // a face moved by d along its normal; entity = face
+    cylinder = 1, // around a convex edge; entity = edge (MeshTopology numbering)
+    sphere = 2,   // around a convex vertex; entity = vertex
+};
+
+struct SheetRef {
+    SheetKind kind = SheetKind::plane;
+    uint32_t entity = 0;
+};
+
+//! Points on the untrimmed offset sheets.
+//! Invariants: all arrays have size(); position[i] == base[i] + d * normal[i] where base[i] is
+//! the point's foot on its source entity and normal[i] the unit outward sheet normal.
+struct OffsetCloud {
+    std::vector<glm::dvec3> position;
+    std::vector<glm::dvec3> base;
+    std::vector<glm::dvec3> normal;
+    std::vector<SheetRef> sheet;
+
+    size_t size() const { return position.size(); }
+    void push(const glm::dvec3& b, const glm::dvec3& n, double d, SheetRef s)
+    {
+        base.push_back(b);
+        normal.push_back(n);
+        position.push_back(b + d * n);
+        sheet.push_back(s);
+    }
+};
+
+//! One byte per point (not vector<bool>) so that threads may write distinct entries.
+using ValidMask = std::vector<uint8_t>;
+
+//! Points on the trim boundary (the concave creases of the offset).
+struct TrimPoints {
+    std::vector<glm::dvec3> position;
+    std::vector<SheetRef> sheet; // the sheet the point was searched along
+    size_t size() const { return position.size(); }
+};
+
+//! The cloud the triangulation takes: valid sheet points plus crease points, with normals.
+//! Invariants: arrays have size(); normals are unit and point out of the offset solid.
+struct OrientedCloud {
+    std::vector<glm::dvec3> position;
+    std::vector<glm::dvec3> normal;
+    std::vector<uint8_t> is_crease;
+    size_t size() const { return position.size(); }
+    void push(const glm::dvec3& p, const glm::dvec3& n, bool crease)
+    {
+        position.push_back(p);
+        normal.push_back(n);
+        is_crease.push_back(crease ? 1 : 0);
+    }
+};
+
+} // namespace meshoffset
