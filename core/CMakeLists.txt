@@ -19,6 +19,7 @@ add_library(meshoffset_core STATIC
     patch_holes.cpp
     pipeline.cpp
     write_cloud.cpp
+    evaluate.cpp
 )
 target_include_directories(meshoffset_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(meshoffset_core

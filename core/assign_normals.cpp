@@ -1,6 +1,8 @@
 // DESIGN.md "Beyond the paper": exact crease normals from closest features.
 #include "assign_normals.h"
 
+#include <cmath>
+
 #include <glm/geometric.hpp>
 
 #include "parallel.h"
@@ -31,11 +33,11 @@ NormalResult assign_normals(const TriangleGrid& grid, const OffsetCloud& cloud, 
 {
     NormalResult res;
     for (size_t i = 0; i < cloud.size(); ++i)
-        if (valid[i]) res.cloud.push(cloud.position[i], cloud.normal[i], false);
+        if (valid[i]) res.cloud.push(cloud.position[i], cloud.normal[i], 0);
     res.sheet_points = res.cloud.size();
 
     std::vector<glm::dvec3> normal(creases.size());
-    std::vector<uint8_t> ok(creases.size(), 0);
+    std::vector<uint8_t> ok(creases.size(), 0); // 0 dropped, 1 crease, 2 corner, 3 smooth junction
     parallel_for(creases.size(), [&](size_t b, size_t e) {
         for (size_t i = b; i < e; ++i) {
             const auto dirs = meeting_normals(grid, creases.position[i], o.distance + o.gather);
@@ -43,7 +45,10 @@ NormalResult assign_normals(const TriangleGrid& grid, const OffsetCloud& cloud, 
             for (const auto& u : dirs) m += u;
             if (dirs.empty() || glm::length(m) < kMinMeanNormal * double(dirs.size())) continue;
             normal[i] = glm::normalize(m);
-            ok[i] = 1;
+            double widest = 1;
+            for (size_t a = 0; a < dirs.size(); ++a)
+                for (size_t b2 = a + 1; b2 < dirs.size(); ++b2) widest = std::min(widest, glm::dot(dirs[a], dirs[b2]));
+            ok[i] = widest >= std::cos(kMinCreaseAngle) ? 3 : dirs.size() >= 3 ? 2 : 1;
         }
     });
     for (size_t i = 0; i < creases.size(); ++i) {
@@ -51,8 +56,8 @@ NormalResult assign_normals(const TriangleGrid& grid, const OffsetCloud& cloud, 
             ++res.dropped_opposed;
             continue;
         }
-        res.cloud.push(creases.position[i], normal[i], true);
-        ++res.crease_points;
+        res.cloud.push(creases.position[i], normal[i], ok[i] == 3 ? 0 : ok[i]);
+        res.crease_points += ok[i] != 3;
     }
     return res;
 }

@@ -24,6 +24,10 @@ struct NormalResult {
 //! the triangles within \p radius, with near-identical directions (shared edges/vertices) merged.
 std::vector<glm::dvec3> meeting_normals(const TriangleGrid& grid, const glm::dvec3& x, double radius);
 
+//! Meeting sheets closer in direction than this form no crease (a smooth, tangent junction
+//! such as plane-to-cylinder); such a boundary point is an ordinary sheet point.
+inline constexpr double kMinCreaseAngle = 0.5 * 3.14159265358979323846 / 180; // half a degree
+
 //! Below this length the mean of the meeting normals has no direction (two sheets face each other).
 inline constexpr double kMinMeanNormal = 1e-3;
 

@@ -128,10 +128,18 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
         find_trim_points(mesh, topo, grid, cloud, trim,
                          {.distance = s.distance, .slack = s.trim_slack, .search = s.final,
                           .precision = kCreasePrecisionOfTolerance * s.tolerance});
-    timer.end(creases.points.size(), std::to_string(creases.points.size()) + " crease points");
+    TrimPoints crease_points = creases.points;
+    const TrimPoints corners = find_corner_points(grid, creases.points,
+                                                  {.distance = s.distance, .slack = s.trim_slack, .search = s.final,
+                                                   .precision = kCreasePrecisionOfTolerance * s.tolerance},
+                                                  2 * s.trim_slack);
+    crease_points.position.insert(crease_points.position.end(), corners.position.begin(), corners.position.end());
+    crease_points.sheet.insert(crease_points.sheet.end(), corners.sheet.begin(), corners.sheet.end());
+    timer.end(crease_points.size(), std::to_string(creases.points.size()) + " crease points, " +
+                                        std::to_string(corners.size()) + " at corners");
 
     timer.begin("normals");
-    NormalResult oriented = assign_normals(grid, cloud, trim.valid, creases.points,
+    NormalResult oriented = assign_normals(grid, cloud, trim.valid, crease_points,
                                            {.distance = s.distance, .gather = 2 * s.trim_slack});
     st.crease_points = oriented.crease_points, st.dropped_opposed = oriented.dropped_opposed;
     timer.end(oriented.cloud.size(), std::to_string(oriented.crease_points) + " crease normals");

@@ -22,7 +22,8 @@ PoissonResult poisson_decimate(const OrientedCloud& in, const PoissonOptions& o)
     std::vector<uint32_t> order(n);
     std::iota(order.begin(), order.end(), 0u);
     std::vector<uint64_t> key(n);
-    for (size_t i = 0; i < n; ++i) key[i] = (in.is_crease[i] ? 0 : (1ull << 63)) | (hash64(o.seed, i) >> 1);
+    // Corners first, then creases, then sheet points; random within each class.
+    for (size_t i = 0; i < n; ++i) key[i] = (uint64_t(2 - std::min<uint8_t>(in.is_crease[i], 2)) << 62) | (hash64(o.seed, i) >> 2);
     std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return key[a] < key[b]; });
 
     auto cell_of = [&](const glm::dvec3& p) {
@@ -73,7 +74,7 @@ PoissonResult poisson_decimate(const OrientedCloud& in, const PoissonOptions& o)
             continue;
         }
         find_cell(c, true)->kept.push_back(i);
-        res.cloud.push(p, in.normal[i], in.is_crease[i] != 0);
+        res.cloud.push(p, in.normal[i], in.is_crease[i]);
     }
     return res;
 }

@@ -24,7 +24,9 @@ struct Spacing {
 
 //! r = kSpacingSafety * sqrt(2 d t); dense = r / kDenseFactor; rho = kBallOfSpacing * r, and r is
 //! reduced where rho would exceed kMaxBallOfDistance * d.
-inline constexpr double kSpacingSafety = 0.85; // the r^2/(2R) estimate is reached by the largest triangles
+// Measured: Delaunay-like triangles of the decimated cloud reach a circumradius of ~1.36 r (the
+// dense cloud leaves gaps up to r + dense/2), so sqrt(2 d t) is scaled by 1/1.36 and a margin.
+inline constexpr double kSpacingSafety = 0.68;
 inline constexpr double kDenseFactor = 2.0;    // 4x the final density gives decimation material
 inline constexpr double kBallOfSpacing = 1.5;  // above the coverage radius of the decimated cloud (~r + dense/2)
 inline constexpr double kMaxBallOfDistance = 0.75; // the inner ball must fit into the radius-d parts

@@ -7,6 +7,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "assign_normals.h"
 #include "offset_sheets.h"
 #include "parallel.h"
 
@@ -120,6 +121,48 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
         }
     }
     return res;
+}
+
+TrimPoints find_corner_points(const TriangleGrid& grid, const TrimPoints& creases, const TrimPointOptions& o,
+                              double gather)
+{
+    const double limit = o.distance - o.slack;
+    auto valid_at = [&](const glm::dvec3& x) { return !grid.any_closer(x, limit); };
+    struct Found {
+        glm::dvec3 p[2];
+        int n = 0;
+    };
+    std::vector<Found> found(creases.size());
+    parallel_for(creases.size(), [&](size_t b, size_t e) {
+        for (size_t i = b; i < e; ++i) {
+            const glm::dvec3 x = creases.position[i];
+            const auto dirs = meeting_normals(grid, x, o.distance + gather);
+            if (dirs.size() != 2) continue;
+            const glm::dvec3 c = glm::cross(dirs[0], dirs[1]);
+            if (glm::length(c) < std::sin(kMinCreaseAngle)) continue;
+            const glm::dvec3 t = glm::normalize(c);
+            for (const double sgn : {1.0, -1.0}) {
+                const glm::dvec3 far = x + sgn * o.search * t;
+                if (valid_at(far)) continue;
+                double lo = 0, hi = o.search; // lo valid, hi invalid
+                while (hi - lo > o.precision) {
+                    const double mid = 0.5 * (lo + hi);
+                    (valid_at(x + sgn * mid * t) ? lo : hi) = mid;
+                }
+                // Only a corner if three sheets meet there; else the line just left the crease
+                // (a curved crease, or the end of a sheet).
+                const glm::dvec3 q = x + sgn * lo * t;
+                if (meeting_normals(grid, q, o.distance + gather).size() >= 3) found[i].p[found[i].n++] = q;
+            }
+        }
+    });
+    TrimPoints out;
+    for (size_t i = 0; i < creases.size(); ++i)
+        for (int k = 0; k < found[i].n; ++k) {
+            out.position.push_back(found[i].p[k]);
+            out.sheet.push_back(creases.sheet[i]);
+        }
+    return out;
 }
 
 } // namespace meshoffset

@@ -18,6 +18,7 @@
 #include "cli_options.h"
 #include "pipeline.h"
 #include "error.h"
+#include "evaluate.h"
 #include "load_mesh.h"
 #include "shapes.h"
 #include "validate_mesh.h"
@@ -152,6 +153,33 @@ int run_cloud(const Args& a)
     return 0;
 }
 
+int run_eval(const Args& a)
+{
+    const auto dist_arg = cli::parse_distance(a.distance, "--distance");
+    LoadResult in = load_mesh(a.input);
+    require_closed_manifold(in.report);
+    LoadResult off = load_mesh(a.output);
+    const double diag = in.report.box.diagonal();
+    const double d = cli::resolve_distance(dist_arg, diag, a.force, "--distance");
+    const auto limit = thread_limit(a.threads);
+    const EvalResult r = evaluate_offset(in.mesh, off.mesh, {.distance = d, .spacing = a.resolution});
+    if (a.json) {
+        std::printf("%s\n", r.json().c_str());
+    } else {
+        std::printf("hausdorff:          %.3g (%.3g of the diagonal)\n", r.hausdorff(), r.hausdorff() / r.diagonal);
+        std::printf("  output -> true:   %.3g\n  true -> output:   %.3g\n", r.out_to_true, r.true_to_out);
+        std::printf("crease error:       %.3g (%.3g of the diagonal, %zu crease samples)\n", r.crease_error,
+                    r.crease_error / r.diagonal, r.crease_samples);
+        std::printf("mean |dist - d|:    %.3g\n", r.mean_abs_error);
+        std::printf("boundary edges:     %zu\nnon-manifold:       %zu edges, %zu vertices\n", r.boundary_edges,
+                    r.nonmanifold_edges, r.nonmanifold_vertices);
+        std::printf("orientation:        %s\nself-intersections: %zu\ncomponents:         %zu\neuler:              %ld\n",
+                    r.inconsistent_edges == 0 && r.volume > 0 ? "consistent, outward" : "BROKEN",
+                    r.self_intersections, r.components, r.euler);
+    }
+    return 0;
+}
+
 int run_shape(const Args& a)
 {
     check_output_path(a.output, "");
@@ -216,6 +244,15 @@ int main(int argc, char** argv)
     cloud->add_flag("--force", a.force, "accept a distance larger than 10x the bbox diagonal");
     cloud->add_flag("-q,--quiet", a.quiet, "no progress lines");
 
+    auto* eval = app.add_subcommand("eval", "Measure an offset against the true one: Hausdorff, crease error, topology");
+    eval->add_option("IN", a.input, "the input mesh")->required();
+    eval->add_option("OFFSET", a.output, "the offset mesh to measure")->required();
+    eval->add_option("-d,--distance", a.distance, "the offset distance, absolute or \"2%\"")->required();
+    eval->add_option("--resolution", a.resolution, "reference sample spacing (default 2.5e-3 of the diagonal)");
+    eval->add_option("--threads", a.threads, "worker threads");
+    eval->add_flag("--json", a.json, "print JSON");
+    eval->add_flag("--force", a.force, "accept a distance larger than 10x the bbox diagonal");
+
     auto* shape = app.add_subcommand("shape", "Write one of the built-in test shapes");
     std::string shape_names;
     for (const auto& n : shapes::names()) shape_names += (shape_names.empty() ? "" : ", ") + n;
@@ -242,6 +279,7 @@ int main(int argc, char** argv)
         if (info->parsed()) return run_info(a);
         if (off->parsed()) return run_offset(a);
         if (cloud->parsed()) return run_cloud(a);
+        if (eval->parsed()) return run_eval(a);
         if (shape->parsed()) return run_shape(a);
         if (device->parsed()) return run_device(a);
     } catch (const InputError& e) {

@@ -53,13 +53,13 @@ struct TrimPoints {
 struct OrientedCloud {
     std::vector<glm::dvec3> position;
     std::vector<glm::dvec3> normal;
-    std::vector<uint8_t> is_crease;
+    std::vector<uint8_t> is_crease; // 0 sheet point, 1 crease point, 2 corner (three sheets meet)
     size_t size() const { return position.size(); }
-    void push(const glm::dvec3& p, const glm::dvec3& n, bool crease)
+    void push(const glm::dvec3& p, const glm::dvec3& n, uint8_t crease)
     {
         position.push_back(p);
         normal.push_back(n);
-        is_crease.push_back(crease ? 1 : 0);
+        is_crease.push_back(crease);
     }
 };
 

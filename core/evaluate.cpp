@@ -1,0 +1,179 @@
+#include "evaluate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include <glm/geometric.hpp>
+
+#include "assign_normals.h"
+#include "index/triangle_grid.h"
+#include "offset_sheets.h"
+#include "parallel.h"
+#include "random.h"
+#include "sample_surface.h"
+#include "trim_exact.h"
+#include "trim_points.h"
+#include "types/topology.h"
+#include "validate_mesh.h"
+
+namespace meshoffset {
+namespace {
+
+// Reference and output samples this far apart (of the diagonal) resolve errors of 1e-4 of it.
+constexpr double kDefaultSpacingOfDiagonal = 2.5e-3;
+// Reference crease points are bisected to this fraction of the sample spacing.
+constexpr double kReferencePrecision = 1e-4;
+// A reference point is on the offset when its distance to M is d within this fraction of d.
+constexpr double kReferenceSlack = 1e-9;
+
+bool segment_hits_triangle(const glm::dvec3& p, const glm::dvec3& q, const glm::dvec3& a, const glm::dvec3& b,
+                           const glm::dvec3& c)
+{
+    const glm::dvec3 n = glm::cross(b - a, c - a);
+    const double dp = glm::dot(p - a, n), dq = glm::dot(q - a, n);
+    if ((dp > 0 && dq > 0) || (dp < 0 && dq < 0) || dp == dq) return false;
+    const glm::dvec3 x = p + (dp / (dp - dq)) * (q - p);
+    // Strictly inside: touching at an edge is not a crossing.
+    const double eps = 1e-12 * glm::dot(n, n);
+    return glm::dot(glm::cross(b - a, x - a), n) > eps && glm::dot(glm::cross(c - b, x - b), n) > eps &&
+           glm::dot(glm::cross(a - c, x - c), n) > eps && dp != 0 && dq != 0;
+}
+
+} // namespace
+
+size_t count_self_intersections(const Mesh& m)
+{
+    if (m.triangles.empty()) return 0;
+    double mean_edge = 0;
+    for (const auto& t : m.triangles) mean_edge += glm::length(m.positions[t[1]] - m.positions[t[0]]);
+    mean_edge /= double(m.triangles.size());
+    // Triangles as points at their centroids in a grid; candidates within two max-sizes.
+    double max_size = 0;
+    std::vector<glm::dvec3> lo(m.triangles.size()), hi(m.triangles.size());
+    for (size_t i = 0; i < m.triangles.size(); ++i) {
+        const auto& t = m.triangles[i];
+        lo[i] = glm::min(m.positions[t[0]], glm::min(m.positions[t[1]], m.positions[t[2]]));
+        hi[i] = glm::max(m.positions[t[0]], glm::max(m.positions[t[1]], m.positions[t[2]]));
+        max_size = std::max(max_size, glm::length(hi[i] - lo[i]));
+    }
+    const TriangleGrid grid(m, std::max(mean_edge, 1e-12));
+    std::vector<size_t> hits(m.triangles.size(), 0);
+    parallel_for(m.triangles.size(), [&](size_t b, size_t e) {
+        for (size_t i = b; i < e; ++i) {
+            const auto& t = m.triangles[i];
+            const glm::dvec3 A = m.positions[t[0]], B = m.positions[t[1]], C = m.positions[t[2]];
+            const glm::dvec3 centre = (A + B + C) / 3.0;
+            const double reach = glm::length(hi[i] - lo[i]);
+            grid.for_each_within(centre, reach, [&](uint32_t j, const ClosestPoint&) {
+                if (j <= i) return;
+                const auto& u = m.triangles[j];
+                for (uint32_t x : t)
+                    for (uint32_t y : u)
+                        if (x == y) return;
+                for (int k = 0; k < 3; ++k)
+                    for (int side = 0; side < 2; ++side) {
+                        const auto& s = side ? u : t;
+                        const auto& o = side ? t : u;
+                        if (segment_hits_triangle(m.positions[s[k]], m.positions[s[(k + 1) % 3]], m.positions[o[0]],
+                                                  m.positions[o[1]], m.positions[o[2]])) {
+                            ++hits[i];
+                            return;
+                        }
+                    }
+            });
+        }
+    });
+    size_t n = 0;
+    for (size_t h : hits) n += h;
+    return n;
+}
+
+EvalResult evaluate_offset(const Mesh& input, const Mesh& offset, const EvalOptions& o)
+{
+    EvalResult r;
+    r.diagonal = bounding_box(input).diagonal();
+    const double d = o.distance;
+    const double s = o.spacing > 0 ? o.spacing : kDefaultSpacingOfDiagonal * r.diagonal;
+
+    const MeshReport rep = validate_mesh(offset);
+    r.boundary_edges = rep.boundary_edges, r.nonmanifold_edges = rep.nonmanifold_edges;
+    r.nonmanifold_vertices = rep.nonmanifold_vertices, r.inconsistent_edges = rep.inconsistent_edges;
+    r.components = rep.components, r.euler = rep.euler, r.genus = rep.genus, r.volume = rep.signed_volume;
+    r.self_intersections = count_self_intersections(offset);
+
+    // Output -> true: |dist(p, M) - d| over the output's own dense samples.
+    const TriangleGrid in_grid(input, d);
+    const MeshTopology out_topo = build_topology(offset);
+    const Samples out_samples = sample_surface(offset, out_topo, {.spacing = s, .seed = o.seed});
+    r.output_samples = out_samples.size();
+    std::vector<double> err(out_samples.size());
+    parallel_for(out_samples.size(), [&](size_t b, size_t e) {
+        for (size_t i = b; i < e; ++i) {
+            const double d2 = in_grid.distance2_within(out_samples.position[i], 2 * d);
+            err[i] = std::isfinite(d2) ? std::abs(std::sqrt(d2) - d) : d;
+        }
+    });
+    for (double x : err) r.out_to_true = std::max(r.out_to_true, x), r.mean_abs_error += x;
+    if (!err.empty()) r.mean_abs_error /= double(err.size());
+
+    // True -> output: exact samples of the trimmed sheets and of the creases.
+    const MeshTopology in_topo = build_topology(input);
+    const Samples ref_samples = sample_surface(input, in_topo, {.spacing = s, .seed = o.seed});
+    const OffsetCloud sheets = make_offset_sheets(input, in_topo, ref_samples, {.distance = d, .spacing = s}).cloud;
+    const double slack = kReferenceSlack * d;
+    const TrimResult trim = trim_exact(in_grid, sheets, {}, {.distance = d, .slack = slack, .search = 2 * s});
+    const TrimPointResult creases = find_trim_points(input, in_topo, in_grid, sheets, trim,
+                                                     {.distance = d, .slack = slack, .search = 2 * s,
+                                                      .precision = kReferencePrecision * s});
+    // Only real creases count for the crease error: where distinct sheets meet.
+    std::vector<glm::dvec3> crease_ref;
+    for (const auto& p : creases.points.position) {
+        const auto dirs = meeting_normals(in_grid, p, d + 1e-6 * d);
+        double worst = 1;
+        for (size_t i = 0; i < dirs.size(); ++i)
+            for (size_t j = i + 1; j < dirs.size(); ++j) worst = std::min(worst, glm::dot(dirs[i], dirs[j]));
+        if (worst < std::cos(kMinCreaseAngle)) crease_ref.push_back(p);
+    }
+    r.crease_samples = crease_ref.size();
+    std::vector<glm::dvec3> ref;
+    for (size_t i = 0; i < sheets.size(); ++i)
+        if (trim.valid[i]) ref.push_back(sheets.position[i]);
+    r.reference_samples = ref.size();
+
+    const TriangleGrid out_grid(offset, std::max(d, 1e-12));
+    auto dist_to_output = [&](const std::vector<glm::dvec3>& pts) {
+        std::vector<double> dist(pts.size());
+        parallel_for(pts.size(), [&](size_t b, size_t e) {
+            for (size_t i = b; i < e; ++i) {
+                const double d2 = out_grid.distance2_within(pts[i], 2 * d);
+                dist[i] = std::isfinite(d2) ? std::sqrt(d2) : 2 * d;
+            }
+        });
+        return dist.empty() ? 0.0 : *std::max_element(dist.begin(), dist.end());
+    };
+    r.true_to_out = dist_to_output(ref);
+    r.crease_error = dist_to_output(crease_ref);
+    r.true_to_out = std::max(r.true_to_out, r.crease_error);
+    return r;
+}
+
+std::string EvalResult::json() const
+{
+    std::ostringstream s;
+    s.precision(6);
+    auto rel = [&](double x) { return diagonal > 0 ? x / diagonal : 0.0; };
+    s << "{\"hausdorff\": " << hausdorff() << ", \"hausdorff_rel\": " << rel(hausdorff())
+      << ", \"out_to_true\": " << out_to_true << ", \"true_to_out\": " << true_to_out
+      << ", \"crease_error\": " << crease_error << ", \"crease_error_rel\": " << rel(crease_error)
+      << ", \"mean_abs_error\": " << mean_abs_error << ", \"diagonal\": " << diagonal
+      << ", \"crease_samples\": " << crease_samples << ", \"reference_samples\": " << reference_samples
+      << ", \"output_samples\": " << output_samples << ", \"boundary_edges\": " << boundary_edges
+      << ", \"nonmanifold_edges\": " << nonmanifold_edges << ", \"nonmanifold_vertices\": " << nonmanifold_vertices
+      << ", \"inconsistent_edges\": " << inconsistent_edges << ", \"outward\": " << (volume > 0 ? "true" : "false")
+      << ", \"self_intersections\": " << self_intersections << ", \"components\": " << components
+      << ", \"euler\": " << euler << ", \"genus\": " << genus << ", \"volume\": " << volume << "}";
+    return s.str();
+}
+
+} // namespace meshoffset
