@@ -10,10 +10,6 @@
 namespace meshoffset {
 namespace {
 
-// Directions closer than this (1 - cos) come from the same sheet: a face split into coplanar
-// triangles, or an edge/vertex reached through several of its faces.
-constexpr double kSameSheet = 1e-9;
-
 } // namespace
 
 std::vector<glm::dvec3> meeting_normals(const TriangleGrid& grid, const glm::dvec3& x, double radius)
@@ -21,8 +17,10 @@ std::vector<glm::dvec3> meeting_normals(const TriangleGrid& grid, const glm::dve
     std::vector<glm::dvec3> dirs;
     grid.for_each_within(x, radius, [&](uint32_t, const ClosestPoint& cp) {
         const glm::dvec3 u = glm::normalize(x - cp.point);
+        // Directions closer than kMinCreaseAngle are one sheet: a face split into coplanar
+        // triangles, an edge reached through both faces, or a neighbour's near miss.
         for (const auto& v : dirs)
-            if (glm::dot(u, v) > 1 - kSameSheet) return;
+            if (glm::dot(u, v) > std::cos(kMinCreaseAngle)) return;
         dirs.push_back(u);
     });
     return dirs;
@@ -45,10 +43,7 @@ NormalResult assign_normals(const TriangleGrid& grid, const OffsetCloud& cloud, 
             for (const auto& u : dirs) m += u;
             if (dirs.empty() || glm::length(m) < kMinMeanNormal * double(dirs.size())) continue;
             normal[i] = glm::normalize(m);
-            double widest = 1;
-            for (size_t a = 0; a < dirs.size(); ++a)
-                for (size_t b2 = a + 1; b2 < dirs.size(); ++b2) widest = std::min(widest, glm::dot(dirs[a], dirs[b2]));
-            ok[i] = widest >= std::cos(kMinCreaseAngle) ? 3 : dirs.size() >= 3 ? 2 : 1;
+            ok[i] = dirs.size() == 1 ? 3 : dirs.size() >= 3 ? 2 : 1;
         }
     });
     for (size_t i = 0; i < creases.size(); ++i) {

@@ -129,11 +129,7 @@ EvalResult evaluate_offset(const Mesh& input, const Mesh& offset, const EvalOpti
     // Only real creases count for the crease error: where distinct sheets meet.
     std::vector<glm::dvec3> crease_ref;
     for (const auto& p : creases.points.position) {
-        const auto dirs = meeting_normals(in_grid, p, d + 1e-6 * d);
-        double worst = 1;
-        for (size_t i = 0; i < dirs.size(); ++i)
-            for (size_t j = i + 1; j < dirs.size(); ++j) worst = std::min(worst, glm::dot(dirs[i], dirs[j]));
-        if (worst < std::cos(kMinCreaseAngle)) crease_ref.push_back(p);
+        if (meeting_normals(in_grid, p, d + 1e-6 * d).size() >= 2) crease_ref.push_back(p);
     }
     r.crease_samples = crease_ref.size();
     std::vector<glm::dvec3> ref;

@@ -23,6 +23,9 @@ namespace {
 
 // Bisection to the crease stops at this fraction of the tolerance ("well below t").
 constexpr double kCreasePrecisionOfTolerance = 1e-3;
+// A crease point lies within the bisection precision of the boundary, so the other sheet is
+// within d + precision of it; a little more than that gathers every sheet meeting there.
+constexpr double kGatherOfPrecision = 4;
 
 size_t peak_rss_kb()
 {
@@ -132,7 +135,7 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
     const TrimPoints corners = find_corner_points(grid, creases.points,
                                                   {.distance = s.distance, .slack = s.trim_slack, .search = s.final,
                                                    .precision = kCreasePrecisionOfTolerance * s.tolerance},
-                                                  2 * s.trim_slack);
+                                                  kGatherOfPrecision * kCreasePrecisionOfTolerance * s.tolerance);
     crease_points.position.insert(crease_points.position.end(), corners.position.begin(), corners.position.end());
     crease_points.sheet.insert(crease_points.sheet.end(), corners.sheet.begin(), corners.sheet.end());
     timer.end(crease_points.size(), std::to_string(creases.points.size()) + " crease points, " +
@@ -140,7 +143,7 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
 
     timer.begin("normals");
     NormalResult oriented = assign_normals(grid, cloud, trim.valid, crease_points,
-                                           {.distance = s.distance, .gather = 2 * s.trim_slack});
+                                           {.distance = s.distance, .gather = kGatherOfPrecision * kCreasePrecisionOfTolerance * s.tolerance});
     st.crease_points = oriented.crease_points, st.dropped_opposed = oriented.dropped_opposed;
     timer.end(oriented.cloud.size(), std::to_string(oriented.crease_points) + " crease normals");
 

@@ -17,7 +17,7 @@ namespace meshoffset {
 PoissonResult poisson_decimate(const OrientedCloud& in, const PoissonOptions& o)
 {
     if (!(o.spacing > 0)) throw InputError(ExitCode::bad_distance, "Poisson spacing must be > 0");
-    const double r = o.spacing, rc = o.crease_spacing > 0 ? o.crease_spacing : 0.5 * o.spacing;
+    const double r = o.spacing, rc = o.crease_spacing > 0 ? o.crease_spacing : o.spacing / 3;
     const size_t n = in.size();
     std::vector<uint32_t> order(n);
     std::iota(order.begin(), order.end(), 0u);

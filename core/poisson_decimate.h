@@ -1,7 +1,7 @@
 #pragma once
 // Poisson-disk decimation (paper §3.2, Alg. 1). Deviations: removal is gated by normal
 // agreement (keeps both walls of a narrow channel, §3.5), and crease points go first and keep
-// each other at half the spacing, so that the crease stays densely sampled.
+// each other at a third of the spacing, so that the crease stays densely sampled.
 
 #include <cstdint>
 
@@ -11,7 +11,8 @@ namespace meshoffset {
 
 struct PoissonOptions {
     double spacing = 0;           // r, world units; required, > 0
-    double crease_spacing = 0;    // between two crease points, world units; 0 = spacing / 2
+    double crease_spacing = 0;    // between two crease points, world units; 0 = spacing / 3
+                                  // (greedy thinning leaves gaps below twice this: < r)
     double min_normal_dot = 0;    // neighbours with n.n' <= this are kept (the other wall)
     uint64_t seed = 1;            // same seed -> same output at any thread count
 };

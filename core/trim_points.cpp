@@ -129,10 +129,11 @@ TrimPoints find_corner_points(const TriangleGrid& grid, const TrimPoints& crease
     const double limit = o.distance - o.slack;
     auto valid_at = [&](const glm::dvec3& x) { return !grid.any_closer(x, limit); };
     struct Found {
-        glm::dvec3 p[2];
+        glm::dvec3 p[4];
         int n = 0;
     };
     std::vector<Found> found(creases.size());
+    const double fill = 0.5 * o.search;
     parallel_for(creases.size(), [&](size_t b, size_t e) {
         for (size_t i = b; i < e; ++i) {
             const glm::dvec3 x = creases.position[i];
@@ -142,6 +143,11 @@ TrimPoints find_corner_points(const TriangleGrid& grid, const TrimPoints& crease
             if (glm::length(c) < std::sin(kMinCreaseAngle)) continue;
             const glm::dvec3 t = glm::normalize(c);
             for (const double sgn : {1.0, -1.0}) {
+                // Fill: the point half a spacing along the crease, if it is still on it (two
+                // sheets meet there; a curved crease leaves its tangent and fails this).
+                const glm::dvec3 half = x + sgn * fill * t;
+                if (valid_at(half) && meeting_normals(grid, half, o.distance + gather).size() == 2)
+                    found[i].p[found[i].n++] = half;
                 const glm::dvec3 far = x + sgn * o.search * t;
                 if (valid_at(far)) continue;
                 double lo = 0, hi = o.search; // lo valid, hi invalid

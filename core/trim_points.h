@@ -28,9 +28,10 @@ struct TrimPointResult {
 TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, const TriangleGrid& grid,
                                  const OffsetCloud& cloud, const TrimResult& trim, const TrimPointOptions& options);
 
-//! Corner points: where a third sheet cuts a crease, the crease ends. From every crease point
-//! with two meeting sheets, the crease line (tangent to both) is followed by `search` both ways;
-//! where it turns invalid, bisection finds the corner (DESIGN.md: the crease is where accuracy
+//! Corner and fill points: where a third sheet cuts a crease, the crease ends. From every crease
+//! point with two meeting sheets, the crease line (tangent to both) is followed by `search` both
+//! ways; where it turns invalid, bisection finds the corner; the points half a search along it
+//! that still lie on the crease are added too, so no gap along a crease exceeds the spacing (DESIGN.md: the crease is where accuracy
 //! is won or lost, and a corner is where three creases end).
 //! \param gather meeting sheets are those within d + gather (as in assign_normals)
 TrimPoints find_corner_points(const TriangleGrid& grid, const TrimPoints& creases, const TrimPointOptions& options,

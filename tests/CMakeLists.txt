@@ -5,6 +5,8 @@ add_executable(meshoffset_tests
     validate_mesh_test.cpp
     cli_test.cpp
     mesh_io_test.cpp
+    cloud_test.cpp
+    pipeline_test.cpp
 )
 target_include_directories(meshoffset_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(meshoffset_tests PRIVATE meshoffset_core GTest::gtest_main TBB::tbb)

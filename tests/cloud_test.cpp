@@ -1,0 +1,159 @@
+// Offset cloud stages against closed-form answers (offset-cloud issue, "Tests").
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+
+#include "geom/point_triangle.h"
+#include "index/triangle_grid.h"
+#include "pipeline.h"
+#include "shapes.h"
+#include "spacing.h"
+
+using namespace meshoffset;
+
+namespace {
+
+double brute_distance(const Mesh& m, const glm::dvec3& p)
+{
+    double best = 1e300;
+    for (const auto& t : m.triangles)
+        best = std::min(best, closest_point_on_triangle(p, m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]).distance2);
+    return std::sqrt(best);
+}
+
+TEST(PointTriangle, ClosedFormCases)
+{
+    const glm::dvec3 a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
+    EXPECT_NEAR(closest_point_on_triangle({0.2, 0.2, 3}, a, b, c).distance2, 9, 1e-15);
+    EXPECT_EQ(closest_point_on_triangle({0.2, 0.2, 3}, a, b, c).feature, TriangleFeature::face);
+    EXPECT_EQ(closest_point_on_triangle({-1, -1, 0}, a, b, c).feature, TriangleFeature::vertex0);
+    const auto e = closest_point_on_triangle({0.5, -2, 0}, a, b, c);
+    EXPECT_EQ(e.feature, TriangleFeature::edge01);
+    EXPECT_NEAR(e.distance2, 4, 1e-15);
+    const auto h = closest_point_on_triangle({1, 1, 0}, a, b, c);
+    EXPECT_EQ(h.feature, TriangleFeature::edge12);
+    EXPECT_NEAR(h.distance2, 0.5, 1e-15);
+}
+
+TEST(TriangleGrid, AgreesWithBruteForce)
+{
+    const Mesh m = shapes::torus();
+    const TriangleGrid grid(m, 0.1);
+    for (int i = 0; i < 500; ++i) {
+        const glm::dvec3 p(std::sin(i * 1.3) * 0.9, std::cos(i * 0.7) * 0.9, std::sin(i * 2.1) * 0.4);
+        const double exact = brute_distance(m, p);
+        const double d2 = grid.distance2_within(p, 0.1);
+        if (exact <= 0.1) EXPECT_NEAR(std::sqrt(d2), exact, 1e-12);
+        else EXPECT_TRUE(std::isinf(d2));
+        EXPECT_EQ(grid.any_closer(p, 0.1), exact < 0.1);
+    }
+}
+
+TEST(Cloud, CubePointsLieOnTheOffsetAndCoverIt)
+{
+    const Mesh cube = shapes::cube();
+    const double d = 0.1, t = 1e-3;
+    const CloudResult res = make_offset_cloud(cube, {.distance = d, .tolerance = t});
+    const double r = res.stats.spacing;
+    ASSERT_GT(res.cloud.size(), 1000u);
+    for (size_t i = 0; i < res.cloud.size(); ++i)
+        ASSERT_NEAR(brute_distance(cube, res.cloud.position[i]), d, 1e-6 * d + kTrimSlackOfTolerance * t);
+    // Exact reference sampling of the true offset: faces, quarter cylinders, sphere octants,
+    // written as the closest point of the cube plus d along the outward direction.
+    const TriangleGrid kept_grid(cube, 1); // only for its bounding box use below
+    (void)kept_grid;
+    double worst = 0;
+    for (int i = 0; i < 4000; ++i) {
+        glm::dvec3 dir(std::sin(i * 12.9898) * 43758.5453, std::sin(i * 78.233) * 12543.2, std::sin(i * 3.71) * 9876.5);
+        dir = glm::normalize(dir - glm::floor(dir) - glm::dvec3(0.5));
+        const glm::dvec3 q(std::fmod(std::abs(std::sin(i * 1.1)) * 7, 1.0), std::fmod(std::abs(std::sin(i * 2.3)) * 7, 1.0),
+                           std::fmod(std::abs(std::sin(i * 3.7)) * 7, 1.0));
+        // Push q to the cube surface along dir's dominant axes, then out by d: a point of O.
+        glm::dvec3 foot = q;
+        for (int a = 0; a < 3; ++a)
+            if (std::abs(dir[a]) > 0.3) foot[a] = dir[a] > 0 ? 1 : 0;
+        glm::dvec3 out(0);
+        for (int a = 0; a < 3; ++a) out[a] = foot[a] >= 1 ? 1 : foot[a] <= 0 ? -1 : 0;
+        if (glm::length(out) == 0) continue;
+        const glm::dvec3 ref = foot + d * glm::normalize(out * glm::abs(dir));
+        double best = 1e300;
+        for (const auto& p : res.cloud.position) best = std::min(best, glm::length(p - ref));
+        worst = std::max(worst, best);
+    }
+    EXPECT_LE(worst, 1.5 * r);
+    // Poisson: no two kept points of the same wall closer than r (crease points may be r/3).
+    size_t close = 0;
+    for (size_t i = 0; i < res.cloud.size(); ++i)
+        for (size_t j = i + 1; j < res.cloud.size(); ++j) {
+            const double lim = res.cloud.is_crease[i] && res.cloud.is_crease[j] ? r / 3 : r;
+            if (glm::length(res.cloud.position[i] - res.cloud.position[j]) < lim * 0.999 &&
+                glm::dot(res.cloud.normal[i], res.cloud.normal[j]) > 0)
+                ++close;
+        }
+    EXPECT_EQ(close, 0u);
+}
+
+TEST(Cloud, LBlockCreasePointsLieOnTheExactCrease)
+{
+    // The L-block's concave edge runs along y at x = z = 0.5; the faces x = 0.5 (normal +x)
+    // and z = 0.5 (normal +z) move to x = 0.5 + d and z = 0.5 + d: the crease line.
+    const Mesh m = shapes::l_block();
+    const double d = 0.1, t = 1e-3;
+    const CloudResult res = make_offset_cloud(m, {.distance = d, .tolerance = t});
+    std::vector<double> ys;
+    for (size_t i = 0; i < res.cloud.size(); ++i) {
+        if (res.cloud.is_crease[i] == 0) continue;
+        const glm::dvec3 p = res.cloud.position[i];
+        if (p.y < 0.05 || p.y > 0.95) continue; // away from the block's ends
+        EXPECT_NEAR(p.x, 0.5 + d, t / 10);
+        EXPECT_NEAR(p.z, 0.5 + d, t / 10);
+        const glm::dvec3 bis = glm::normalize(glm::dvec3(1, 0, 1));
+        EXPECT_GT(glm::dot(res.cloud.normal[i], bis), std::cos(std::numbers::pi / 180));
+        ys.push_back(p.y);
+    }
+    ASSERT_GT(ys.size(), 10u);
+    std::sort(ys.begin(), ys.end());
+    double gap = 0;
+    for (size_t i = 1; i < ys.size(); ++i) gap = std::max(gap, ys[i] - ys[i - 1]);
+    EXPECT_LE(gap, res.stats.spacing);
+}
+
+TEST(Cloud, StaircaseCornerHasACornerPoint)
+{
+    // Cells of 0.3 with i + j + k <= 3: the empty cell (2,1,1) has material on its -x, -y and -z
+    // sides, so the faces x = 0.6, y = 0.3, z = 0.3 (normals +x, +y, +z) meet at an inside
+    // corner; the offset's corner is where they meet after moving by d.
+    const Mesh m = shapes::staircase();
+    const double d = 0.05, t = 1e-3;
+    const CloudResult res = make_offset_cloud(m, {.distance = d, .tolerance = t});
+    const glm::dvec3 corner(0.6 + d, 0.3 + d, 0.3 + d);
+    double best = 1e300;
+    for (size_t i = 0; i < res.cloud.size(); ++i)
+        if (res.cloud.is_crease[i]) best = std::min(best, glm::length(res.cloud.position[i] - corner));
+    EXPECT_LE(best, t);
+}
+
+TEST(Cloud, BadlyTessellatedCubeSpacingMatchesTheRegularOne)
+{
+    auto spacing_stats = [](const Mesh& m) {
+        const CloudResult res = make_offset_cloud(m, {.distance = 0.1, .tolerance = 2e-3});
+        std::vector<double> nn(res.cloud.size(), 1e300);
+        for (size_t i = 0; i < res.cloud.size(); ++i)
+            for (size_t j = 0; j < res.cloud.size(); ++j)
+                if (i != j) nn[i] = std::min(nn[i], glm::length(res.cloud.position[i] - res.cloud.position[j]));
+        std::sort(nn.begin(), nn.end());
+        return std::pair{nn[nn.size() / 2], nn[nn.size() * 99 / 100]};
+    };
+    const auto regular = spacing_stats(shapes::cube());
+    for (const Mesh& bad : {shapes::cube_fans(), shapes::cube_nonuniform()}) {
+        const auto s = spacing_stats(bad);
+        EXPECT_NEAR(s.first, regular.first, 0.1 * regular.first);
+        EXPECT_NEAR(s.second, regular.second, 0.1 * regular.second);
+    }
+}
+
+} // namespace

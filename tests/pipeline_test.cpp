@@ -1,0 +1,104 @@
+// The whole offset on every test shape at d = 5% of the diagonal and the default tolerance
+// (1e-3 of the diagonal): closed, 2-manifold, outward, no self-intersection, the expected
+// components and genus, Hausdorff and crease error within the tolerance.
+
+#include <cmath>
+#include <numbers>
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include "evaluate.h"
+#include "pipeline.h"
+#include "shapes.h"
+#include "validate_mesh.h"
+
+using namespace meshoffset;
+
+namespace {
+
+struct Case {
+    const char* shape;
+    size_t components;
+    long genus;
+};
+
+void PrintTo(const Case& c, std::ostream* os) { *os << c.shape; }
+
+OffsetOptions options_for(const Mesh& m)
+{
+    const double diag = bounding_box(m).diagonal();
+    return {.distance = 0.05 * diag, .tolerance = 1e-3 * diag, .seed = 1};
+}
+
+class PipelineShape : public ::testing::TestWithParam<Case> {};
+
+TEST_P(PipelineShape, ClosedManifoldAndWithinTolerance)
+{
+    const Case c = GetParam();
+    const Mesh in = shapes::by_name(c.shape);
+    const OffsetOptions o = options_for(in);
+    const OffsetResult r = offset_mesh(in, o);
+    ASSERT_TRUE(r.ok()) << r.stats.json();
+    const EvalResult e = evaluate_offset(in, r.mesh, {.distance = o.distance});
+    EXPECT_EQ(e.boundary_edges, 0u);
+    EXPECT_EQ(e.nonmanifold_edges, 0u);
+    EXPECT_EQ(e.nonmanifold_vertices, 0u);
+    EXPECT_EQ(e.inconsistent_edges, 0u);
+    EXPECT_GT(e.volume, 0);
+    EXPECT_EQ(e.self_intersections, 0u);
+    EXPECT_EQ(e.components, c.components);
+    EXPECT_EQ(e.genus, c.genus);
+    EXPECT_LE(e.hausdorff(), o.tolerance) << e.json();
+    EXPECT_LE(e.crease_error, o.tolerance) << e.json();
+}
+
+// two-cubes: the gap (0.15) is below 2d, so the offsets merge into one body.
+INSTANTIATE_TEST_SUITE_P(Shapes, PipelineShape,
+                         ::testing::Values(Case{"cube", 1, 0}, Case{"l-block", 1, 0}, Case{"staircase", 1, 0},
+                                           Case{"slot", 1, 0}, Case{"slot-narrow", 1, 0}, Case{"two-cubes", 1, 0},
+                                           Case{"box-with-cavity", 2, 0}, Case{"box-with-hole", 1, 1},
+                                           Case{"cylinder", 1, 0}, Case{"icosphere", 1, 0}, Case{"torus", 1, 1},
+                                           Case{"cube-fans", 1, 0}, Case{"cube-nonuniform", 1, 0}),
+                         [](const auto& param_info) {
+                             std::string n = param_info.param.shape;
+                             for (auto& ch : n) if (ch == '-') ch = '_';
+                             return n;
+                         });
+
+TEST(Pipeline, CubeVolumeMatchesSteiner)
+{
+    // Unit cube offset by r: 1 + 6r + 3 pi r^2 + 4/3 pi r^3. The mesh is inscribed in the
+    // curved parts, so it may fall short by about the tolerance times the area.
+    const double r = 0.1, pi = std::numbers::pi;
+    const OffsetResult res = offset_mesh(shapes::cube(), {.distance = r, .tolerance = 1e-3});
+    const double exact = 1 + 6 * r + 3 * pi * r * r + 4.0 / 3.0 * pi * r * r * r;
+    const double area = 6 + 6 * pi * r + 4 * pi * r * r;
+    const double v = validate_mesh(res.mesh).signed_volume;
+    EXPECT_LE(v, exact + 1e-3 * area * 0.01);
+    EXPECT_GE(v, exact - 1e-3 * area);
+}
+
+TEST(Pipeline, SameOutputForOneAndTwoThreads)
+{
+    const Mesh in = shapes::staircase();
+    const OffsetOptions o = options_for(in);
+    OffsetResult one, two;
+    {
+        tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
+        one = offset_mesh(in, o);
+    }
+    {
+        tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
+        two = offset_mesh(in, o);
+    }
+    ASSERT_EQ(one.mesh.positions.size(), two.mesh.positions.size());
+    EXPECT_TRUE(one.mesh.positions == two.mesh.positions);
+    EXPECT_TRUE(one.mesh.triangles == two.mesh.triangles);
+    // And the seed matters: another seed gives another (equally valid) sampling.
+    OffsetOptions o2 = o;
+    o2.seed = 2;
+    EXPECT_FALSE(offset_mesh(in, o2).mesh.positions == one.mesh.positions);
+}
+
+} // namespace
