@@ -4,6 +4,7 @@
 // closest features of M within d + gather (DESIGN.md: not from neighbour averaging, the paper's
 // weak point, §4.2-4.3).
 
+#include "geom/meeting.h"
 #include "index/triangle_grid.h"
 #include "types/clouds.h"
 
@@ -23,13 +24,6 @@ struct NormalResult {
 //! Unit normals of the sheets meeting at \p x: one per distinct direction (x - c)/|x - c| over
 //! the triangles within \p radius; directions within kMinCreaseAngle of a listed one are merged.
 std::vector<glm::dvec3> meeting_normals(const TriangleGrid& grid, const glm::dvec3& x, double radius);
-
-//! Meeting sheets closer in direction than this form no crease (a smooth, tangent junction
-//! such as plane-to-cylinder); such a boundary point is an ordinary sheet point.
-// A coplanar neighbour of the closest triangle, reached within the gather distance g, fakes a
-// direction up to sqrt(2 g / d) away; 2 degrees is above that for g = 4e-3 t and t <= 0.1 d,
-// and a real crease that shallow costs at most r * 0.035 / 4 of accuracy.
-inline constexpr double kMinCreaseAngle = 2.0 * 3.14159265358979323846 / 180;
 
 //! Below this length the mean of the meeting normals has no direction (two sheets face each other).
 inline constexpr double kMinMeanNormal = 1e-3;

@@ -24,6 +24,8 @@ namespace {
 constexpr double kDefaultSpacingOfDiagonal = 2.5e-3;
 // Reference crease points are bisected to this fraction of the sample spacing.
 constexpr double kReferencePrecision = 1e-4;
+// Same as the pipeline's gather (4 x its crease precision of 1e-3 t).
+constexpr double kGatherOfTolerance = 4e-3;
 // A reference point is on the offset when its distance to M is d within this fraction of d.
 constexpr double kReferenceSlack = 1e-9;
 
@@ -114,7 +116,10 @@ EvalResult evaluate_offset(const Mesh& input, const Mesh& offset, const EvalOpti
             err[i] = std::isfinite(d2) ? std::abs(std::sqrt(d2) - d) : d;
         }
     });
-    for (double x : err) r.out_to_true = std::max(r.out_to_true, x), r.mean_abs_error += x;
+    for (size_t i = 0; i < err.size(); ++i) {
+        if (err[i] > r.out_to_true) r.out_to_true = err[i], r.worst_output = out_samples.position[i];
+        r.mean_abs_error += err[i];
+    }
     if (!err.empty()) r.mean_abs_error /= double(err.size());
 
     // True -> output: exact samples of the trimmed sheets and of the creases.
@@ -122,10 +127,15 @@ EvalResult evaluate_offset(const Mesh& input, const Mesh& offset, const EvalOpti
     const Samples ref_samples = sample_surface(input, in_topo, {.spacing = s, .seed = o.seed});
     const OffsetCloud sheets = make_offset_sheets(input, in_topo, ref_samples, {.distance = d, .spacing = s}).cloud;
     const double slack = kReferenceSlack * d;
-    const TrimResult trim = trim_exact(in_grid, sheets, {}, {.distance = d, .slack = slack, .search = 2 * s});
+    // The same rule as the pipeline for walls that face each other at distance d (a slit
+    // narrower than the gather is closed): a reference with a tighter rule would demand walls
+    // of a slit thinner than any tolerance.
+    const double t = o.tolerance > 0 ? o.tolerance : 1e-3 * r.diagonal;
+    const double gather = kGatherOfTolerance * t;
+    const TrimResult trim = trim_exact(in_grid, sheets, {}, {.distance = d, .slack = slack, .search = 2 * s, .gather = gather});
     const TrimPointResult creases = find_trim_points(input, in_topo, in_grid, sheets, trim,
                                                      {.distance = d, .slack = slack, .search = 2 * s,
-                                                      .precision = kReferencePrecision * s});
+                                                      .precision = kReferencePrecision * s, .gather = gather});
     // Only real creases count for the crease error: where distinct sheets meet.
     std::vector<glm::dvec3> crease_ref;
     for (const auto& p : creases.points.position) {
@@ -138,7 +148,7 @@ EvalResult evaluate_offset(const Mesh& input, const Mesh& offset, const EvalOpti
     r.reference_samples = ref.size();
 
     const TriangleGrid out_grid(offset, std::max(d, 1e-12));
-    auto dist_to_output = [&](const std::vector<glm::dvec3>& pts) {
+    auto dist_to_output = [&](const std::vector<glm::dvec3>& pts, glm::dvec3* where) {
         std::vector<double> dist(pts.size());
         parallel_for(pts.size(), [&](size_t b, size_t e) {
             for (size_t i = b; i < e; ++i) {
@@ -146,11 +156,15 @@ EvalResult evaluate_offset(const Mesh& input, const Mesh& offset, const EvalOpti
                 dist[i] = std::isfinite(d2) ? std::sqrt(d2) : 2 * d;
             }
         });
-        return dist.empty() ? 0.0 : *std::max_element(dist.begin(), dist.end());
+        if (dist.empty()) return 0.0;
+        const auto it = std::max_element(dist.begin(), dist.end());
+        if (where) *where = pts[size_t(it - dist.begin())];
+        return *it;
     };
-    r.true_to_out = dist_to_output(ref);
-    r.crease_error = dist_to_output(crease_ref);
-    r.true_to_out = std::max(r.true_to_out, r.crease_error);
+    r.true_to_out = dist_to_output(ref, &r.worst_reference);
+    glm::dvec3 crease_where;
+    r.crease_error = dist_to_output(crease_ref, &crease_where);
+    if (r.crease_error > r.true_to_out) r.true_to_out = r.crease_error, r.worst_reference = crease_where;
     return r;
 }
 
@@ -163,6 +177,8 @@ std::string EvalResult::json() const
       << ", \"out_to_true\": " << out_to_true << ", \"true_to_out\": " << true_to_out
       << ", \"crease_error\": " << crease_error << ", \"crease_error_rel\": " << rel(crease_error)
       << ", \"mean_abs_error\": " << mean_abs_error << ", \"diagonal\": " << diagonal
+      << ", \"worst_output\": [" << worst_output.x << ", " << worst_output.y << ", " << worst_output.z << "]"
+      << ", \"worst_reference\": [" << worst_reference.x << ", " << worst_reference.y << ", " << worst_reference.z << "]"
       << ", \"crease_samples\": " << crease_samples << ", \"reference_samples\": " << reference_samples
       << ", \"output_samples\": " << output_samples << ", \"boundary_edges\": " << boundary_edges
       << ", \"nonmanifold_edges\": " << nonmanifold_edges << ", \"nonmanifold_vertices\": " << nonmanifold_vertices

@@ -122,7 +122,9 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
 
     timer.begin("exact trim");
     const TriangleGrid grid(mesh, s.distance);
-    const TrimResult trim = trim_exact(grid, cloud, surely, {.distance = s.distance, .slack = s.trim_slack, .search = s.final});
+    const double gather = kGatherOfPrecision * kCreasePrecisionOfTolerance * s.tolerance;
+    const TrimResult trim = trim_exact(grid, cloud, surely,
+                                       {.distance = s.distance, .slack = s.trim_slack, .search = s.final, .gather = gather});
     st.valid_points = trim.valid_count, st.near_points = trim.near_count;
     timer.end(trim.valid_count, std::to_string(trim.valid_count) + " valid points");
 
@@ -130,12 +132,11 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
     const TrimPointResult creases =
         find_trim_points(mesh, topo, grid, cloud, trim,
                          {.distance = s.distance, .slack = s.trim_slack, .search = s.final,
-                          .precision = kCreasePrecisionOfTolerance * s.tolerance});
+                          .precision = kCreasePrecisionOfTolerance * s.tolerance, .gather = gather});
     TrimPoints crease_points = creases.points;
     const TrimPoints corners = find_corner_points(grid, creases.points,
                                                   {.distance = s.distance, .slack = s.trim_slack, .search = s.final,
-                                                   .precision = kCreasePrecisionOfTolerance * s.tolerance},
-                                                  kGatherOfPrecision * kCreasePrecisionOfTolerance * s.tolerance);
+                                                   .precision = kCreasePrecisionOfTolerance * s.tolerance, .gather = gather});
     crease_points.position.insert(crease_points.position.end(), corners.position.begin(), corners.position.end());
     crease_points.sheet.insert(crease_points.sheet.end(), corners.sheet.begin(), corners.sheet.end());
     timer.end(crease_points.size(), std::to_string(creases.points.size()) + " crease points, " +
@@ -143,7 +144,7 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
 
     timer.begin("normals");
     NormalResult oriented = assign_normals(grid, cloud, trim.valid, crease_points,
-                                           {.distance = s.distance, .gather = kGatherOfPrecision * kCreasePrecisionOfTolerance * s.tolerance});
+                                           {.distance = s.distance, .gather = gather});
     st.crease_points = oriented.crease_points, st.dropped_opposed = oriented.dropped_opposed;
     timer.end(oriented.cloud.size(), std::to_string(oriented.crease_points) + " crease normals");
 

@@ -22,8 +22,9 @@ struct PoissonResult {
     size_t removed = 0;
 };
 
-//! Greedy dart throwing in a seeded random order (crease points first): a point is kept unless
-//! a kept point with agreeing normal lies closer than the spacing.
+//! Dart throwing in a seeded random order (corners, then creases, then sheet points), in
+//! parallel over cells of edge r by parity phase: a point is kept unless a kept point with
+//! agreeing normal lies closer than the spacing (the crease spacing between crease points).
 //! \pre in arrays all of in.size()   \throw InputError if spacing <= 0
 PoissonResult poisson_decimate(const OrientedCloud& in, const PoissonOptions& options);
 

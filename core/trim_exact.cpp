@@ -1,10 +1,18 @@
 // Paper §3.3, Algorithm 2, with an early exit as soon as one triangle is too close.
 #include "trim_exact.h"
 
+#include <cmath>
+
 #include "error.h"
 #include "parallel.h"
 
 namespace meshoffset {
+
+bool on_offset(const TriangleGrid& grid, const glm::dvec3& x, const TrimOptions& o)
+{
+    return !grid.any_closer(x, o.distance - o.slack) &&
+           !grid.has_opposed(x, o.distance + o.gather, std::cos(kMinCreaseAngle));
+}
 
 TrimResult trim_exact(const TriangleGrid& grid, const OffsetCloud& cloud, const ValidMask& surely_valid,
                       const TrimOptions& o)
@@ -16,6 +24,7 @@ TrimResult trim_exact(const TriangleGrid& grid, const OffsetCloud& cloud, const 
     r.state.assign(n, TrimState::deep);
     const double limit = o.distance - o.slack;
     const double deep = std::max(0.0, limit - o.search);
+    const double cos_opposed = std::cos(kMinCreaseAngle);
     parallel_for(n, [&](size_t b, size_t e) {
         for (size_t i = b; i < e; ++i) {
             if (!surely_valid.empty() && surely_valid[i]) {
@@ -25,7 +34,7 @@ TrimResult trim_exact(const TriangleGrid& grid, const OffsetCloud& cloud, const 
             }
             const glm::dvec3 p = cloud.position[i];
             if (grid.any_closer(p, deep)) continue;
-            if (grid.any_closer(p, limit)) {
+            if (grid.any_closer(p, limit) || grid.has_opposed(p, o.distance + o.gather, cos_opposed)) {
                 r.state[i] = TrimState::near;
                 continue;
             }

@@ -2,6 +2,7 @@
 // Exact trim (paper §3.3, Alg. 2): a sheet point is valid iff its distance to M is at least
 // d - trim_slack. Points the prefilter already marked valid are not tested again.
 
+#include "geom/meeting.h"
 #include "index/triangle_grid.h"
 #include "types/clouds.h"
 
@@ -12,7 +13,14 @@ struct TrimOptions {
     double slack = 0;        // trim_slack, world units (Spacing::trim_slack)
     double search = 0;       // crease search length r, world units: invalid points closer than
                              // d - slack - search to M cannot reach a valid point and are "deep"
+    double gather = 0;       // walls within d + gather in opposite directions make a point
+                             // interior (a gap of exactly 2d: paper Fig. 6), world units
 };
+
+//! The validity rule shared by trimming and the crease searches: dist(x, M) >= d - slack, and
+//! x does not lie between two walls facing each other at distance d (then the offset solid is
+//! on both sides of x, and x is not on its boundary).
+bool on_offset(const TriangleGrid& grid, const glm::dvec3& x, const TrimOptions& options);
 
 enum class TrimState : uint8_t { deep = 0, near = 1, valid = 2 };
 

@@ -42,9 +42,9 @@ bool inside_triangle(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3&
 TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, const TriangleGrid& grid,
                                  const OffsetCloud& cloud, const TrimResult& trim, const TrimPointOptions& o)
 {
-    const double d = o.distance, limit = d - o.slack;
-    const auto normals = face_normals(mesh);
-    auto valid_at = [&](const glm::dvec3& x) { return !grid.any_closer(x, limit); };
+    const double d = o.distance;
+    const TrimOptions rule{.distance = d, .slack = o.slack, .search = o.search, .gather = o.gather};
+    auto valid_at = [&](const glm::dvec3& x) { return on_offset(grid, x, rule); };
 
     // A segment is a map s in [0, 1] -> point on the sheet; s = 0 is the invalid point.
     struct Found {
@@ -123,11 +123,11 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
     return res;
 }
 
-TrimPoints find_corner_points(const TriangleGrid& grid, const TrimPoints& creases, const TrimPointOptions& o,
-                              double gather)
+TrimPoints find_corner_points(const TriangleGrid& grid, const TrimPoints& creases, const TrimPointOptions& o)
 {
-    const double limit = o.distance - o.slack;
-    auto valid_at = [&](const glm::dvec3& x) { return !grid.any_closer(x, limit); };
+    const double gather = o.gather;
+    const TrimOptions rule{.distance = o.distance, .slack = o.slack, .search = o.search, .gather = o.gather};
+    auto valid_at = [&](const glm::dvec3& x) { return on_offset(grid, x, rule); };
     struct Found {
         glm::dvec3 p[4];
         int n = 0;

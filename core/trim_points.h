@@ -17,6 +17,7 @@ struct TrimPointOptions {
     double slack = 0;     // trim slack, world units (same as trim_exact)
     double search = 0;    // segment length, world units (the final spacing r)
     double precision = 0; // bisection stops below this, world units (well below t)
+    double gather = 0;    // as TrimOptions::gather
 };
 
 struct TrimPointResult {
@@ -33,8 +34,6 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
 //! ways; where it turns invalid, bisection finds the corner; the points half a search along it
 //! that still lie on the crease are added too, so no gap along a crease exceeds the spacing (DESIGN.md: the crease is where accuracy
 //! is won or lost, and a corner is where three creases end).
-//! \param gather meeting sheets are those within d + gather (as in assign_normals)
-TrimPoints find_corner_points(const TriangleGrid& grid, const TrimPoints& creases, const TrimPointOptions& options,
-                              double gather);
+TrimPoints find_corner_points(const TriangleGrid& grid, const TrimPoints& creases, const TrimPointOptions& options);
 
 } // namespace meshoffset

@@ -162,12 +162,17 @@ int run_eval(const Args& a)
     const double diag = in.report.box.diagonal();
     const double d = cli::resolve_distance(dist_arg, diag, a.force, "--distance");
     const auto limit = thread_limit(a.threads);
-    const EvalResult r = evaluate_offset(in.mesh, off.mesh, {.distance = d, .spacing = a.resolution});
+    const auto tol_arg = a.tolerance.empty() ? cli::DistanceArg{1e-3, true} : cli::parse_distance(a.tolerance, "--tolerance");
+    const double t = cli::resolve_distance(tol_arg, diag, false, "--tolerance");
+    const EvalResult r = evaluate_offset(in.mesh, off.mesh, {.distance = d, .spacing = a.resolution, .tolerance = t});
     if (a.json) {
         std::printf("%s\n", r.json().c_str());
     } else {
         std::printf("hausdorff:          %.3g (%.3g of the diagonal)\n", r.hausdorff(), r.hausdorff() / r.diagonal);
-        std::printf("  output -> true:   %.3g\n  true -> output:   %.3g\n", r.out_to_true, r.true_to_out);
+        std::printf("  output -> true:   %.3g at (%.6g, %.6g, %.6g)\n", r.out_to_true, r.worst_output.x, r.worst_output.y,
+                    r.worst_output.z);
+        std::printf("  true -> output:   %.3g at (%.6g, %.6g, %.6g)\n", r.true_to_out, r.worst_reference.x,
+                    r.worst_reference.y, r.worst_reference.z);
         std::printf("crease error:       %.3g (%.3g of the diagonal, %zu crease samples)\n", r.crease_error,
                     r.crease_error / r.diagonal, r.crease_samples);
         std::printf("mean |dist - d|:    %.3g\n", r.mean_abs_error);
@@ -249,6 +254,7 @@ int main(int argc, char** argv)
     eval->add_option("OFFSET", a.output, "the offset mesh to measure")->required();
     eval->add_option("-d,--distance", a.distance, "the offset distance, absolute or \"2%\"")->required();
     eval->add_option("--resolution", a.resolution, "reference sample spacing (default 2.5e-3 of the diagonal)");
+    eval->add_option("-t,--tolerance", a.tolerance, "the tolerance the offset was made for (default 0.1% of the diagonal)");
     eval->add_option("--threads", a.threads, "worker threads");
     eval->add_flag("--json", a.json, "print JSON");
     eval->add_flag("--force", a.force, "accept a distance larger than 10x the bbox diagonal");

@@ -103,6 +103,23 @@ double TriangleGrid::distance2_within(const glm::dvec3& p, double radius) const
     return best;
 }
 
+bool TriangleGrid::has_opposed(const glm::dvec3& p, double radius, double cos_limit) const
+{
+    // Directions are few (one per meeting sheet); a small fixed buffer avoids allocation.
+    constexpr int kMax = 16;
+    glm::dvec3 dirs[kMax];
+    int n = 0;
+    const double r2 = radius * radius;
+    return visit(p, radius, [&](uint32_t, const ClosestPoint& cp) {
+        if (cp.distance2 > r2 || cp.distance2 == 0) return false;
+        const glm::dvec3 u = (p - cp.point) / std::sqrt(cp.distance2);
+        for (int i = 0; i < n; ++i)
+            if (glm::dot(u, dirs[i]) < -cos_limit) return true;
+        if (n < kMax) dirs[n++] = u;
+        return false;
+    });
+}
+
 void TriangleGrid::for_each_within(const glm::dvec3& p, double radius,
                                    const std::function<void(uint32_t, const ClosestPoint&)>& fn) const
 {

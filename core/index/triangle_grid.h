@@ -20,6 +20,9 @@ public:
     bool any_closer(const glm::dvec3& p, double radius) const;
     //! Squared distance to the nearest triangle within \p radius, or +inf when none is.
     double distance2_within(const glm::dvec3& p, double radius) const;
+    //! True if two triangles within \p radius are reached in nearly opposite directions
+    //! ((p - c1).(p - c2) < -cos_limit |p - c1| |p - c2|): p lies between two facing walls.
+    bool has_opposed(const glm::dvec3& p, double radius, double cos_limit) const;
     //! Calls fn(triangle, closest) for every triangle whose distance to \p p is <= radius.
     void for_each_within(const glm::dvec3& p, double radius,
                          const std::function<void(uint32_t, const ClosestPoint&)>& fn) const;
