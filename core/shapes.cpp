@@ -196,6 +196,31 @@ Mesh torus(double major, double minor, int nu, int nv)
     return m;
 }
 
+Mesh washer(double outer, double inner, double height, int segments)
+{
+    Mesh m;
+    const uint32_t s = uint32_t(segments);
+    // Vertex (ring, level, i): ring 0 outer, 1 inner; level 0 bottom, 1 top.
+    auto id = [&](uint32_t ring, uint32_t level, uint32_t i) { return (ring * 2 + level) * s + i % s; };
+    for (int ring = 0; ring < 2; ++ring)
+        for (int level = 0; level < 2; ++level)
+            for (int i = 0; i < segments; ++i) {
+                const double a = 2 * kPi * i / segments, rad = ring ? inner : outer;
+                m.positions.push_back({rad * std::cos(a), rad * std::sin(a), level * height});
+            }
+    auto quad = [&](uint32_t a, uint32_t b, uint32_t c, uint32_t d) {
+        m.triangles.push_back({a, b, c});
+        m.triangles.push_back({a, c, d});
+    };
+    for (uint32_t i = 0; i < s; ++i) {
+        quad(id(0, 0, i), id(0, 0, i + 1), id(0, 1, i + 1), id(0, 1, i)); // outer wall, facing out
+        quad(id(1, 0, i), id(1, 1, i), id(1, 1, i + 1), id(1, 0, i + 1)); // inner wall, facing the axis
+        quad(id(0, 1, i), id(0, 1, i + 1), id(1, 1, i + 1), id(1, 1, i)); // top
+        quad(id(0, 0, i), id(1, 0, i), id(1, 0, i + 1), id(0, 0, i + 1)); // bottom
+    }
+    return m;
+}
+
 Mesh cube_fans(int k)
 {
     // Integer lattice coordinates keep shared edge points bit-identical on both faces; the
@@ -239,7 +264,7 @@ Mesh cube_nonuniform()
 std::vector<std::string> names()
 {
     return {"cube", "box-with-hole", "l-block", "staircase", "slot", "slot-narrow", "two-cubes", "box-with-cavity",
-            "cylinder", "icosphere", "torus", "cube-fans", "cube-nonuniform"};
+            "cylinder", "icosphere", "torus", "washer", "cube-fans", "cube-nonuniform"};
 }
 
 Mesh by_name(const std::string& name)
@@ -257,6 +282,7 @@ Mesh by_name(const std::string& name)
     if (name == "cylinder") return cylinder();
     if (name == "icosphere") return icosphere();
     if (name == "torus") return torus();
+    if (name == "washer") return washer();
     if (name == "cube-fans") return cube_fans();
     if (name == "cube-nonuniform") return cube_nonuniform();
     throw InputError(ExitCode::usage, "unknown shape '" + name + "'");

@@ -20,6 +20,8 @@ Mesh box_with_cavity();                       // unit cube with a centred 1/3-si
 Mesh cylinder(int segments = 48, double radius = 0.5, double height = 1.0);
 Mesh icosphere(int subdivisions = 3, double radius = 0.5);
 Mesh torus(double major = 0.5, double minor = 0.2, int nu = 48, int nv = 24);
+//! Ring of outer radius `outer`, inner (concave) radius `inner`, height h, n segments, axis z.
+Mesh washer(double outer = 0.5, double inner = 0.2, double height = 0.3, int segments = 64);
 Mesh cube_fans(int k = 16);                   // unit cube, each face a fan of long thin triangles
 Mesh cube_nonuniform();                       // unit cube, triangle sizes over three decades
 

@@ -59,6 +59,7 @@ INSTANTIATE_TEST_SUITE_P(Shapes, PipelineShape,
                                            Case{"slot", 1, 0}, Case{"slot-narrow", 1, 0}, Case{"two-cubes", 1, 0},
                                            Case{"box-with-cavity", 2, 0}, Case{"box-with-hole", 1, 1},
                                            Case{"cylinder", 1, 0}, Case{"icosphere", 1, 0}, Case{"torus", 1, 1},
+                                           Case{"washer", 1, 1},
                                            Case{"cube-fans", 1, 0}, Case{"cube-nonuniform", 1, 0}),
                          [](const auto& param_info) {
                              std::string n = param_info.param.shape;

@@ -47,7 +47,8 @@ INSTANTIATE_TEST_SUITE_P(
                       Expected{"slot-narrow", 1, 0, 0.99 * 0.3 + 0.8 * 0.5}, Expected{"two-cubes", 2, 0, 2.0},
                       // the cavity is a second, inward-facing shell: two components, both genus 0
                       Expected{"box-with-cavity", 2, 0, 1.0 - 1.0 / 27}, Expected{"cylinder", 1, 0, -1},
-                      Expected{"icosphere", 1, 0, -1}, Expected{"torus", 1, 1, -1}, Expected{"cube-fans", 1, 0, 1.0},
+                      Expected{"icosphere", 1, 0, -1}, Expected{"torus", 1, 1, -1}, Expected{"washer", 1, 1, -1},
+                      Expected{"cube-fans", 1, 0, 1.0},
                       Expected{"cube-nonuniform", 1, 0, 1.0}),
     [](const auto& param_info) {
         std::string n = param_info.param.name;
