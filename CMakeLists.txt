@@ -24,6 +24,7 @@ function(meshoffset_warnings target)
 endfunction()
 
 add_subdirectory(core)
+add_subdirectory(shaders)
 add_subdirectory(render)
 add_subdirectory(tools)
 if(MESHOFFSET_TESTS)

@@ -1,6 +1,8 @@
 add_library(meshoffset_render STATIC
     vk_context.cpp
+    mesh_image.cpp
 )
-target_include_directories(meshoffset_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+add_dependencies(meshoffset_render meshoffset_shaders)
+target_include_directories(meshoffset_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${MESHOFFSET_SPIRV_DIR})
 target_link_libraries(meshoffset_render PUBLIC meshoffset_core PRIVATE Vulkan::Vulkan)
 meshoffset_warnings(meshoffset_render)

@@ -17,6 +17,7 @@
 
 #include "cli_options.h"
 #include "pipeline.h"
+#include "render_command.h"
 #include "error.h"
 #include "evaluate.h"
 #include "load_mesh.h"
@@ -37,6 +38,8 @@ struct Args {
     uint64_t seed = 1;
     bool json = false, force = false, no_prefilter = false, quiet = false, keep_defective = false;
     std::string shape;
+    std::string render, view = "iso", size = "1024x768", overlay, reference;
+    bool error_map = false;
 };
 
 void print_warning(const std::string& msg) { std::fprintf(stderr, "meshoffset: warning: %s\n", msg.c_str()); }
@@ -81,6 +84,7 @@ Prepared prepare_offset(const Args& a, const std::string& out_ext)
     p.options.resolution = a.resolution;
     p.options.seed = a.seed;
     check_output_path(a.output, a.input, out_ext);
+    if (!a.render.empty()) check_output_path(a.render, a.input, "png");
     if (!a.stats.empty()) {
         check_output_path(a.stats, a.input, "json");
         if (std::filesystem::weakly_canonical(a.stats) == std::filesystem::weakly_canonical(a.output))
@@ -134,6 +138,11 @@ int run_offset(const Args& a)
         throw InputError(ExitCode::defective_result, what + " (written anyway: --keep-defective)");
     }
     write_mesh(r.mesh, a.output);
+    if (!a.render.empty()) {
+        cli::RenderArgs ra;
+        ra.view = a.view, ra.size = a.size, ra.overlay = &p.in.mesh;
+        cli::render_png(r.mesh, a.render, ra);
+    }
     if (!a.quiet)
         std::fprintf(stderr, "meshoffset: wrote %s (%zu triangles, %.2f s)\n", a.output.c_str(), r.mesh.num_triangles(),
                      r.stats.seconds);
@@ -182,6 +191,33 @@ int run_eval(const Args& a)
                     r.inconsistent_edges == 0 && r.volume > 0 ? "consistent, outward" : "BROKEN",
                     r.self_intersections, r.components, r.euler);
     }
+    return 0;
+}
+
+int run_render(const Args& a)
+{
+    LoadResult in = load_mesh(a.input);
+    if (in.report.nonfinite_vertices) require_closed_manifold(in.report); // throws the NaN message
+    check_output_path(a.output, a.input, "png");
+    cli::RenderArgs ra;
+    ra.view = a.view, ra.size = a.size;
+    LoadResult overlay, reference;
+    if (!a.overlay.empty()) {
+        overlay = load_mesh(a.overlay);
+        ra.overlay = &overlay.mesh;
+    }
+    if (a.error_map) {
+        if (a.reference.empty() || a.distance.empty())
+            throw InputError(ExitCode::usage, "--error-map needs --reference INPUT and --distance D");
+        reference = load_mesh(a.reference);
+        ra.reference = &reference.mesh;
+        ra.distance = cli::resolve_distance(cli::parse_distance(a.distance, "--distance"), reference.report.box.diagonal(),
+                                            a.force, "--distance");
+        if (!a.tolerance.empty())
+            ra.error_scale = cli::resolve_distance(cli::parse_distance(a.tolerance, "--scale"),
+                                                   reference.report.box.diagonal(), false, "--scale");
+    }
+    cli::render_png(in.mesh, a.output, ra);
     return 0;
 }
 
@@ -236,6 +272,21 @@ int main(int argc, char** argv)
     off->add_flag("--force", a.force, "accept a distance larger than 10x the bbox diagonal");
     off->add_flag("-q,--quiet", a.quiet, "no progress lines");
     off->add_flag("--keep-defective", a.keep_defective, "write the result even if it fails the watertight checks");
+    off->add_option("--render", a.render, "also write a PNG of the result, the input drawn inside it");
+    off->add_option("--view", a.view, "view of --render: iso, x, y, z, -x, -y, -z");
+    off->add_option("--size", a.size, "size of --render, WIDTHxHEIGHT");
+
+    auto* render = app.add_subcommand("render", "Write a shaded PNG of a mesh (headless Vulkan)");
+    render->add_option("IN", a.input, "mesh to draw")->required();
+    render->add_option("OUT", a.output, "output .png")->required();
+    render->add_option("--view", a.view, "iso, x, y, z, -x, -y, -z (camera on that side)");
+    render->add_option("--size", a.size, "WIDTHxHEIGHT, default 1024x768");
+    render->add_option("--overlay", a.overlay, "another mesh (the input part) drawn opaque inside the translucent IN");
+    render->add_flag("--error-map", a.error_map, "colour faces by | dist(face centre, reference) - d |, with a legend");
+    render->add_option("--reference", a.reference, "the input part, for --error-map");
+    render->add_option("-d,--distance", a.distance, "the offset distance, for --error-map");
+    render->add_option("--scale", a.tolerance, "error shown as the top colour (default: the largest)");
+    render->add_flag("--force", a.force, "accept a distance larger than 10x the diagonal");
 
     auto* cloud = app.add_subcommand("cloud", "Write the final offset point cloud (normals, crease tag) as PLY");
     cloud->add_option("IN", a.input, "input mesh")->required();
@@ -286,6 +337,7 @@ int main(int argc, char** argv)
         if (off->parsed()) return run_offset(a);
         if (cloud->parsed()) return run_cloud(a);
         if (eval->parsed()) return run_eval(a);
+        if (render->parsed()) return run_render(a);
         if (shape->parsed()) return run_shape(a);
         if (device->parsed()) return run_device(a);
     } catch (const InputError& e) {
