@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 models=${1:-../shared/models}
-bin=./build/tools/meshoffset
+bin=${MESHOFFSET_BIN:-./build/tools/meshoffset}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 echo "# meshoffset on the sample models (d = 2% of the bbox diagonal, t = 1e-3 of it)"

@@ -9,6 +9,7 @@ add_library(meshoffset_core STATIC
     geom/point_triangle.cpp
     index/triangle_grid.cpp
     spacing.cpp
+    local_spacing.cpp
     sample_surface.cpp
     offset_sheets.cpp
     trim_exact.cpp

@@ -30,8 +30,11 @@ NormalResult assign_normals(const TriangleGrid& grid, const OffsetCloud& cloud, 
                             const TrimPoints& creases, const NormalOptions& o)
 {
     NormalResult res;
+    auto spacing_of = [&](const SheetRef& s) {
+        return o.face_spacing && s.kind == SheetKind::plane ? (*o.face_spacing)[s.entity] : o.spacing;
+    };
     for (size_t i = 0; i < cloud.size(); ++i)
-        if (valid[i]) res.cloud.push(cloud.position[i], cloud.normal[i], 0);
+        if (valid[i]) res.cloud.push(cloud.position[i], cloud.normal[i], 0, spacing_of(cloud.sheet[i]));
     res.sheet_points = res.cloud.size();
 
     std::vector<glm::dvec3> normal(creases.size());
@@ -51,7 +54,7 @@ NormalResult assign_normals(const TriangleGrid& grid, const OffsetCloud& cloud, 
             ++res.dropped_opposed;
             continue;
         }
-        res.cloud.push(creases.position[i], normal[i], ok[i] == 3 ? 0 : ok[i]);
+        res.cloud.push(creases.position[i], normal[i], ok[i] == 3 ? 0 : ok[i], spacing_of(creases.sheet[i]));
         res.crease_points += ok[i] != 3;
     }
     return res;

@@ -8,6 +8,7 @@
 #include "assign_normals.h"
 #include "ball_pivot_interior.h"
 #include "index/triangle_grid.h"
+#include "local_spacing.h"
 #include "offset_sheets.h"
 #include "patch_holes.h"
 #include "poisson_decimate.h"
@@ -68,7 +69,8 @@ std::string OffsetStats::json() const
     s.precision(9);
     s << "{\n  \"distance\": " << distance << ",\n  \"tolerance\": " << tolerance << ",\n  \"spacing\": " << spacing
       << ",\n  \"dense_spacing\": " << dense_spacing << ",\n  \"ball_radius\": " << ball_radius
-      << ",\n  \"spacing_capped\": " << (spacing_capped ? "true" : "false") << ",\n  \"dense_points\": " << dense_points
+      << ",\n  \"spacing_capped\": " << (spacing_capped ? "true" : "false") << ",\n  \"refined_faces\": " << refined_faces
+      << ",\n  \"finest_spacing\": " << finest_spacing << ",\n  \"dense_points\": " << dense_points
       << ",\n  \"valid_points\": " << valid_points << ",\n  \"near_points\": " << near_points
       << ",\n  \"crease_points\": " << crease_points << ",\n  \"dropped_opposed\": " << dropped_opposed
       << ",\n  \"cloud_points\": " << cloud_points << ",\n  \"prefilter\": \"" << prefilter
@@ -95,7 +97,12 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
 
     timer.begin("dense sampling");
     const MeshTopology topo = build_topology(mesh);
-    const Samples samples = sample_surface(mesh, topo, {.spacing = s.dense, .seed = o.seed});
+    const LocalSpacingResult local =
+        local_spacing(mesh, topo, {.distance = s.distance, .tolerance = s.tolerance, .spacing = s.final});
+    st.refined_faces = local.refined_faces, st.finest_spacing = local.finest;
+    std::vector<double> dense_face(local.face.size());
+    for (size_t f = 0; f < dense_face.size(); ++f) dense_face[f] = local.face[f] / kDenseFactor;
+    const Samples samples = sample_surface(mesh, topo, {.spacing = s.dense, .face_spacing = &dense_face, .seed = o.seed});
     timer.end(samples.size(), std::to_string(samples.size()) + " surface samples");
 
     timer.begin("offset sheets");
@@ -144,7 +151,7 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
 
     timer.begin("normals");
     NormalResult oriented = assign_normals(grid, cloud, trim.valid, crease_points,
-                                           {.distance = s.distance, .gather = gather});
+                                           {.distance = s.distance, .gather = gather, .spacing = s.final, .face_spacing = &local.face});
     st.crease_points = oriented.crease_points, st.dropped_opposed = oriented.dropped_opposed;
     timer.end(oriented.cloud.size(), std::to_string(oriented.crease_points) + " crease normals");
 

@@ -30,6 +30,8 @@ struct OffsetStats {
     std::vector<StageStats> stages;
     double distance = 0, tolerance = 0, spacing = 0, dense_spacing = 0, ball_radius = 0;
     bool spacing_capped = false;
+    size_t refined_faces = 0;  // faces whose offset bends tighter than d (local spacing)
+    double finest_spacing = 0;
     size_t dense_points = 0, valid_points = 0, near_points = 0, crease_points = 0, cloud_points = 0;
     size_t dropped_opposed = 0, prefilter_valid = 0;
     std::string prefilter; // what ran, or why none did

@@ -102,7 +102,10 @@ PoissonResult poisson_decimate(const OrientedCloud& in, const PoissonOptions& o)
                             for (uint32_t k = offsets[m]; k < offsets[m + 1] && !blocked; ++k) {
                                 const uint32_t j = order[k];
                                 if (!kept[j]) continue;
-                                const double lim = in.is_crease[i] && in.is_crease[j] ? rc : r;
+                                // The finer of the two spacings rules, so a refined region
+                                // is not thinned by coarse neighbours.
+                                double lim = std::min(in.spacing[i], in.spacing[j]);
+                                if (in.is_crease[i] && in.is_crease[j]) lim *= rc / r;
                                 const glm::dvec3 v = in.position[j] - p;
                                 blocked = glm::dot(v, v) < lim * lim &&
                                           glm::dot(in.normal[i], in.normal[j]) > o.min_normal_dot;
@@ -118,7 +121,7 @@ PoissonResult poisson_decimate(const OrientedCloud& in, const PoissonOptions& o)
     for (uint32_t c = 0; c < nc; ++c)
         for (uint32_t k = offsets[c]; k < offsets[c + 1]; ++k) {
             const uint32_t i = order[k];
-            if (kept[i]) res.cloud.push(in.position[i], in.normal[i], in.is_crease[i]);
+            if (kept[i]) res.cloud.push(in.position[i], in.normal[i], in.is_crease[i], in.spacing[i]);
             else ++res.removed;
         }
     return res;

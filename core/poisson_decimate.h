@@ -10,7 +10,7 @@
 namespace meshoffset {
 
 struct PoissonOptions {
-    double spacing = 0;           // r, world units; required, > 0
+    double spacing = 0;           // r, world units; required, > 0; the largest of in.spacing
     double crease_spacing = 0;    // between two crease points, world units; 0 = spacing / 3
                                   // (greedy thinning leaves gaps below twice this: < r)
     double min_normal_dot = 0;    // neighbours with n.n' <= this are kept (the other wall)
@@ -24,7 +24,8 @@ struct PoissonResult {
 
 //! Dart throwing in a seeded random order (corners, then creases, then sheet points), in
 //! parallel over cells of edge r by parity phase: a point is kept unless a kept point with
-//! agreeing normal lies closer than the spacing (the crease spacing between crease points).
+//! agreeing normal lies closer than the finer of the two points' spacings (scaled by
+//! crease_spacing / spacing between two crease points).
 //! \pre in arrays all of in.size()   \throw InputError if spacing <= 0
 PoissonResult poisson_decimate(const OrientedCloud& in, const PoissonOptions& options);
 

@@ -1,6 +1,7 @@
 // Paper §3.1; R2 sequence from Roberts (paper ref. [29]), folded into the triangle.
 #include "sample_surface.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <glm/geometric.hpp>
@@ -13,13 +14,19 @@ namespace meshoffset {
 Samples sample_surface(const Mesh& mesh, const MeshTopology& topo, const SampleOptions& o)
 {
     if (!(o.spacing > 0)) throw InputError(ExitCode::bad_distance, "sampling spacing must be > 0");
-    const double inv_cell = 1.0 / (o.spacing * o.spacing);
+    auto face_sp = [&](uint32_t f) { return o.face_spacing ? (*o.face_spacing)[f] : o.spacing; };
+    auto edge_sp = [&](const MeshTopology::Edge& e) {
+        double sp = face_sp(e.faces[0]);
+        if (e.face_count > 1) sp = std::min(sp, face_sp(e.faces[1]));
+        return sp;
+    };
     double expected = double(mesh.positions.size());
-    for (const auto& t : mesh.triangles) {
+    for (uint32_t f = 0; f < mesh.triangles.size(); ++f) {
+        const auto& t = mesh.triangles[f];
         const glm::dvec3 a = mesh.positions[t[0]], b = mesh.positions[t[1]], c = mesh.positions[t[2]];
-        expected += 0.5 * glm::length(glm::cross(b - a, c - a)) * inv_cell;
+        expected += 0.5 * glm::length(glm::cross(b - a, c - a)) / (face_sp(f) * face_sp(f));
     }
-    for (const auto& e : topo.edges) expected += glm::length(mesh.positions[e.v[1]] - mesh.positions[e.v[0]]) / o.spacing;
+    for (const auto& e : topo.edges) expected += glm::length(mesh.positions[e.v[1]] - mesh.positions[e.v[0]]) / edge_sp(e);
     if (expected > kMaxSamples)
         throw InputError(ExitCode::bad_distance, "tolerance too fine for this part: about " +
                                                      std::to_string(size_t(expected)) + " samples needed");
@@ -33,7 +40,7 @@ Samples sample_surface(const Mesh& mesh, const MeshTopology& topo, const SampleO
         const double area = 0.5 * glm::length(glm::cross(b - a, c - a));
         // Fractional counts are resolved by a per-face hash so that many tiny faces still get
         // their share on average.
-        const double want = area * inv_cell;
+        const double want = area / (face_sp(f) * face_sp(f));
         const size_t n = size_t(want) + (hash01(o.seed, f) < want - std::floor(want) ? 1 : 0);
         const double u0 = hash01(o.seed ^ 0xA5A5A5A5ull, f), v0 = hash01(o.seed ^ 0x5A5A5A5Aull, f);
         for (size_t i = 0; i < n; ++i) {
@@ -45,7 +52,7 @@ Samples sample_surface(const Mesh& mesh, const MeshTopology& topo, const SampleO
     }
     for (uint32_t e = 0; e < topo.edges.size(); ++e) {
         const glm::dvec3 a = mesh.positions[topo.edges[e].v[0]], b = mesh.positions[topo.edges[e].v[1]];
-        const size_t n = size_t(std::ceil(glm::length(b - a) / o.spacing));
+        const size_t n = size_t(std::ceil(glm::length(b - a) / edge_sp(topo.edges[e])));
         for (size_t i = 1; i < n; ++i) {
             s.position.push_back(a + (double(i) / double(n)) * (b - a));
             s.feature.push_back({FeatureKind::edge, e});

@@ -72,8 +72,12 @@ template <class F> bool TriangleGrid::visit(const glm::dvec3& p, double radius, 
                 const size_t id = x + size_t(dims_[0]) * (y + size_t(dims_[1]) * z);
                 for (uint32_t k = offsets_[id]; k < offsets_[id + 1]; ++k) {
                     const uint32_t t = items_[k];
-                    // A triangle in several cells is tested once per cell; the AABB test keeps
-                    // that cheap and avoids a per-query visited set.
+                    // A triangle listed in several visited cells is handled only in the first
+                    // of them (its lowest cell inside the query range), so each is seen once.
+                    const int fx = std::max(r0[0], int(std::floor((lo_[t].x - origin_.x) / cell_)));
+                    const int fy = std::max(r0[1], int(std::floor((lo_[t].y - origin_.y) / cell_)));
+                    const int fz = std::max(r0[2], int(std::floor((lo_[t].z - origin_.z) / cell_)));
+                    if (fx != x || fy != y || fz != z) continue;
                     const glm::dvec3 q = glm::clamp(p, lo_[t], hi_[t]);
                     const glm::dvec3 dq = p - q;
                     if (glm::dot(dq, dq) > r2) continue;
@@ -124,12 +128,8 @@ void TriangleGrid::for_each_within(const glm::dvec3& p, double radius,
                                    const std::function<void(uint32_t, const ClosestPoint&)>& fn) const
 {
     const double r2 = radius * radius;
-    // Report each triangle once even when it sits in several visited cells.
-    std::vector<uint32_t> seen;
     visit(p, radius, [&](uint32_t t, const ClosestPoint& cp) {
-        if (cp.distance2 > r2 || std::find(seen.begin(), seen.end(), t) != seen.end()) return false;
-        seen.push_back(t);
-        fn(t, cp);
+        if (cp.distance2 <= r2) fn(t, cp);
         return false;
     });
 }

@@ -54,12 +54,14 @@ struct OrientedCloud {
     std::vector<glm::dvec3> position;
     std::vector<glm::dvec3> normal;
     std::vector<uint8_t> is_crease; // 0 sheet point, 1 crease point, 2 corner (three sheets meet)
+    std::vector<double> spacing;    // Poisson-disk spacing wanted around the point, world units
     size_t size() const { return position.size(); }
-    void push(const glm::dvec3& p, const glm::dvec3& n, uint8_t crease)
+    void push(const glm::dvec3& p, const glm::dvec3& n, uint8_t crease, double r)
     {
         position.push_back(p);
         normal.push_back(n);
         is_crease.push_back(crease);
+        spacing.push_back(r);
     }
 };
 

@@ -1,0 +1,32 @@
+#pragma once
+// Local spacing where the offset bends tighter than d. A concave region of the input with
+// curvature radius R just above d offsets to radius R - d (offset-cloud issue §1): there the
+// spacing must follow sqrt(2 (R - d) t), or the accuracy promise breaks. Measured on a washer
+// with a 64-gon hole: R - d = d/5 gave 2.7 t at the global spacing, R - d = d/20 gave 15 t.
+//
+// For a tessellated surface the curvature sits at its edges: across a concave edge with turning
+// angle theta between faces of width w (their heights over the edge), R ~ w / theta.
+
+#include <vector>
+
+#include "types/mesh.h"
+#include "types/topology.h"
+
+namespace meshoffset {
+
+struct LocalSpacingOptions {
+    double distance = 0;   // d, world units
+    double tolerance = 0;  // t, world units
+    double spacing = 0;    // r, the global spacing, world units
+    double min_fraction = 0.125; // no face gets a spacing below this fraction of r (cost bound)
+};
+
+struct LocalSpacingResult {
+    std::vector<double> face; // spacing of each face's offset sheet, world units, <= r
+    size_t refined_faces = 0;
+    double finest = 0;
+};
+
+LocalSpacingResult local_spacing(const Mesh& mesh, const MeshTopology& topo, const LocalSpacingOptions& options);
+
+} // namespace meshoffset
