@@ -31,7 +31,10 @@ NormalResult assign_normals(const TriangleGrid& grid, const OffsetCloud& cloud, 
 {
     NormalResult res;
     auto spacing_of = [&](const SheetRef& s) {
-        return o.face_spacing && s.kind == SheetKind::plane ? (*o.face_spacing)[s.entity] : o.spacing;
+        const std::vector<double>* v = s.kind == SheetKind::plane      ? o.face_spacing
+                                       : s.kind == SheetKind::cylinder ? o.edge_spacing
+                                                                       : o.vertex_spacing;
+        return v ? (*v)[s.entity] : o.spacing;
     };
     for (size_t i = 0; i < cloud.size(); ++i)
         if (valid[i]) res.cloud.push(cloud.position[i], cloud.normal[i], 0, spacing_of(cloud.sheet[i]));

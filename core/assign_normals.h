@@ -14,7 +14,9 @@ struct NormalOptions {
     double distance = 0; // d, world units
     double gather = 0;   // features with distance <= d + gather meet at a crease point, world units
     double spacing = 0;  // r, recorded with each point for the decimation, world units
-    const std::vector<double>* face_spacing = nullptr; // per face: plane-sheet points take it
+    const std::vector<double>* face_spacing = nullptr;   // per face: plane-sheet points take it
+    const std::vector<double>* edge_spacing = nullptr;   // per edge: cylinder points
+    const std::vector<double>* vertex_spacing = nullptr; // per vertex: sphere points
 };
 
 struct NormalResult {

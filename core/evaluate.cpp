@@ -147,12 +147,19 @@ EvalResult evaluate_offset(const Mesh& input, const Mesh& offset, const EvalOpti
         if (trim.valid[i]) ref.push_back(sheets.position[i]);
     r.reference_samples = ref.size();
 
-    const TriangleGrid out_grid(offset, std::max(d, 1e-12));
+    // Cells near the output's triangle size keep queries cheap; a near query first, the far one
+    // only where the output is missing (then the error is large anyway).
+    double mean_edge = 0;
+    for (const auto& tri : offset.triangles) mean_edge += glm::length(offset.positions[tri[1]] - offset.positions[tri[0]]);
+    mean_edge /= std::max<size_t>(1, offset.triangles.size());
+    const double near = std::min(2 * d, std::max(4 * s, 2 * mean_edge));
+    const TriangleGrid out_grid(offset, std::max(near, 1e-12));
     auto dist_to_output = [&](const std::vector<glm::dvec3>& pts, glm::dvec3* where) {
         std::vector<double> dist(pts.size());
         parallel_for(pts.size(), [&](size_t b, size_t e) {
             for (size_t i = b; i < e; ++i) {
-                const double d2 = out_grid.distance2_within(pts[i], 2 * d);
+                double d2 = out_grid.distance2_within(pts[i], near);
+                if (!std::isfinite(d2)) d2 = out_grid.distance2_within(pts[i], 2 * d);
                 dist[i] = std::isfinite(d2) ? std::sqrt(d2) : 2 * d;
             }
         });

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include <glm/geometric.hpp>
 
@@ -39,6 +40,45 @@ LocalSpacingResult local_spacing(const Mesh& mesh, const MeshTopology& topo, con
         if (want >= o.spacing) continue;
         for (uint32_t f : {f0, f1}) res.face[f] = std::min(res.face[f], want);
     }
+    res.edge.assign(topo.edges.size(), o.spacing);
+    res.vertex.assign(mesh.positions.size(), o.spacing);
+    auto mid_normal = [&](uint32_t e) {
+        return glm::normalize(normals[topo.edges[e].faces[0]] + normals[topo.edges[e].faces[1]]);
+    };
+    std::vector<uint32_t> around;
+    for (uint32_t v = 0; v < mesh.positions.size(); ++v) {
+        around.clear();
+        for (uint32_t k = topo.vertex_offsets[v]; k < topo.vertex_offsets[v + 1]; ++k)
+            for (uint32_t e : topo.face_edges[topo.vertex_faces[k]]) {
+                const auto& ed = topo.edges[e];
+                if (convex[e] && (ed.v[0] == v || ed.v[1] == v) &&
+                    std::find(around.begin(), around.end(), e) == around.end())
+                    around.push_back(e);
+            }
+        const glm::dvec3 pv = mesh.positions[v];
+        for (size_t i = 0; i < around.size(); ++i)
+            for (size_t j = i + 1; j < around.size(); ++j) {
+                const uint32_t e1 = around[i], e2 = around[j];
+                auto other = [&](uint32_t e) { return topo.edges[e].v[0] == v ? topo.edges[e].v[1] : topo.edges[e].v[0]; };
+                const glm::dvec3 a = mesh.positions[other(e1)] - pv, b = mesh.positions[other(e2)] - pv;
+                const double la = glm::length(a), lb = glm::length(b);
+                const glm::dvec3 ua = a / la, ub = b / lb;
+                const double turn = std::numbers::pi - std::acos(std::clamp(glm::dot(ua, ub), -1.0, 1.0));
+                const glm::dvec3 inside = ua + ub;
+                if (turn < kFlatSine || glm::length(inside) < 1e-12) continue;
+                // Bending away, the gap between the cylinders is a sphere of radius d: no tighter
+                // bend. Bending towards them, the cylinders overlap and hide the sphere there,
+                // so only the cylinders are refined.
+                if (glm::dot(inside, mid_normal(e1) + mid_normal(e2)) <= 0) continue;
+                const double bend = 0.5 * (la + lb) / turn - o.distance;
+                if (bend <= 0) continue;
+                const double want = std::max(floor, kSpacingSafety * std::sqrt(2 * bend * o.tolerance));
+                if (want >= o.spacing) continue;
+                res.edge[e1] = std::min(res.edge[e1], want);
+                res.edge[e2] = std::min(res.edge[e2], want);
+            }
+    }
+    for (double s : res.edge) res.finest = std::min(res.finest, s);
     for (double s : res.face) {
         res.refined_faces += s < o.spacing;
         res.finest = std::min(res.finest, s);

@@ -5,7 +5,9 @@
 // with a 64-gon hole: R - d = d/5 gave 2.7 t at the global spacing, R - d = d/20 gave 15 t.
 //
 // For a tessellated surface the curvature sits at its edges: across a concave edge with turning
-// angle theta between faces of width w (their heights over the edge), R ~ w / theta.
+// angle theta between faces of width w (their heights over the edge), R ~ w / theta. Likewise a
+// chain of convex edges that bends towards its cylinders' normals (the rim of a hole) sweeps
+// cylinders that meet on the inside of the bend, at radius about R - d with R ~ length / turn.
 
 #include <vector>
 
@@ -22,7 +24,9 @@ struct LocalSpacingOptions {
 };
 
 struct LocalSpacingResult {
-    std::vector<double> face; // spacing of each face's offset sheet, world units, <= r
+    std::vector<double> face;   // spacing of each face's offset sheet, world units, <= r
+    std::vector<double> edge;   // of each convex edge's cylinder sheet (r elsewhere)
+    std::vector<double> vertex; // of each vertex's sphere sheet (always r: spheres have radius d)
     size_t refined_faces = 0;
     double finest = 0;
 };

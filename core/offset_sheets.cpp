@@ -68,6 +68,8 @@ SheetResult make_offset_sheets(const Mesh& mesh, const MeshTopology& topo, const
     const double d = o.distance;
     const double step = o.spacing / d;  // patch angle between samples, radians
     const double widen = step;          // "a little wider than needed" (paper §3)
+    auto edge_step = [&](uint32_t e) { return o.edge_spacing ? std::min(step, (*o.edge_spacing)[e] / d) : step; };
+    auto vertex_step = [&](uint32_t v) { return o.vertex_spacing ? std::min(step, (*o.vertex_spacing)[v] / d) : step; };
     const auto normals = face_normals(mesh);
     const auto convex = convex_edges(mesh, topo, normals);
 
@@ -105,7 +107,7 @@ SheetResult make_offset_sheets(const Mesh& mesh, const MeshTopology& topo, const
     auto emit_arc = [&](const glm::dvec3& base, uint32_t e) {
         const Arc& arc = arcs[e];
         const double span = arc.alpha + 2 * widen;
-        const int k = std::max(1, int(std::ceil(span / step)));
+        const int k = std::max(1, int(std::ceil(span / edge_step(e))));
         for (int j = 0; j <= k; ++j) {
             const double phi = -widen + span * j / k;
             cloud.push(base, std::cos(phi) * arc.u + std::sin(phi) * arc.w, d, {SheetKind::cylinder, e});
@@ -115,7 +117,7 @@ SheetResult make_offset_sheets(const Mesh& mesh, const MeshTopology& topo, const
     auto emit_cap = [&](uint32_t v) {
         const Cap& cap = caps[v];
         const double area = 2 * std::numbers::pi * (1 - std::cos(cap.angle)); // on the unit sphere
-        const int n = std::max(1, int(std::ceil(area / (step * step))));
+        const int n = std::max(1, int(std::ceil(area / (vertex_step(v) * vertex_step(v)))));
         const double golden = std::numbers::pi * (3 - std::sqrt(5.0));
         for (int i = 0; i < n; ++i) {
             const double z = 1 - (1 - std::cos(cap.angle)) * (i + 0.5) / n;

@@ -16,6 +16,8 @@ namespace meshoffset {
 struct SheetOptions {
     double distance = 0; // d, world units; > 0
     double spacing = 0;  // arc-length spacing of patch samples, world units (the dense spacing)
+    const std::vector<double>* edge_spacing = nullptr;   // per edge, finer arcs where set
+    const std::vector<double>* vertex_spacing = nullptr; // per vertex, finer caps where set
 };
 
 struct SheetResult {

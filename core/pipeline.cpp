@@ -100,13 +100,20 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
     const LocalSpacingResult local =
         local_spacing(mesh, topo, {.distance = s.distance, .tolerance = s.tolerance, .spacing = s.final});
     st.refined_faces = local.refined_faces, st.finest_spacing = local.finest;
-    std::vector<double> dense_face(local.face.size());
-    for (size_t f = 0; f < dense_face.size(); ++f) dense_face[f] = local.face[f] / kDenseFactor;
-    const Samples samples = sample_surface(mesh, topo, {.spacing = s.dense, .face_spacing = &dense_face, .seed = o.seed});
+    auto dense_of = [](std::vector<double> v) {
+        for (double& x : v) x /= kDenseFactor;
+        return v;
+    };
+    const std::vector<double> dense_face = dense_of(local.face), dense_edge = dense_of(local.edge),
+                              dense_vertex = dense_of(local.vertex);
+    const Samples samples = sample_surface(
+        mesh, topo, {.spacing = s.dense, .face_spacing = &dense_face, .edge_spacing = &dense_edge, .seed = o.seed});
     timer.end(samples.size(), std::to_string(samples.size()) + " surface samples");
 
     timer.begin("offset sheets");
-    const SheetResult sheets = make_offset_sheets(mesh, topo, samples, {.distance = s.distance, .spacing = s.dense});
+    const SheetResult sheets =
+        make_offset_sheets(mesh, topo, samples,
+                           {.distance = s.distance, .spacing = s.dense, .edge_spacing = &dense_edge, .vertex_spacing = &dense_vertex});
     const OffsetCloud& cloud = sheets.cloud;
     st.dense_points = cloud.size();
     timer.end(cloud.size(), std::to_string(cloud.size()) + " sheet points");
@@ -151,7 +158,8 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
 
     timer.begin("normals");
     NormalResult oriented = assign_normals(grid, cloud, trim.valid, crease_points,
-                                           {.distance = s.distance, .gather = gather, .spacing = s.final, .face_spacing = &local.face});
+                                           {.distance = s.distance, .gather = gather, .spacing = s.final, .face_spacing = &local.face,
+                                            .edge_spacing = &local.edge, .vertex_spacing = &local.vertex});
     st.crease_points = oriented.crease_points, st.dropped_opposed = oriented.dropped_opposed;
     timer.end(oriented.cloud.size(), std::to_string(oriented.crease_points) + " crease normals");
 

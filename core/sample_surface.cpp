@@ -18,6 +18,7 @@ Samples sample_surface(const Mesh& mesh, const MeshTopology& topo, const SampleO
     auto edge_sp = [&](const MeshTopology::Edge& e) {
         double sp = face_sp(e.faces[0]);
         if (e.face_count > 1) sp = std::min(sp, face_sp(e.faces[1]));
+        if (o.edge_spacing) sp = std::min(sp, (*o.edge_spacing)[size_t(&e - topo.edges.data())]);
         return sp;
     };
     double expected = double(mesh.positions.size());

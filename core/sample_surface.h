@@ -28,6 +28,7 @@ struct Samples {
 struct SampleOptions {
     double spacing = 0; // mean distance between neighbouring samples, world units; > 0
     const std::vector<double>* face_spacing = nullptr; // per face, overrides spacing (<= it)
+    const std::vector<double>* edge_spacing = nullptr; // per edge, a further bound on edges
     uint64_t seed = 1;  // offsets the R2 sequence per face; same seed -> same samples
 };
 

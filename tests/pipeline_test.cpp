@@ -103,3 +103,21 @@ TEST(Pipeline, SameOutputForOneAndTwoThreads)
 }
 
 } // namespace
+
+namespace {
+
+TEST(Pipeline, ConcaveBendTighterThanDKeepsTheTolerance)
+{
+    // A 64-gon hole of radius 0.2 offset by d = R / 1.2: the offset of the hole and of its rim
+    // bends with radius R - d = d / 5. At the global spacing this measured 2.7 t.
+    const Mesh in = shapes::washer(0.5, 0.2, 0.3, 64);
+    const double d = 0.2 * std::cos(std::numbers::pi / 64) / 1.2, t = 1e-3;
+    const OffsetResult r = offset_mesh(in, {.distance = d, .tolerance = t});
+    ASSERT_TRUE(r.ok()) << r.stats.json();
+    EXPECT_GT(r.stats.refined_faces, 0u);
+    const EvalResult e = evaluate_offset(in, r.mesh, {.distance = d, .tolerance = t});
+    EXPECT_LE(e.hausdorff(), t) << e.json();
+    EXPECT_EQ(e.genus, 1);
+}
+
+} // namespace
