@@ -1,7 +1,7 @@
 // Paper §4.1-4.2, Algorithm 4; pivoting as in Bernardini et al. 1999 and Digne 2014 (paper ref.
 // [10]). The cloud's normals are negated internally, so that the textbook rule "the ball lies
 // on the side the normals point to" rolls it inside; triangles are reversed on output.
-// Deviation: the paper's serial front; slabs in parallel are not done here.
+// Parallel as in §4.4: slabs, then a seam pass over the whole cloud.
 #include "ball_pivot_interior.h"
 
 #include <algorithm>
@@ -13,6 +13,7 @@
 #include <glm/geometric.hpp>
 
 #include "error.h"
+#include "parallel.h"
 
 namespace meshoffset {
 namespace {
@@ -22,6 +23,11 @@ namespace {
 constexpr double kInside = 1e-9;
 // Normal compatibility (paper §4.2): each vertex normal must agree with the triangle normal.
 constexpr double kMinNormalDot = 0.0;
+// Slabs of about this many points are pivoted in parallel; fewer, larger slabs leave fewer seams.
+constexpr size_t kPointsPerSlab = 20000;
+constexpr size_t kMaxSlabs = 64;
+// Half-width of the unused strip between slabs, in ball radii (a pivot reaches 2 rho).
+constexpr double kSeamGap = 1.0;
 
 struct PointGrid {
     double cell;
@@ -72,26 +78,42 @@ std::optional<glm::dvec3> ball_centre(const glm::dvec3& a, const glm::dvec3& b, 
 
 class Pivoter {
 public:
-    Pivoter(const OrientedCloud& cloud, const BallPivotOptions& o)
-        : p_(cloud.position), o_(o), grid_(cloud.position, 2 * std::max(o.radius, o.max_radius))
+    //! \param only the points this pivoter may make triangles of (a slab), or null for all. The
+    //!        ball still sees every point: a pivot that first touches a point outside fails, and
+    //!        the edge is left to the seam pass.
+    Pivoter(const OrientedCloud& cloud, const std::vector<glm::dvec3>& inner_normals, const PointGrid& grid,
+            const BallPivotOptions& o, const std::vector<uint32_t>* only)
+        : p_(cloud.position), n_(inner_normals), o_(o), grid_(grid)
     {
-        n_.resize(cloud.size());
-        for (size_t i = 0; i < cloud.size(); ++i) n_[i] = -cloud.normal[i]; // ball on the inner side
         used_.assign(cloud.size(), 0);
         boundary_count_.assign(cloud.size(), 0);
+        allowed_.assign(cloud.size(), only ? 0 : 1);
+        if (only) {
+            order_ = *only;
+            for (uint32_t i : *only) allowed_[i] = 1;
+        } else {
+            order_.resize(cloud.size());
+            for (uint32_t i = 0; i < cloud.size(); ++i) order_[i] = i;
+        }
     }
 
-    BallPivotResult run()
+    //! Take triangles found elsewhere (another slab) as they are; their open edges join the front.
+    void load(const std::vector<std::array<uint32_t, 3>>& tris)
     {
-        BallPivotResult res;
+        for (const auto& t : tris) add_triangle(t[0], t[1], t[2]);
+    }
+
+    //! The first pass at the base radius: the front first (loaded seams), then new seeds.
+    void first_pass()
+    {
         rho_ = o_.radius;
-        for (uint32_t s = 0; s < p_.size(); ++s) {
-            if (used_[s]) continue;
-            if (!seed(s)) continue;
-            ++res.seeds;
-            expand();
-        }
-        // Later passes: a larger ball over the edges that failed (paper §4.1).
+        expand();
+        seed_all();
+    }
+
+    //! Later passes: a larger ball over the edges that failed (paper §4.1).
+    void later_passes()
+    {
         const int passes = o_.max_radius > o_.radius ? std::max(1, o_.passes) : 1;
         for (int k = 1; k < passes; ++k) {
             rho_ = o_.radius * std::pow(o_.max_radius / o_.radius, double(k) / (passes - 1));
@@ -100,12 +122,17 @@ public:
             for (auto& e : retry)
                 if (is_boundary(e.a, e.b)) front_.push_back(e);
             expand();
-            for (uint32_t s = 0; s < p_.size(); ++s)
-                if (!used_[s] && seed(s)) {
-                    ++res.seeds;
-                    expand();
-                }
+            seed_all();
         }
+    }
+
+    const std::vector<std::array<uint32_t, 3>>& triangles() const { return tris_; }
+    size_t seeds() const { return seeds_; }
+
+    BallPivotResult result() const
+    {
+        BallPivotResult res;
+        res.seeds = seeds_;
         for (const auto& e : failed_) res.failed_edges += is_boundary(e.a, e.b);
         for (uint8_t u : used_) res.unused_points += !u;
         res.mesh.positions = p_;
@@ -167,11 +194,20 @@ private:
         }
     }
 
+    void seed_all()
+    {
+        for (uint32_t s : order_)
+            if (!used_[s] && seed(s)) {
+                ++seeds_;
+                expand();
+            }
+    }
+
     bool seed(uint32_t s)
     {
         std::vector<uint32_t> nb;
         grid_.within(p_[s], 2 * rho_, [&](uint32_t i) {
-            if (i != s && !used_[i]) nb.push_back(i);
+            if (i != s && !used_[i] && allowed_[i]) nb.push_back(i);
         });
         std::sort(nb.begin(), nb.end(), [&](uint32_t x, uint32_t y) {
             const double dx = glm::dot(p_[x] - p_[s], p_[x] - p_[s]), dy = glm::dot(p_[y] - p_[s], p_[y] - p_[s]);
@@ -216,7 +252,7 @@ private:
                 hit = k;
             }
         });
-        if (!hit) return std::nullopt;
+        if (!hit || !allowed_[*hit]) return std::nullopt;
         const auto z = ball_centre(B, A, p_[*hit], rho_);
         if (!empty_ball(*z, e.a, e.b, *hit)) return std::nullopt;
         return hit;
@@ -238,15 +274,18 @@ private:
     }
 
     const std::vector<glm::dvec3>& p_;
-    std::vector<glm::dvec3> n_;
+    const std::vector<glm::dvec3>& n_;
     BallPivotOptions o_;
-    PointGrid grid_;
+    const PointGrid& grid_;
+    std::vector<uint8_t> allowed_;
     double rho_ = 0;
     std::vector<uint8_t> used_;
     std::vector<int> boundary_count_;
     std::unordered_map<uint64_t, uint8_t> directed_;
     std::vector<std::array<uint32_t, 3>> tris_;
     std::vector<FrontEdge> front_, failed_;
+    std::vector<uint32_t> order_; // the points this pivoter may seed from, in index order
+    size_t seeds_ = 0;
 };
 
 } // namespace
@@ -254,8 +293,58 @@ private:
 BallPivotResult ball_pivot_interior(const OrientedCloud& cloud, const BallPivotOptions& options)
 {
     if (!(options.radius > 0)) throw InputError(ExitCode::bad_distance, "ball radius must be > 0");
-    Pivoter p(cloud, options);
-    return p.run();
+    // Paper §4.4: slabs along the major axis are triangulated independently, then one pivoter
+    // over the whole cloud closes the seams. The slab count comes from the cloud, never from
+    // the thread count, so the output is the same for any number of threads.
+    const size_t n = cloud.size();
+    const size_t slabs = std::clamp<size_t>(n / kPointsPerSlab, 1, kMaxSlabs);
+    const PointGrid grid(cloud.position, 2 * std::max(options.radius, options.max_radius));
+    std::vector<glm::dvec3> inner(n);
+    for (size_t i = 0; i < n; ++i) inner[i] = -cloud.normal[i]; // ball on the inner side
+    std::vector<std::vector<std::array<uint32_t, 3>>> slab_tris(slabs);
+    size_t slab_seeds = 0;
+    if (slabs > 1) {
+        Box box;
+        for (const auto& p : cloud.position) box.extend(p);
+        const glm::dvec3 ext = box.hi - box.lo;
+        const int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : ext.y >= ext.z ? 1 : 2;
+        std::vector<uint32_t> order(n);
+        for (uint32_t i = 0; i < n; ++i) order[i] = i;
+        std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+            const double pa = cloud.position[a][axis], pb = cloud.position[b][axis];
+            return pa != pb ? pa < pb : a < b;
+        });
+        // Slabs stop short of each other: the strip between two slabs is left unused, so the
+        // seam pass grows the two fronts into fresh points instead of stitching two finished
+        // borders (which leaves narrow gaps, §4.4).
+        const double gap = kSeamGap * std::max(options.radius, options.max_radius);
+        std::vector<size_t> seeds(slabs, 0);
+        parallel_for(slabs, [&](size_t b, size_t e) {
+            for (size_t k = b; k < e; ++k) {
+                const size_t first = k * n / slabs, last = (k + 1) * n / slabs;
+                const double lo = k == 0 ? -1e300 : cloud.position[order[first]][axis] + gap;
+                const double hi = k + 1 == slabs ? 1e300 : cloud.position[order[last - 1]][axis] - gap;
+                std::vector<uint32_t> mine;
+                for (size_t q = first; q < last; ++q) {
+                    const double c = cloud.position[order[q]][axis];
+                    if (c >= lo && c <= hi) mine.push_back(order[q]);
+                }
+                std::sort(mine.begin(), mine.end());
+                Pivoter slab(cloud, inner, grid, options, &mine);
+                slab.first_pass();
+                slab_tris[k] = slab.triangles();
+                seeds[k] = slab.seeds();
+            }
+        }, 1);
+        for (size_t k : seeds) slab_seeds += k;
+    }
+    Pivoter all(cloud, inner, grid, options, nullptr);
+    for (const auto& t : slab_tris) all.load(t);
+    all.first_pass();
+    all.later_passes();
+    BallPivotResult res = all.result();
+    res.seeds += slab_seeds;
+    return res;
 }
 
 } // namespace meshoffset
