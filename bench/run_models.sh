@@ -28,7 +28,7 @@ import json, sys
 name, th, tmp = sys.argv[1], sys.argv[2], sys.argv[3]
 info = json.load(open(f"{tmp}/info.json")); st = json.load(open(f"{tmp}/stats.json"))
 ev = json.load(open(f"{tmp}/eval.json")) if th == "2" else {}
-wall, rss = open(f"{tmp}/time").read().split()
+wall, rss = open(f"{tmp}/time").read().split("\n")[-2].split()
 slow = max(st["stages"], key=lambda s: s["seconds"])
 closed = st["boundary_edges"] == 0 and st["nonmanifold_edges"] == 0 and st["nonmanifold_vertices"] == 0
 fmt = lambda k: f"{ev[k]:.2e}" if k in ev else "-"

@@ -2,6 +2,8 @@
 // classic O(n^3) minimal-area polygon triangulation (Barequet & Sharir style dynamic program).
 #include "patch_holes.h"
 
+#include "types/topology.h"
+
 #include <algorithm>
 #include <map>
 #include <unordered_map>
@@ -11,6 +13,9 @@
 
 namespace meshoffset {
 namespace {
+
+// Fraction of the way towards its fan's neighbours that a split vertex moves (far below t).
+constexpr double kPinchNudge = 1e-4;
 
 uint64_t undirected(uint32_t a, uint32_t b) { return (uint64_t(std::min(a, b)) << 32) | std::max(a, b); }
 
@@ -63,6 +68,64 @@ std::vector<std::array<uint32_t, 3>> min_area_fill(const Mesh& m, const std::vec
 }
 
 } // namespace
+
+size_t split_pinched_vertices(Mesh& mesh)
+{
+    const MeshTopology topo = build_topology(mesh);
+    size_t copies = 0;
+    const size_t nv = mesh.positions.size();
+    std::vector<uint32_t> parent;
+    for (uint32_t v = 0; v < nv; ++v) {
+        const uint32_t b = topo.vertex_offsets[v], n = topo.vertex_offsets[v + 1] - b;
+        if (n < 2) continue;
+        parent.resize(n);
+        for (uint32_t i = 0; i < n; ++i) parent[i] = i;
+        auto find = [&](uint32_t x) {
+            while (parent[x] != x) x = parent[x] = parent[parent[x]];
+            return x;
+        };
+        for (uint32_t i = 0; i < n; ++i) {
+            const uint32_t f = topo.vertex_faces[b + i];
+            for (uint32_t e : topo.face_edges[f]) {
+                const auto& ed = topo.edges[e];
+                if (e == kNone || ed.face_count != 2 || (ed.v[0] != v && ed.v[1] != v)) continue;
+                const uint32_t g = ed.faces[0] == f ? ed.faces[1] : ed.faces[0];
+                for (uint32_t k = 0; k < n; ++k)
+                    if (topo.vertex_faces[b + k] == g) parent[find(k)] = find(i);
+            }
+        }
+        // Every fan but the one holding the first face gets its own copy of the vertex.
+        std::vector<std::pair<uint32_t, uint32_t>> fan_vertex; // (root, vertex)
+        const uint32_t keep = find(0);
+        for (uint32_t i = 0; i < n; ++i) {
+            const uint32_t root = find(i);
+            if (root == keep) continue;
+            uint32_t id = kNone;
+            for (const auto& [r, vid] : fan_vertex)
+                if (r == root) id = vid;
+            if (id == kNone) {
+                id = uint32_t(mesh.positions.size());
+                mesh.positions.push_back(mesh.positions[v]);
+                fan_vertex.push_back({root, id});
+                ++copies;
+            }
+            for (auto& x : mesh.triangles[topo.vertex_faces[b + i]])
+                if (x == v) x = id;
+        }
+        // Move each copy a hair into its own fan, so that a reader that welds equal positions
+        // does not pinch the fans together again.
+        for (const auto& [root, id] : fan_vertex) {
+            glm::dvec3 c(0);
+            int count = 0;
+            for (uint32_t i = 0; i < n; ++i)
+                if (find(i) == root)
+                    for (uint32_t x : mesh.triangles[topo.vertex_faces[b + i]])
+                        if (x != id) c += mesh.positions[x], ++count;
+            if (count) mesh.positions[id] += kPinchNudge * (c / double(count) - mesh.positions[id]);
+        }
+    }
+    return copies;
+}
 
 PatchResult patch_holes(const Mesh& mesh, const PatchOptions& o)
 {
@@ -124,6 +187,7 @@ PatchResult patch_holes(const Mesh& mesh, const PatchOptions& o)
         }
         if (!closed || loop.size() < 3 || loop.size() > o.max_edges || !fill(loop)) ++res.holes_left;
     }
+    res.vertices_split = split_pinched_vertices(res.mesh);
     return res;
 }
 

@@ -15,8 +15,14 @@ struct PatchResult {
     size_t holes_patched = 0;
     size_t largest_patched = 0; // edges of the largest loop closed
     size_t holes_left = 0;
+    size_t vertices_split = 0;  // pinch vertices (two fans meeting at a point) given one copy per fan
 };
 
+//! Closes small holes, then splits any vertex whose faces form more than one fan (ball
+//! pivoting's "join" can leave two closed fans meeting at one point) into one vertex per fan.
 PatchResult patch_holes(const Mesh& mesh, const PatchOptions& options = {});
+
+//! The vertex split alone; returns the number of copies made.
+size_t split_pinched_vertices(Mesh& mesh);
 
 } // namespace meshoffset

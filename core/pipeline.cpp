@@ -76,7 +76,7 @@ std::string OffsetStats::json() const
       << ",\n  \"cloud_points\": " << cloud_points << ",\n  \"prefilter\": \"" << prefilter
       << "\",\n  \"prefilter_valid\": " << prefilter_valid << ",\n  \"triangles\": " << triangles
       << ",\n  \"failed_edges\": " << failed_edges << ",\n  \"holes_patched\": " << holes_patched
-      << ",\n  \"largest_hole\": " << largest_hole << ",\n  \"boundary_edges\": " << boundary_edges
+      << ",\n  \"largest_hole\": " << largest_hole << ",\n  \"vertices_split\": " << vertices_split << ",\n  \"boundary_edges\": " << boundary_edges
       << ",\n  \"nonmanifold_edges\": " << nonmanifold_edges << ",\n  \"nonmanifold_vertices\": " << nonmanifold_vertices
       << ",\n  \"seconds\": " << seconds << ",\n  \"stages\": [";
     for (size_t i = 0; i < stages.size(); ++i)
@@ -189,6 +189,7 @@ OffsetResult offset_mesh(const Mesh& mesh, const OffsetOptions& o, const Hooks& 
     timer.begin("hole patching");
     PatchResult closed = patch_holes(bpa.mesh);
     st.holes_patched = closed.holes_patched, st.largest_hole = closed.largest_patched;
+    st.vertices_split = closed.vertices_split;
     weld_unreferenced(closed.mesh);
     const MeshReport rep = validate_mesh(closed.mesh);
     st.triangles = closed.mesh.num_triangles();

@@ -37,3 +37,17 @@ TEST(PatchHoles, LeavesLoopsAboveTheLimitOpen)
     EXPECT_EQ(validate_mesh(big.mesh).boundary_edges, 0u);
     EXPECT_EQ(validate_mesh(big.mesh).nonmanifold_edges, 0u);
 }
+
+TEST(PatchHoles, SplitsAPinchVertexIntoOnePerFan)
+{
+    // Two tetrahedra sharing one apex: a vertex with two fans.
+    Mesh m;
+    m.positions = {{0, 0, 0}, {1, 0, -1}, {-1, 1, -1}, {-1, -1, -1}, {1, 0, 1}, {-1, -1, 1}, {-1, 1, 1}};
+    m.triangles = {{0, 1, 2}, {0, 2, 3}, {0, 3, 1}, {1, 3, 2}, {0, 4, 5}, {0, 5, 6}, {0, 6, 4}, {4, 6, 5}};
+    ASSERT_EQ(validate_mesh(m).nonmanifold_vertices, 1u);
+    EXPECT_EQ(split_pinched_vertices(m), 1u);
+    const MeshReport r = validate_mesh(m);
+    EXPECT_EQ(r.nonmanifold_vertices, 0u);
+    EXPECT_EQ(r.boundary_edges, 0u);
+    EXPECT_EQ(r.components, 2u);
+}
