@@ -3,8 +3,10 @@
 // components and genus, Hausdorff and crease error within the tolerance.
 
 #include <cmath>
+#include <algorithm>
 #include <numbers>
 
+#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
@@ -118,6 +120,63 @@ TEST(Pipeline, ConcaveBendTighterThanDKeepsTheTolerance)
     const EvalResult e = evaluate_offset(in, r.mesh, {.distance = d, .tolerance = t});
     EXPECT_LE(e.hausdorff(), t) << e.json();
     EXPECT_EQ(e.genus, 1);
+}
+
+} // namespace
+
+namespace {
+
+TEST(Pipeline, SlotOfExactlyTwoDIsFilledWithoutGap)
+{
+    // Paper Fig. 6. The two walls' sheets coincide on the mid-plane, which is inside the
+    // Minkowski sum (the solid is on both sides of it), so the offset closes over the slot:
+    // one watertight surface with no double wall inside the slot.
+    const Mesh in = shapes::slot_block(0.2);
+    const double d = 0.1, t = 1e-3 * bounding_box(in).diagonal();
+    const OffsetResult r = offset_mesh(in, {.distance = d, .tolerance = t});
+    ASSERT_TRUE(r.ok()) << r.stats.json();
+    const EvalResult e = evaluate_offset(in, r.mesh, {.distance = d, .tolerance = t});
+    EXPECT_EQ(e.self_intersections, 0u);
+    EXPECT_EQ(e.components, 1u);
+    EXPECT_EQ(e.genus, 0);
+    EXPECT_LE(e.crease_error, t) << e.json();
+    // The slot is closed over: the output encloses the slot's mid-plane, so the segment from
+    // deep in the slot straight up leaves the output solid exactly once (odd crossings).
+    const glm::dvec3 from(0.5031, 0.5017, 0.55), dir(0, 0, 1); // off the mid-plane, where edges run
+    int crossings = 0;
+    for (const auto& tri : r.mesh.triangles) {
+        const glm::dvec3 a = r.mesh.positions[tri[0]], b = r.mesh.positions[tri[1]], c = r.mesh.positions[tri[2]];
+        const glm::dvec3 n = glm::cross(b - a, c - a);
+        const double den = glm::dot(n, dir);
+        if (den == 0) continue;
+        const double s = glm::dot(n, a - from) / den;
+        if (s <= 0) continue;
+        const glm::dvec3 x = from + s * dir;
+        const double w0 = glm::dot(glm::cross(b - a, x - a), n), w1 = glm::dot(glm::cross(c - b, x - b), n),
+                     w2 = glm::dot(glm::cross(a - c, x - c), n);
+        crossings += (w0 >= 0 && w1 >= 0 && w2 >= 0) ? 1 : 0;
+    }
+    EXPECT_EQ(crossings % 2, 1);
+}
+
+TEST(Pipeline, NarrowerSlotMergesWithCreasePointsAlongTheMeetingLine)
+{
+    // Width 0.19 < 2d: the rim cylinders (radius d about x = 0.4 and x = 0.59 at z = 0.8) meet
+    // at x = 0.495, z = 0.8 + sqrt(d^2 - 0.095^2), all along y.
+    const Mesh in = shapes::slot_block(0.19);
+    const double d = 0.1, t = 1e-3;
+    const CloudResult c = make_offset_cloud(in, {.distance = d, .tolerance = t});
+    const double z = 0.8 + std::sqrt(d * d - 0.095 * 0.095);
+    std::vector<double> ys;
+    for (size_t i = 0; i < c.cloud.size(); ++i) {
+        const glm::dvec3 p = c.cloud.position[i];
+        if (c.cloud.is_crease[i] && std::abs(p.x - 0.495) < t && std::abs(p.z - z) < t) ys.push_back(p.y);
+    }
+    ASSERT_GT(ys.size(), 10u);
+    std::sort(ys.begin(), ys.end());
+    EXPECT_LT(ys.front(), c.stats.spacing);
+    EXPECT_GT(ys.back(), 1 - c.stats.spacing);
+    for (size_t i = 1; i < ys.size(); ++i) EXPECT_LE(ys[i] - ys[i - 1], c.stats.spacing);
 }
 
 } // namespace
