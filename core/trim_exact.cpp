@@ -10,8 +10,7 @@ namespace meshoffset {
 
 bool on_offset(const TriangleGrid& grid, const glm::dvec3& x, const TrimOptions& o)
 {
-    return !grid.any_closer(x, o.distance - o.slack) &&
-           !grid.has_opposed(x, o.distance + o.gather, std::cos(kMinCreaseAngle));
+    return grid.clear_and_unopposed(x, o.distance - o.slack, o.distance + o.gather, std::cos(kMinCreaseAngle));
 }
 
 TrimResult trim_exact(const TriangleGrid& grid, const OffsetCloud& cloud, const ValidMask& surely_valid,

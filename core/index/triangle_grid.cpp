@@ -124,6 +124,24 @@ bool TriangleGrid::has_opposed(const glm::dvec3& p, double radius, double cos_li
     });
 }
 
+bool TriangleGrid::clear_and_unopposed(const glm::dvec3& p, double limit, double radius, double cos_limit) const
+{
+    constexpr int kMax = 16;
+    glm::dvec3 dirs[kMax];
+    int n = 0;
+    const double l2 = limit * limit, r2 = radius * radius;
+    const bool stopped = visit(p, radius, [&](uint32_t, const ClosestPoint& cp) {
+        if (cp.distance2 < l2) return true;
+        if (cp.distance2 > r2 || cp.distance2 == 0) return false;
+        const glm::dvec3 u = (p - cp.point) / std::sqrt(cp.distance2);
+        for (int i = 0; i < n; ++i)
+            if (glm::dot(u, dirs[i]) < -cos_limit) return true;
+        if (n < kMax) dirs[n++] = u;
+        return false;
+    });
+    return !stopped;
+}
+
 void TriangleGrid::for_each_within(const glm::dvec3& p, double radius,
                                    const std::function<void(uint32_t, const ClosestPoint&)>& fn) const
 {

@@ -23,6 +23,10 @@ public:
     //! True if two triangles within \p radius are reached in nearly opposite directions
     //! ((p - c1).(p - c2) < -cos_limit |p - c1| |p - c2|): p lies between two facing walls.
     bool has_opposed(const glm::dvec3& p, double radius, double cos_limit) const;
+    //! One pass for the validity rule: false as soon as a triangle is closer than \p limit;
+    //! otherwise false if two triangles within \p radius (>= limit) face each other (as in
+    //! has_opposed); true else.
+    bool clear_and_unopposed(const glm::dvec3& p, double limit, double radius, double cos_limit) const;
     //! Calls fn(triangle, closest) for every triangle whose distance to \p p is <= radius.
     void for_each_within(const glm::dvec3& p, double radius,
                          const std::function<void(uint32_t, const ClosestPoint&)>& fn) const;
