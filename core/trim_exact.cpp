@@ -31,14 +31,9 @@ TrimResult trim_exact(const TriangleGrid& grid, const OffsetCloud& cloud, const 
                 r.state[i] = TrimState::valid;
                 continue;
             }
-            const glm::dvec3 p = cloud.position[i];
-            if (grid.any_closer(p, deep)) continue;
-            if (grid.any_closer(p, limit) || grid.has_opposed(p, o.distance + o.gather, cos_opposed)) {
-                r.state[i] = TrimState::near;
-                continue;
-            }
-            r.valid[i] = 1;
-            r.state[i] = TrimState::valid;
+            const int c = grid.trim_class(cloud.position[i], deep, limit, o.distance + o.gather, cos_opposed);
+            r.state[i] = c == 0 ? TrimState::deep : c == 1 ? TrimState::near : TrimState::valid;
+            r.valid[i] = c == 2;
         }
     });
     for (size_t i = 0; i < n; ++i) {

@@ -107,23 +107,6 @@ double TriangleGrid::distance2_within(const glm::dvec3& p, double radius) const
     return best;
 }
 
-bool TriangleGrid::has_opposed(const glm::dvec3& p, double radius, double cos_limit) const
-{
-    // Directions are few (one per meeting sheet); a small fixed buffer avoids allocation.
-    constexpr int kMax = 16;
-    glm::dvec3 dirs[kMax];
-    int n = 0;
-    const double r2 = radius * radius;
-    return visit(p, radius, [&](uint32_t, const ClosestPoint& cp) {
-        if (cp.distance2 > r2 || cp.distance2 == 0) return false;
-        const glm::dvec3 u = (p - cp.point) / std::sqrt(cp.distance2);
-        for (int i = 0; i < n; ++i)
-            if (glm::dot(u, dirs[i]) < -cos_limit) return true;
-        if (n < kMax) dirs[n++] = u;
-        return false;
-    });
-}
-
 bool TriangleGrid::clear_and_unopposed(const glm::dvec3& p, double limit, double radius, double cos_limit) const
 {
     constexpr int kMax = 16;
@@ -140,6 +123,26 @@ bool TriangleGrid::clear_and_unopposed(const glm::dvec3& p, double limit, double
         return false;
     });
     return !stopped;
+}
+
+int TriangleGrid::trim_class(const glm::dvec3& p, double deep, double limit, double radius, double cos_limit) const
+{
+    constexpr int kMax = 16;
+    glm::dvec3 dirs[kMax];
+    int n = 0;
+    bool near = false;
+    const double d2 = deep * deep, l2 = limit * limit, r2 = radius * radius;
+    const bool is_deep = visit(p, std::max(radius, limit), [&](uint32_t, const ClosestPoint& cp) {
+        if (cp.distance2 < d2) return true;
+        if (cp.distance2 < l2) near = true;
+        if (near || cp.distance2 > r2 || cp.distance2 == 0) return false;
+        const glm::dvec3 u = (p - cp.point) / std::sqrt(cp.distance2);
+        for (int i = 0; i < n; ++i)
+            if (glm::dot(u, dirs[i]) < -cos_limit) near = true;
+        if (n < kMax) dirs[n++] = u;
+        return false;
+    });
+    return is_deep ? 0 : near ? 1 : 2;
 }
 
 void TriangleGrid::for_each_within(const glm::dvec3& p, double radius,

@@ -20,13 +20,14 @@ public:
     bool any_closer(const glm::dvec3& p, double radius) const;
     //! Squared distance to the nearest triangle within \p radius, or +inf when none is.
     double distance2_within(const glm::dvec3& p, double radius) const;
-    //! True if two triangles within \p radius are reached in nearly opposite directions
-    //! ((p - c1).(p - c2) < -cos_limit |p - c1| |p - c2|): p lies between two facing walls.
-    bool has_opposed(const glm::dvec3& p, double radius, double cos_limit) const;
     //! One pass for the validity rule: false as soon as a triangle is closer than \p limit;
-    //! otherwise false if two triangles within \p radius (>= limit) face each other (as in
-    //! has_opposed); true else.
+    //! otherwise false if two triangles within \p radius (>= limit) are reached in nearly
+    //! opposite directions ((p - c1).(p - c2) < -cos_limit |p - c1| |p - c2|: p lies between
+    //! two facing walls); true else.
     bool clear_and_unopposed(const glm::dvec3& p, double limit, double radius, double cos_limit) const;
+    //! The trim's three-way test in one pass: 0 if a triangle is closer than \p deep, else 1
+    //! if one is closer than \p limit or two within \p radius face each other, else 2.
+    int trim_class(const glm::dvec3& p, double deep, double limit, double radius, double cos_limit) const;
     //! Calls fn(triangle, closest) for every triangle whose distance to \p p is <= radius.
     void for_each_within(const glm::dvec3& p, double radius,
                          const std::function<void(uint32_t, const ClosestPoint&)>& fn) const;
