@@ -22,7 +22,7 @@ uint64_t undirected(uint32_t a, uint32_t b) { return (uint64_t(std::min(a, b)) <
 //! Empty when no triangulation avoids the mesh's existing edges (which would make them
 //! non-manifold).
 std::vector<std::array<uint32_t, 3>> min_area_fill(const Mesh& m, const std::vector<uint32_t>& loop,
-                                                   const std::unordered_set<uint64_t>& edges)
+                                                   const std::unordered_set<uint64_t>& edges, const glm::dvec3& facing)
 {
     const size_t n = loop.size();
     // A chord between non-neighbours of the loop must be a new edge.
@@ -32,9 +32,13 @@ std::vector<std::array<uint32_t, 3>> min_area_fill(const Mesh& m, const std::vec
     };
     std::vector<double> cost(n * n, 0);
     std::vector<size_t> split(n * n, 0);
+    // Area of the patch triangle (loop[k2], loop[k1], loop[k0]) as it will be written; a
+    // triangle turned against the hole's surroundings would fold the patch over: never.
     auto area = [&](size_t i, size_t j, size_t k) {
-        return glm::length(glm::cross(m.positions[loop[j]] - m.positions[loop[i]],
-                                      m.positions[loop[k]] - m.positions[loop[i]]));
+        const glm::dvec3 nrm = glm::cross(m.positions[loop[j]] - m.positions[loop[k]],
+                                          m.positions[loop[i]] - m.positions[loop[k]]);
+        const bool any_way = facing == glm::dvec3(0);
+        return !any_way && glm::dot(nrm, facing) <= 0 ? 1e300 : glm::length(nrm);
     };
     for (size_t len = 2; len < n; ++len)
         for (size_t i = 0; i + len < n; ++i) {
@@ -140,8 +144,15 @@ PatchResult patch_holes(const Mesh& mesh, const PatchOptions& o)
         }
     // Fills a loop, keeping `edges` up to date; false when it cannot be filled.
     auto fill = [&](const std::vector<uint32_t>& loop) {
-        const auto tris = min_area_fill(res.mesh, loop, edges);
-        if (tris.empty()) return false;
+        // The patch faces away from the loop's own (Newell) normal: the loop runs along the
+        // rim's half-edges, which circle the hole clockwise seen from outside.
+        glm::dvec3 facing(0);
+        for (size_t i = 0; i < loop.size(); ++i)
+            facing -= glm::cross(res.mesh.positions[loop[i]], res.mesh.positions[loop[(i + 1) % loop.size()]]);
+        auto tris = min_area_fill(res.mesh, loop, edges, facing);
+        // A twisted loop may have no triangulation that faces one way: then the plain minimal
+        // area one (measured: a centre fan crossed the surroundings more often).
+        if (tris.empty()) tris = min_area_fill(res.mesh, loop, edges, glm::dvec3(0));
         for (const auto& t : tris) {
             res.mesh.triangles.push_back(t);
             for (int i = 0; i < 3; ++i) edges.insert(undirected(t[i], t[(i + 1) % 3]));
