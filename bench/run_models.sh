@@ -15,7 +15,9 @@ echo "Hausdorff and crease error are relative to the diagonal; times are whole-c
 echo
 echo "| model | faces in | threads | wall s | peak MB | faces out | Hausdorff | crease err | holes patched | closed | self-int. | slowest stage |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
-for f in samples/part.off "$models"/*.off "$models"/*.obj; do
+files=("$models"/*.off "$models"/*.obj)
+[ -e "${files[0]}" ] || files=(samples/part.off) # the bundled sample is a copy of models/part.off
+for f in "${files[@]}"; do
     name=$(basename "$f")
     "$bin" info --json "$f" > "$tmp/info.json"
     python3 -c "import json,sys; sys.exit(0 if json.load(open('$tmp/info.json'))['closed_manifold'] else 1)" || continue
