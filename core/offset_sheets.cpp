@@ -8,6 +8,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "parallel.h"
+
 namespace meshoffset {
 namespace {
 
@@ -103,50 +105,32 @@ SheetResult make_offset_sheets(const Mesh& mesh, const MeshTopology& topo, const
         orthonormal_frame(cap.axis, cap.e1, cap.e2);
     }
 
-    OffsetCloud& cloud = res.cloud;
-    auto emit_arc = [&](const glm::dvec3& base, uint32_t e) {
-        const Arc& arc = arcs[e];
-        const double span = arc.alpha + 2 * widen;
-        const int k = std::max(1, int(std::ceil(span / edge_step(e))));
-        for (int j = 0; j <= k; ++j) {
-            const double phi = -widen + span * j / k;
-            cloud.push(base, std::cos(phi) * arc.u + std::sin(phi) * arc.w, d, {SheetKind::cylinder, e});
-            ++res.cylinder_points;
-        }
-    };
-    auto emit_cap = [&](uint32_t v) {
-        const Cap& cap = caps[v];
-        const double area = 2 * std::numbers::pi * (1 - std::cos(cap.angle)); // on the unit sphere
-        const int n = std::max(1, int(std::ceil(area / (vertex_step(v) * vertex_step(v)))));
-        const double golden = std::numbers::pi * (3 - std::sqrt(5.0));
-        for (int i = 0; i < n; ++i) {
-            const double z = 1 - (1 - std::cos(cap.angle)) * (i + 0.5) / n;
-            const double rr = std::sqrt(std::max(0.0, 1 - z * z)), a = golden * i;
-            const glm::dvec3 dir = z * cap.axis + rr * (std::cos(a) * cap.e1 + std::sin(a) * cap.e2);
-            cloud.push(mesh.positions[v], dir, d, {SheetKind::sphere, v});
-            ++res.sphere_points;
-        }
-    };
-    auto emit_plane = [&](const glm::dvec3& base, uint32_t f) {
-        cloud.push(base, normals[f], d, {SheetKind::plane, f});
-        ++res.plane_points;
-    };
-
-    for (size_t i = 0; i < samples.size(); ++i) {
+    // Each sample emits its points through `out(base, normal, sheet)`: once to count, once to
+    // write at its own offset, so the parallel result is in sample order at any thread count.
+    auto emit_sample = [&](size_t i, auto&& out) {
         const glm::dvec3 p = samples.position[i];
         const FeatureRef ft = samples.feature[i];
+        auto arc_at = [&](const glm::dvec3& base, uint32_t e) {
+            const Arc& arc = arcs[e];
+            const double span = arc.alpha + 2 * widen;
+            const int k = std::max(1, int(std::ceil(span / edge_step(e))));
+            for (int j = 0; j <= k; ++j) {
+                const double phi = -widen + span * j / k;
+                out(base, std::cos(phi) * arc.u + std::sin(phi) * arc.w, SheetRef{SheetKind::cylinder, e});
+            }
+        };
         switch (ft.kind) {
-        case FeatureKind::face: emit_plane(p, ft.entity); break;
+        case FeatureKind::face: out(p, normals[ft.entity], SheetRef{SheetKind::plane, ft.entity}); break;
         case FeatureKind::edge: {
             const auto& ed = topo.edges[ft.entity];
-            for (int k = 0; k < 2 && k < int(ed.face_count); ++k) emit_plane(p, ed.faces[k]);
-            if (convex[ft.entity]) emit_arc(p, ft.entity);
+            for (int k = 0; k < 2 && k < int(ed.face_count); ++k) out(p, normals[ed.faces[k]], SheetRef{SheetKind::plane, ed.faces[k]});
+            if (convex[ft.entity]) arc_at(p, ft.entity);
             break;
         }
         case FeatureKind::vertex: {
             const uint32_t v = ft.entity;
             for (uint32_t k = topo.vertex_offsets[v]; k < topo.vertex_offsets[v + 1]; ++k)
-                emit_plane(p, topo.vertex_faces[k]);
+                out(p, normals[topo.vertex_faces[k]], SheetRef{SheetKind::plane, topo.vertex_faces[k]});
             if (!convex_vertex[v]) break;
             // Each incident convex edge gets its ring at this end; edges are found through the
             // faces, and each is listed by two of them, so keep the first sighting only.
@@ -157,12 +141,46 @@ SheetResult make_offset_sheets(const Mesh& mesh, const MeshTopology& topo, const
                     if (!convex[e] || (ed.v[0] != v && ed.v[1] != v)) continue;
                     if (std::find(done.begin(), done.end(), e) != done.end()) continue;
                     done.push_back(e);
-                    emit_arc(p, e);
+                    arc_at(p, e);
                 }
-            emit_cap(v);
+            const Cap& cap = caps[v];
+            const double area = 2 * std::numbers::pi * (1 - std::cos(cap.angle)); // on the unit sphere
+            const int n = std::max(1, int(std::ceil(area / (vertex_step(v) * vertex_step(v)))));
+            const double golden = std::numbers::pi * (3 - std::sqrt(5.0));
+            for (int k = 0; k < n; ++k) {
+                const double z = 1 - (1 - std::cos(cap.angle)) * (k + 0.5) / n;
+                const double rr = std::sqrt(std::max(0.0, 1 - z * z)), a = golden * k;
+                out(p, z * cap.axis + rr * (std::cos(a) * cap.e1 + std::sin(a) * cap.e2), SheetRef{SheetKind::sphere, v});
+            }
             break;
         }
         }
+    };
+    std::vector<size_t> offset(samples.size() + 1, 0);
+    parallel_for(samples.size(), [&](size_t b, size_t e) {
+        for (size_t i = b; i < e; ++i) {
+            size_t n = 0;
+            emit_sample(i, [&](const glm::dvec3&, const glm::dvec3&, SheetRef) { ++n; });
+            offset[i + 1] = n;
+        }
+    });
+    for (size_t i = 0; i < samples.size(); ++i) offset[i + 1] += offset[i];
+    OffsetCloud& cloud = res.cloud;
+    const size_t total = offset.back();
+    cloud.position.resize(total), cloud.base.resize(total), cloud.normal.resize(total), cloud.sheet.resize(total);
+    parallel_for(samples.size(), [&](size_t b, size_t e) {
+        for (size_t i = b; i < e; ++i) {
+            size_t at = offset[i];
+            emit_sample(i, [&](const glm::dvec3& base, const glm::dvec3& n, SheetRef sh) {
+                cloud.base[at] = base, cloud.normal[at] = n, cloud.position[at] = base + d * n, cloud.sheet[at] = sh;
+                ++at;
+            });
+        }
+    });
+    for (const SheetRef& sh : cloud.sheet) {
+        res.plane_points += sh.kind == SheetKind::plane;
+        res.cylinder_points += sh.kind == SheetKind::cylinder;
+        res.sphere_points += sh.kind == SheetKind::sphere;
     }
     return res;
 }
