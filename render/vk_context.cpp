@@ -149,6 +149,20 @@ void Context::end_and_wait(VkCommandBuffer cb)
     vk_check(r, "vkQueueSubmit");
 }
 
+namespace {
+
+VkDeviceMemory allocate(const Context& c, const VkMemoryRequirements& req, VkMemoryPropertyFlags props)
+{
+    VkMemoryAllocateInfo mai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+    mai.allocationSize = req.size;
+    mai.memoryTypeIndex = c.memory_type(req.memoryTypeBits, props);
+    VkDeviceMemory memory;
+    VK_CHECK(vkAllocateMemory(c.device(), &mai, nullptr, &memory));
+    return memory;
+}
+
+} // namespace
+
 Buffer::Buffer(const Context& c, VkDeviceSize bytes, VkBufferUsageFlags usage, VkMemoryPropertyFlags props)
     : ctx(&c), size(bytes)
 {
@@ -158,10 +172,7 @@ Buffer::Buffer(const Context& c, VkDeviceSize bytes, VkBufferUsageFlags usage, V
     VK_CHECK(vkCreateBuffer(c.device(), &bci, nullptr, &buffer));
     VkMemoryRequirements req;
     vkGetBufferMemoryRequirements(c.device(), buffer, &req);
-    VkMemoryAllocateInfo mai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-    mai.allocationSize = req.size;
-    mai.memoryTypeIndex = c.memory_type(req.memoryTypeBits, props);
-    VK_CHECK(vkAllocateMemory(c.device(), &mai, nullptr, &memory));
+    memory = allocate(c, req, props);
     VK_CHECK(vkBindBufferMemory(c.device(), buffer, memory, 0));
 }
 
@@ -209,10 +220,7 @@ Image::Image(const Context& c, uint32_t w, uint32_t h, VkFormat format, VkImageU
     VK_CHECK(vkCreateImage(c.device(), &ici, nullptr, &image));
     VkMemoryRequirements req;
     vkGetImageMemoryRequirements(c.device(), image, &req);
-    VkMemoryAllocateInfo mai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-    mai.allocationSize = req.size;
-    mai.memoryTypeIndex = c.memory_type(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-    VK_CHECK(vkAllocateMemory(c.device(), &mai, nullptr, &memory));
+    memory = allocate(c, req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
     VK_CHECK(vkBindImageMemory(c.device(), image, memory, 0));
     VkImageViewCreateInfo vci{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
     vci.image = image;

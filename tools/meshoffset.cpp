@@ -241,6 +241,21 @@ int run_device(const Args& a)
     return 0;
 }
 
+//! The options `offset` and `cloud` share.
+void add_offset_options(CLI::App* sub, Args& a)
+{
+    sub->add_option("-d,--distance", a.distance, "offset distance, absolute or a percentage of the bbox diagonal (\"2%\")")
+        ->required();
+    sub->add_option("-t,--tolerance", a.tolerance, "accuracy promise (Hausdorff to the true offset), absolute or \"0.1%\"; "
+                                                   "default 0.1% of the bbox diagonal");
+    sub->add_option("--resolution", a.resolution, "point spacing r in world units (overrides the one from the tolerance)");
+    sub->add_option("--threads", a.threads, "worker threads (default: all cores); output does not depend on it");
+    sub->add_option("--seed", a.seed, "seed of the randomised stages; same seed, same output");
+    sub->add_option("--stats", a.stats, "write per-stage statistics as JSON to this file");
+    sub->add_flag("--force", a.force, "accept a distance larger than 10x the bbox diagonal");
+    sub->add_flag("-q,--quiet", a.quiet, "no progress lines");
+}
+
 } // namespace
 
 int main(int argc, char** argv)
@@ -260,17 +275,9 @@ int main(int argc, char** argv)
     auto* off = app.add_subcommand("offset", "Offset a closed mesh outward by a distance");
     off->add_option("IN", a.input, "input mesh: closed, 2-manifold (.stl .obj .ply .off)")->required();
     off->add_option("OUT", a.output, "output mesh; the extension picks the format")->required();
-    off->add_option("-d,--distance", a.distance, "offset distance, absolute or as a percentage of the bbox diagonal (\"2%\")")
-        ->required();
-    off->add_option("-t,--tolerance", a.tolerance, "accuracy promise (Hausdorff to the true offset), absolute or \"0.1%\"; "
-                                                   "default 0.1% of the bbox diagonal");
-    off->add_option("--resolution", a.resolution, "point spacing r in world units (overrides the one from the tolerance)");
-    off->add_option("--threads", a.threads, "worker threads (default: all cores); output does not depend on it");
-    off->add_option("--seed", a.seed, "seed of the randomised stages; same seed, same output");
-    off->add_option("--stats", a.stats, "write per-stage statistics as JSON to this file");
-    off->add_flag("--no-prefilter", a.no_prefilter, "skip the Vulkan surfel prefilter; trim every point exactly");
-    off->add_flag("--force", a.force, "accept a distance larger than 10x the bbox diagonal");
-    off->add_flag("-q,--quiet", a.quiet, "no progress lines");
+    add_offset_options(off, a);
+    off->add_flag("--no-prefilter", a.no_prefilter,
+                  "trim every point exactly (the surfel prefilter is not built yet, so this is what runs)");
     off->add_flag("--keep-defective", a.keep_defective, "write the result even if it fails the watertight checks");
     off->add_option("--render", a.render, "also write a PNG of the result, the input drawn inside it");
     off->add_option("--view", a.view, "view of --render: iso, x, y, z, -x, -y, -z");
@@ -291,14 +298,7 @@ int main(int argc, char** argv)
     auto* cloud = app.add_subcommand("cloud", "Write the final offset point cloud (normals, crease tag) as PLY");
     cloud->add_option("IN", a.input, "input mesh")->required();
     cloud->add_option("OUT", a.output, "output .ply")->required();
-    cloud->add_option("-d,--distance", a.distance, "offset distance, absolute or \"2%\" of the diagonal")->required();
-    cloud->add_option("-t,--tolerance", a.tolerance, "accuracy promise; default 0.1% of the diagonal");
-    cloud->add_option("--resolution", a.resolution, "point spacing r in world units");
-    cloud->add_option("--threads", a.threads, "worker threads (default: all cores)");
-    cloud->add_option("--seed", a.seed, "seed of the randomised stages");
-    cloud->add_option("--stats", a.stats, "write per-stage statistics as JSON");
-    cloud->add_flag("--force", a.force, "accept a distance larger than 10x the bbox diagonal");
-    cloud->add_flag("-q,--quiet", a.quiet, "no progress lines");
+    add_offset_options(cloud, a);
 
     auto* eval = app.add_subcommand("eval", "Measure an offset against the true one: Hausdorff, crease error, topology");
     eval->add_option("IN", a.input, "the input mesh")->required();
