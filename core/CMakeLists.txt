@@ -7,6 +7,7 @@ add_library(meshoffset_core STATIC
     shapes.cpp
     parallel.cpp
     geom/point_triangle.cpp
+    geom/intersect.cpp
     index/triangle_grid.cpp
     spacing.cpp
     local_spacing.cpp

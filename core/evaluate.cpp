@@ -7,6 +7,7 @@
 #include <glm/geometric.hpp>
 
 #include "assign_normals.h"
+#include "geom/intersect.h"
 #include "index/triangle_grid.h"
 #include "offset_sheets.h"
 #include "parallel.h"
@@ -28,19 +29,6 @@ constexpr double kReferencePrecision = 1e-4;
 constexpr double kGatherOfTolerance = 4e-3;
 // A reference point is on the offset when its distance to M is d within this fraction of d.
 constexpr double kReferenceSlack = 1e-9;
-
-bool segment_hits_triangle(const glm::dvec3& p, const glm::dvec3& q, const glm::dvec3& a, const glm::dvec3& b,
-                           const glm::dvec3& c)
-{
-    const glm::dvec3 n = glm::cross(b - a, c - a);
-    const double dp = glm::dot(p - a, n), dq = glm::dot(q - a, n);
-    if ((dp > 0 && dq > 0) || (dp < 0 && dq < 0) || dp == dq) return false;
-    const glm::dvec3 x = p + (dp / (dp - dq)) * (q - p);
-    // Strictly inside: touching at an edge is not a crossing.
-    const double eps = 1e-12 * glm::dot(n, n);
-    return glm::dot(glm::cross(b - a, x - a), n) > eps && glm::dot(glm::cross(c - b, x - b), n) > eps &&
-           glm::dot(glm::cross(a - c, x - c), n) > eps && dp != 0 && dq != 0;
-}
 
 } // namespace
 
@@ -73,16 +61,9 @@ size_t count_self_intersections(const Mesh& m)
                 for (uint32_t x : t)
                     for (uint32_t y : u)
                         if (x == y) return;
-                for (int k = 0; k < 3; ++k)
-                    for (int side = 0; side < 2; ++side) {
-                        const auto& s = side ? u : t;
-                        const auto& o = side ? t : u;
-                        if (segment_hits_triangle(m.positions[s[k]], m.positions[s[(k + 1) % 3]], m.positions[o[0]],
-                                                  m.positions[o[1]], m.positions[o[2]])) {
-                            ++hits[i];
-                            return;
-                        }
-                    }
+                if (triangles_cross({m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]},
+                                    {m.positions[u[0]], m.positions[u[1]], m.positions[u[2]]}))
+                    ++hits[i];
             });
         }
     });

@@ -2,6 +2,7 @@
 // classic O(n^3) minimal-area polygon triangulation (Barequet & Sharir style dynamic program).
 #include "patch_holes.h"
 
+#include "geom/intersect.h"
 #include "types/topology.h"
 
 #include <algorithm>
@@ -69,6 +70,42 @@ std::vector<std::array<uint32_t, 3>> min_area_fill(const Mesh& m, const std::vec
         stack.push_back({k, j});
     }
     return tris;
+}
+
+//! How many pairs (patch triangle, mesh or patch triangle) cross, among triangles near the patch.
+size_t crossings(const Mesh& m, const std::vector<std::array<uint32_t, 3>>& patch)
+{
+    auto corners = [&](const std::array<uint32_t, 3>& t) {
+        return std::array<glm::dvec3, 3>{m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]};
+    };
+    glm::dvec3 lo(1e300), hi(-1e300);
+    for (const auto& t : patch)
+        for (uint32_t v : t) lo = glm::min(lo, m.positions[v]), hi = glm::max(hi, m.positions[v]);
+    auto overlaps = [&](const std::array<uint32_t, 3>& t) {
+        for (int a = 0; a < 3; ++a) {
+            double tl = 1e300, th = -1e300;
+            for (uint32_t v : t) tl = std::min(tl, m.positions[v][a]), th = std::max(th, m.positions[v][a]);
+            if (th < lo[a] || tl > hi[a]) return false;
+        }
+        return true;
+    };
+    auto shares = [](const std::array<uint32_t, 3>& t, const std::array<uint32_t, 3>& u) {
+        for (uint32_t x : t)
+            for (uint32_t y : u)
+                if (x == y) return true;
+        return false;
+    };
+    std::vector<const std::array<uint32_t, 3>*> around;
+    for (const auto& t : m.triangles)
+        if (overlaps(t)) around.push_back(&t);
+    for (const auto& t : patch) around.push_back(&t);
+    size_t hits = 0;
+    for (size_t i = 0; i < patch.size(); ++i)
+        for (const auto* u : around) {
+            if (u == &patch[i] || shares(patch[i], *u)) continue;
+            hits += triangles_cross(corners(patch[i]), corners(*u));
+        }
+    return hits;
 }
 
 } // namespace
@@ -149,10 +186,28 @@ PatchResult patch_holes(const Mesh& mesh, const PatchOptions& o)
         glm::dvec3 facing(0);
         for (size_t i = 0; i < loop.size(); ++i)
             facing -= glm::cross(res.mesh.positions[loop[i]], res.mesh.positions[loop[(i + 1) % loop.size()]]);
-        auto tris = min_area_fill(res.mesh, loop, edges, facing);
-        // A twisted loop may have no triangulation that faces one way: then the plain minimal
-        // area one (measured: a centre fan crossed the surroundings more often).
-        if (tris.empty()) tris = min_area_fill(res.mesh, loop, edges, glm::dvec3(0));
+        // Candidates: minimal area facing the loop's normal, plain minimal area, a fan around
+        // the loop's centre; the one that crosses the mesh around the hole least is kept
+        // (a twisted loop may have no triangulation that faces one way).
+        std::vector<std::vector<std::array<uint32_t, 3>>> candidates = {
+            min_area_fill(res.mesh, loop, edges, facing), min_area_fill(res.mesh, loop, edges, glm::dvec3(0))};
+        glm::dvec3 centre(0);
+        for (uint32_t v : loop) centre += res.mesh.positions[v];
+        centre /= double(loop.size());
+        const auto centre_id = uint32_t(res.mesh.positions.size());
+        std::vector<std::array<uint32_t, 3>> fan;
+        for (size_t i = 0; i < loop.size(); ++i) fan.push_back({loop[(i + 1) % loop.size()], loop[i], centre_id});
+        candidates.push_back(fan);
+        res.mesh.positions.push_back(centre);
+        size_t best = candidates.size(), best_hits = ~size_t(0);
+        for (size_t c = 0; c < candidates.size(); ++c) {
+            if (candidates[c].empty()) continue;
+            const size_t hits = crossings(res.mesh, candidates[c]);
+            if (hits < best_hits) best = c, best_hits = hits;
+        }
+        if (best != 2) res.mesh.positions.pop_back(); // the centre is used by the fan only
+        if (best == candidates.size()) return false;
+        const auto tris = candidates[best];
         for (const auto& t : tris) {
             res.mesh.triangles.push_back(t);
             for (int i = 0; i < 3; ++i) edges.insert(undirected(t[i], t[(i + 1) % 3]));
