@@ -86,7 +86,19 @@ std::string OffsetStats::json() const
     return s.str();
 }
 
+SheetCloud make_sheet_cloud(const Mesh& mesh, const OffsetOptions& o)
+{
+    const CloudResult full = make_offset_cloud(mesh, o, {}, true);
+    return {full.sheets, full.stats.distance, full.stats.dense_spacing, kTrimSlackOfTolerance * full.stats.tolerance,
+            full.stats.spacing, kGatherOfPrecision * kCreasePrecisionOfTolerance * full.stats.tolerance};
+}
+
 CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Hooks& hooks)
+{
+    return make_offset_cloud(mesh, o, hooks, false);
+}
+
+CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Hooks& hooks, bool sheets_only)
 {
     CloudResult res;
     OffsetStats& st = res.stats;
@@ -117,6 +129,10 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
     const OffsetCloud& cloud = sheets.cloud;
     st.dense_points = cloud.size();
     timer.end(cloud.size(), std::to_string(cloud.size()) + " sheet points");
+    if (sheets_only) {
+        res.sheets = sheets.cloud;
+        return res;
+    }
 
     ValidMask surely;
     if (hooks.prefilter) {

@@ -42,9 +42,19 @@ struct OffsetStats {
     std::string json() const;
 };
 
+//! The sheet cloud before any trimming, with what made it (for the prefilter profile).
+struct SheetCloud {
+    OffsetCloud cloud;
+    double distance = 0, dense_spacing = 0, trim_slack = 0, spacing = 0, gather = 0;
+};
+
+//! Sampling and offset sheets only.
+SheetCloud make_sheet_cloud(const Mesh& mesh, const OffsetOptions& options);
+
 struct CloudResult {
     OrientedCloud cloud; // decimated, with normals and crease tags
     OffsetStats stats;
+    OffsetCloud sheets;  // only from make_sheet_cloud()
 };
 
 struct OffsetResult {
@@ -62,6 +72,9 @@ struct Hooks {
 //! Stages up to the uniform oriented cloud (sampling .. Poisson-disk decimation).
 //! \pre mesh is closed, 2-manifold, outward oriented   \throw InputError for bad options
 CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& options, const Hooks& hooks = {});
+
+//! make_offset_cloud(), or with \p sheets_only the stages up to the offset sheets.
+CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& options, const Hooks& hooks, bool sheets_only);
 
 //! The whole offset: cloud, interior ball pivoting, hole patching, checks.
 OffsetResult offset_mesh(const Mesh& mesh, const OffsetOptions& options, const Hooks& hooks = {});

@@ -17,7 +17,10 @@
 
 #include "cli_options.h"
 #include "pipeline.h"
+#include "index/triangle_grid.h"
 #include "render_command.h"
+#include "surfel_prefilter.h"
+#include "trim_exact.h"
 #include "error.h"
 #include "evaluate.h"
 #include "load_mesh.h"
@@ -38,6 +41,8 @@ struct Args {
     uint64_t seed = 1;
     bool json = false, force = false, no_prefilter = false, quiet = false, keep_defective = false;
     std::string shape;
+    std::string backend = "cpu";
+    int views = 6;
     std::string render, view = "iso", size = "1024x768", overlay, reference;
     bool error_map = false;
 };
@@ -221,6 +226,64 @@ int run_render(const Args& a)
     return 0;
 }
 
+int run_profile(const Args& a)
+{
+    const auto dist_arg = cli::parse_distance(a.distance, "--distance");
+    const auto tol_arg = a.tolerance.empty() ? cli::DistanceArg{1e-3, true} : cli::parse_distance(a.tolerance, "--tolerance");
+    LoadResult in = load_mesh(a.input);
+    require_closed_manifold(in.report);
+    const double diag = in.report.box.diagonal();
+    OffsetOptions o;
+    o.distance = cli::resolve_distance(dist_arg, diag, a.force, "--distance");
+    o.tolerance = cli::resolve_distance(tol_arg, diag, false, "--tolerance");
+    o.seed = a.seed;
+    const auto limit = thread_limit(a.threads);
+    const SheetCloud sc = make_sheet_cloud(in.mesh, o);
+    const TriangleGrid grid(in.mesh, sc.distance);
+    const TrimOptions rule{.distance = sc.distance, .slack = sc.trim_slack, .search = sc.spacing, .gather = sc.gather};
+    using clock = std::chrono::steady_clock;
+    auto t0 = clock::now();
+    const TrimResult truth = trim_exact(grid, sc.cloud, {}, rule);
+    const double exact_s = std::chrono::duration<double>(clock::now() - t0).count();
+    const render::SurfelResult pf = render::run_surfel_prefilter(
+        sc.cloud, {.distance = sc.distance, .spacing = sc.dense_spacing, .slack = sc.trim_slack},
+        {.backend = a.backend, .views = a.views});
+    if (!pf.outcome.error.empty()) throw InputError(ExitCode::usage, "prefilter: " + pf.outcome.error);
+    t0 = clock::now();
+    const TrimResult rest = trim_exact(grid, sc.cloud, pf.outcome.surely_valid, rule);
+    const double rest_s = std::chrono::duration<double>(clock::now() - t0).count();
+    size_t found = 0, false_pos = 0;
+    for (size_t i = 0; i < sc.cloud.size(); ++i) {
+        if (!pf.outcome.surely_valid[i]) continue;
+        if (truth.valid[i]) ++found;
+        else ++false_pos;
+    }
+    const double recall = truth.valid_count ? double(found) / double(truth.valid_count) : 1.0;
+    const double saving = exact_s - (pf.seconds + rest_s);
+    const size_t left = sc.cloud.size() - found - false_pos;
+    if (a.json) {
+        std::printf("{\"backend\": \"%s\", \"views\": %d, \"points\": %zu, \"valid_points\": %zu, \"recall\": %.6f, "
+                    "\"false_positives\": %zu, \"points_left_for_exact_trim\": %zu, \"render_s\": %.4f, \"readback_s\": 0, "
+                    "\"exact_trim_s\": %.4f, \"exact_trim_rest_s\": %.4f, \"net_saving_s\": %.4f, \"per_view\": [",
+                    pf.outcome.backend.c_str(), a.views, sc.cloud.size(), truth.valid_count, recall, false_pos, left,
+                    pf.seconds, exact_s, rest_s, saving);
+        for (size_t k = 0; k < pf.views.size(); ++k)
+            std::printf("%s{\"direction\": \"%s\", \"tested\": %zu, \"accepted\": %zu, \"seconds\": %.4f}", k ? ", " : "",
+                        pf.views[k].direction.c_str(), pf.views[k].tested, pf.views[k].accepted, pf.views[k].seconds);
+        std::printf("]}\n");
+    } else {
+        std::printf("backend %s, %d views, %zu points, %zu valid\n", pf.outcome.backend.c_str(), a.views, sc.cloud.size(),
+                    truth.valid_count);
+        for (const auto& v : pf.views)
+            std::printf("  view %s  tested %8zu  newly accepted %8zu  %.3f s\n", v.direction.c_str(), v.tested, v.accepted,
+                        v.seconds);
+        std::printf("recall %.4f   false positives %zu   left for exact trim %zu\n", recall, false_pos, left);
+        std::printf("prefilter %.3f s + exact trim of the rest %.3f s vs exact trim of all %.3f s: net saving %+.3f s\n",
+                    pf.seconds, rest_s, exact_s, saving);
+    }
+    return false_pos ? int(ExitCode::internal) : 0;
+}
+
 int run_shape(const Args& a)
 {
     check_output_path(a.output, "");
@@ -310,6 +373,19 @@ int main(int argc, char** argv)
     eval->add_flag("--json", a.json, "print JSON");
     eval->add_flag("--force", a.force, "accept a distance larger than 10x the bbox diagonal");
 
+    auto* profile = app.add_subcommand("profile-prefilter",
+                                       "Run the surfel prefilter and exact trimming on one offset cloud; report recall, false "
+                                       "positives and the time saved (exit 1 if any false positive)");
+    profile->add_option("IN", a.input, "input mesh")->required();
+    profile->add_option("-d,--distance", a.distance, "offset distance, absolute or \"2%\"")->required();
+    profile->add_option("-t,--tolerance", a.tolerance, "tolerance (default 0.1% of the diagonal)");
+    profile->add_option("--views", a.views, "6, 14 or 26 view directions");
+    profile->add_option("--backend", a.backend, "cpu (the TBB software splatter)");
+    profile->add_option("--threads", a.threads, "worker threads");
+    profile->add_option("--seed", a.seed, "sampling seed");
+    profile->add_flag("--json", a.json, "print JSON");
+    profile->add_flag("--force", a.force, "accept a distance larger than 10x the diagonal");
+
     auto* shape = app.add_subcommand("shape", "Write one of the built-in test shapes");
     std::string shape_names;
     for (const auto& n : shapes::names()) shape_names += (shape_names.empty() ? "" : ", ") + n;
@@ -338,6 +414,7 @@ int main(int argc, char** argv)
         if (cloud->parsed()) return run_cloud(a);
         if (eval->parsed()) return run_eval(a);
         if (render->parsed()) return run_render(a);
+        if (profile->parsed()) return run_profile(a);
         if (shape->parsed()) return run_shape(a);
         if (device->parsed()) return run_device(a);
     } catch (const InputError& e) {
