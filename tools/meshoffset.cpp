@@ -340,7 +340,8 @@ int main(int argc, char** argv)
     off->add_option("OUT", a.output, "output mesh; the extension picks the format")->required();
     add_offset_options(off, a);
     off->add_flag("--no-prefilter", a.no_prefilter,
-                  "trim every point exactly (the surfel prefilter is not built yet, so this is what runs)");
+                  "trim every point exactly; this is what runs today: the CPU surfel prefilter costs more than "
+                  "it saves here (see profile-prefilter) and the Vulkan one is not built");
     off->add_flag("--keep-defective", a.keep_defective, "write the result even if it fails the watertight checks");
     off->add_option("--render", a.render, "also write a PNG of the result, the input drawn inside it");
     off->add_option("--view", a.view, "view of --render: iso, x, y, z, -x, -y, -z");
