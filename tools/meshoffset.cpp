@@ -98,6 +98,14 @@ Prepared prepare_offset(const Args& a, const std::string& out_ext)
     return p;
 }
 
+//! Progress lines on a terminal unless --quiet; no prefilter (see --no-prefilter's help).
+Hooks terminal_hooks(const Args& a, TerminalProgress& progress)
+{
+    Hooks hooks;
+    hooks.progress = !a.quiet && isatty(2) ? &progress : nullptr;
+    return hooks;
+}
+
 std::unique_ptr<tbb::global_control> thread_limit(int threads)
 {
     if (threads < 0) throw InputError(ExitCode::usage, "--threads must be >= 0");
@@ -129,8 +137,7 @@ int run_offset(const Args& a)
     Prepared p = prepare_offset(a, "");
     const auto limit = thread_limit(a.threads);
     TerminalProgress progress;
-    Hooks hooks;
-    hooks.progress = !a.quiet && isatty(2) ? &progress : nullptr;
+    const Hooks hooks = terminal_hooks(a, progress);
     const OffsetResult r = offset_mesh(p.in.mesh, p.options, hooks);
     if (!a.stats.empty()) write_text_atomic(a.stats, r.stats.json());
     if (!r.ok()) {
@@ -159,8 +166,7 @@ int run_cloud(const Args& a)
     Prepared p = prepare_offset(a, "ply");
     const auto limit = thread_limit(a.threads);
     TerminalProgress progress;
-    Hooks hooks;
-    hooks.progress = !a.quiet && isatty(2) ? &progress : nullptr;
+    const Hooks hooks = terminal_hooks(a, progress);
     const CloudResult r = make_offset_cloud(p.in.mesh, p.options, hooks);
     if (!a.stats.empty()) write_text_atomic(a.stats, r.stats.json());
     write_text_atomic(a.output, cloud_ply(r.cloud));
