@@ -7,6 +7,7 @@
 #include <glm/geometric.hpp>
 
 #include "error.h"
+#include "parallel.h"
 #include "types/topology.h"
 
 namespace meshoffset {
@@ -107,25 +108,29 @@ MeshReport validate_mesh(const Mesh& mesh)
             if (e != kNone) faces.unite(f, topo.edges[e].faces[0]);
 
     // A vertex is manifold when its faces form a single fan joined through manifold edges.
-    for (size_t v = 0; v < mesh.positions.size(); ++v) {
-        const uint32_t b = topo.vertex_offsets[v], n = topo.vertex_offsets[v + 1] - b;
-        if (n == 0) continue;
-        UnionFind fan(n);
-        for (uint32_t i = 0; i < n; ++i) {
-            const uint32_t f = topo.vertex_faces[b + i];
-            for (uint32_t e : topo.face_edges[f]) {
-                if (e == kNone || topo.edges[e].face_count != 2) continue;
-                const auto& ed = topo.edges[e];
-                if (ed.v[0] != v && ed.v[1] != v) continue;
-                const uint32_t g = ed.faces[0] == f ? ed.faces[1] : ed.faces[0];
-                for (uint32_t k = 0; k < n; ++k)
-                    if (topo.vertex_faces[b + k] == g) fan.unite(i, k);
+    std::vector<uint8_t> pinched(mesh.positions.size(), 0);
+    parallel_for(mesh.positions.size(), [&](size_t vb, size_t ve) {
+        for (size_t v = vb; v < ve; ++v) {
+            const uint32_t b = topo.vertex_offsets[v], n = topo.vertex_offsets[v + 1] - b;
+            if (n == 0) continue;
+            UnionFind fan(n);
+            for (uint32_t i = 0; i < n; ++i) {
+                const uint32_t f = topo.vertex_faces[b + i];
+                for (uint32_t e : topo.face_edges[f]) {
+                    if (e == kNone || topo.edges[e].face_count != 2) continue;
+                    const auto& ed = topo.edges[e];
+                    if (ed.v[0] != v && ed.v[1] != v) continue;
+                    const uint32_t g = ed.faces[0] == f ? ed.faces[1] : ed.faces[0];
+                    for (uint32_t k = 0; k < n; ++k)
+                        if (topo.vertex_faces[b + k] == g) fan.unite(i, k);
+                }
             }
+            uint32_t roots = 0;
+            for (uint32_t i = 0; i < n; ++i) roots += fan.find(i) == i;
+            pinched[v] = roots > 1;
         }
-        uint32_t roots = 0;
-        for (uint32_t i = 0; i < n; ++i) roots += fan.find(i) == i;
-        if (roots > 1) ++r.nonmanifold_vertices;
-    }
+    });
+    for (uint8_t p : pinched) r.nonmanifold_vertices += p;
 
     std::vector<long> comp_v, comp_e, comp_f;
     std::vector<uint32_t> comp_id(mesh.triangles.size(), kNone);

@@ -1,5 +1,7 @@
 #include "types/topology.h"
 
+#include "parallel.h"
+
 #include <algorithm>
 
 namespace meshoffset {
@@ -11,21 +13,23 @@ MeshTopology build_topology(const Mesh& mesh)
     struct HalfEdge {
         uint32_t a, b, face, slot;
     };
-    std::vector<HalfEdge> half;
-    half.reserve(3 * nf);
+    // Sorting by (a, b, face, slot) -- unique keys -- makes edge numbering independent of
+    // anything but the input.
+    std::vector<std::pair<uint64_t, uint64_t>> keys;
+    keys.reserve(3 * nf);
     for (uint32_t f = 0; f < nf; ++f) {
         const auto& t = mesh.triangles[f];
         for (uint32_t i = 0; i < 3; ++i) {
             const uint32_t a = t[i], b = t[(i + 1) % 3];
-            if (a != b) half.push_back({std::min(a, b), std::max(a, b), f, i});
+            if (a != b)
+                keys.push_back({(uint64_t(std::min(a, b)) << 32) | std::max(a, b), (uint64_t(f) << 2) | i});
         }
     }
-    // Sorting by (a, b, face) makes edge numbering independent of anything but the input.
-    std::sort(half.begin(), half.end(), [](const HalfEdge& x, const HalfEdge& y) {
-        if (x.a != y.a) return x.a < y.a;
-        if (x.b != y.b) return x.b < y.b;
-        return x.face < y.face;
-    });
+    parallel_sort_pairs(keys);
+    std::vector<HalfEdge> half(keys.size());
+    for (size_t k = 0; k < keys.size(); ++k)
+        half[k] = {uint32_t(keys[k].first >> 32), uint32_t(keys[k].first), uint32_t(keys[k].second >> 2),
+                   uint32_t(keys[k].second & 3)};
     topo.face_edges.assign(nf, {kNone, kNone, kNone});
     for (size_t i = 0; i < half.size();) {
         size_t j = i;
