@@ -86,6 +86,9 @@ TEST_F(CliBadInput, EachCaseHasItsExitCode)
     expect_failure("offset " + p("cube.off") + " " + p("nodir/out.off") + " -d 0.1", ExitCode::output_path);
     expect_failure("offset " + p("cube.off") + " " + p("out.png") + " -d 0.1", ExitCode::output_path);
     expect_failure("offset " + p("cube.off") + out, ExitCode::usage);
+    expect_failure("offset " + p("cube.off") + out + " -d 0.1 --render " + p("o.png") + " --view sideways", ExitCode::usage);
+    expect_failure("render " + p("cube.off") + " " + p("o.png") + " --size 0x5", ExitCode::usage);
+    expect_failure("offset " + p("cube.off") + out + " -d 0.1 --render " + p("o.jpg"), ExitCode::output_path);
     expect_failure("frobnicate", ExitCode::usage);
 }
 

@@ -89,7 +89,10 @@ Prepared prepare_offset(const Args& a, const std::string& out_ext)
     p.options.resolution = a.resolution;
     p.options.seed = a.seed;
     check_output_path(a.output, a.input, out_ext);
-    if (!a.render.empty()) check_output_path(a.render, a.input, "png");
+    if (!a.render.empty()) {
+        check_output_path(a.render, a.input, "png");
+        cli::check_render_args(a.view, a.size);
+    }
     if (!a.stats.empty()) {
         check_output_path(a.stats, a.input, "json");
         if (std::filesystem::weakly_canonical(a.stats) == std::filesystem::weakly_canonical(a.output))
@@ -210,6 +213,7 @@ int run_render(const Args& a)
     LoadResult in = load_mesh(a.input);
     if (in.report.nonfinite_vertices) require_closed_manifold(in.report); // throws the NaN message
     check_output_path(a.output, a.input, "png");
+    cli::check_render_args(a.view, a.size);
     cli::RenderArgs ra;
     ra.view = a.view, ra.size = a.size;
     LoadResult overlay, reference;

@@ -33,11 +33,22 @@ std::string short_number(double v)
 
 } // namespace
 
+void check_render_args(const std::string& view, const std::string& size)
+{
+    static const char* const views[] = {"iso", "x", "y", "z", "-x", "-y", "-z"};
+    if (std::find(std::begin(views), std::end(views), view) == std::end(views))
+        throw InputError(ExitCode::usage, "--view must be one of iso, x, y, z, -x, -y, -z; got '" + view + "'");
+    unsigned w = 0, h = 0;
+    char tail = 0;
+    if (std::sscanf(size.c_str(), "%ux%u%c", &w, &h, &tail) != 2 || w == 0 || h == 0 || w > 8192 || h > 8192)
+        throw InputError(ExitCode::usage, "--size must be WIDTHxHEIGHT (at most 8192x8192), got '" + size + "'");
+}
+
 void render_png(const Mesh& mesh, const std::string& path, const RenderArgs& a)
 {
+    check_render_args(a.view, a.size);
     unsigned w = 0, h = 0;
-    if (std::sscanf(a.size.c_str(), "%ux%u", &w, &h) != 2 || w == 0 || h == 0 || w > 8192 || h > 8192)
-        throw InputError(ExitCode::usage, "--size must be WIDTHxHEIGHT (at most 8192x8192), got '" + a.size + "'");
+    std::sscanf(a.size.c_str(), "%ux%u", &w, &h);
     render::ImageOptions o;
     o.width = w, o.height = h, o.view = a.view, o.overlay = a.overlay;
     std::vector<glm::vec3> colors;

@@ -17,6 +17,10 @@ struct RenderArgs {
     double error_scale = 0;          // error mapped to the top colour; 0 = the largest error
 };
 
+//! \throw InputError(usage) unless \p view is one of iso, x, y, z, -x, -y, -z and \p size is
+//! WIDTHxHEIGHT within 1..8192: checked before any work is done.
+void check_render_args(const std::string& view, const std::string& size);
+
 //! Render \p mesh to the PNG \p path (written atomically). \throw InputError on failure.
 void render_png(const Mesh& mesh, const std::string& path, const RenderArgs& args);
 
