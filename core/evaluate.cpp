@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <sstream>
 
 #include <glm/geometric.hpp>
@@ -84,6 +85,22 @@ EvalResult evaluate_offset(const Mesh& input, const Mesh& offset, const EvalOpti
     r.nonmanifold_vertices = rep.nonmanifold_vertices, r.inconsistent_edges = rep.inconsistent_edges;
     r.components = rep.components, r.euler = rep.euler, r.genus = rep.genus, r.volume = rep.signed_volume;
     r.self_intersections = count_self_intersections(offset);
+    r.min_angle_deg = 180;
+    for (const auto& t : offset.triangles) {
+        const glm::dvec3 p[3] = {offset.positions[t[0]], offset.positions[t[1]], offset.positions[t[2]]};
+        double smallest = 180;
+        for (int k = 0; k < 3; ++k) {
+            const glm::dvec3 u = p[(k + 1) % 3] - p[k], v = p[(k + 2) % 3] - p[k];
+            const double lu = glm::length(u), lv = glm::length(v);
+            if (lu == 0 || lv == 0) {
+                smallest = 0;
+                continue;
+            }
+            smallest = std::min(smallest, std::acos(std::clamp(glm::dot(u, v) / (lu * lv), -1.0, 1.0)) * 180 / std::numbers::pi);
+        }
+        r.min_angle_deg = std::min(r.min_angle_deg, smallest);
+        r.slivers += smallest < kSliverAngleDeg;
+    }
 
     // Output -> true: |dist(p, M) - d| over the output's own dense samples.
     const TriangleGrid in_grid(input, d);
@@ -171,7 +188,8 @@ std::string EvalResult::json() const
       << ", \"output_samples\": " << output_samples << ", \"boundary_edges\": " << boundary_edges
       << ", \"nonmanifold_edges\": " << nonmanifold_edges << ", \"nonmanifold_vertices\": " << nonmanifold_vertices
       << ", \"inconsistent_edges\": " << inconsistent_edges << ", \"outward\": " << (volume > 0 ? "true" : "false")
-      << ", \"self_intersections\": " << self_intersections << ", \"components\": " << components
+      << ", \"self_intersections\": " << self_intersections << ", \"min_angle_deg\": " << min_angle_deg
+      << ", \"slivers\": " << slivers << ", \"components\": " << components
       << ", \"euler\": " << euler << ", \"genus\": " << genus << ", \"volume\": " << volume << "}";
     return s.str();
 }

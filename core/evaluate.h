@@ -29,11 +29,15 @@ struct EvalResult {
     size_t self_intersections = 0;    // pairs of non-adjacent triangles that cross
     size_t components = 0;
     long euler = 0, genus = -1;
+    double min_angle_deg = 0;         // smallest triangle angle (slivers and fans show here)
+    size_t slivers = 0;               // triangles with an angle below kSliverAngleDeg
     double volume = 0;
 
     double hausdorff() const { return out_to_true > true_to_out ? out_to_true : true_to_out; }
     std::string json() const;
 };
+
+inline constexpr double kSliverAngleDeg = 5;
 
 //! \pre input closed and outward oriented
 EvalResult evaluate_offset(const Mesh& input, const Mesh& offset, const EvalOptions& options);

@@ -201,6 +201,7 @@ int run_eval(const Args& a)
         std::printf("mean |dist - d|:    %.3g\n", r.mean_abs_error);
         std::printf("boundary edges:     %zu\nnon-manifold:       %zu edges, %zu vertices\n", r.boundary_edges,
                     r.nonmanifold_edges, r.nonmanifold_vertices);
+        std::printf("smallest angle:     %.2f deg (%zu triangles below %.0f deg)\n", r.min_angle_deg, r.slivers, kSliverAngleDeg);
         std::printf("orientation:        %s\nself-intersections: %zu\ncomponents:         %zu\neuler:              %ld\n",
                     r.inconsistent_edges == 0 && r.volume > 0 ? "consistent, outward" : "BROKEN",
                     r.self_intersections, r.components, r.euler);
