@@ -27,6 +27,8 @@ constexpr double kCreasePrecisionOfTolerance = 1e-3;
 // A crease point lies within the bisection precision of the boundary, so the other sheet is
 // within d + precision of it; a little more than that gathers every sheet meeting there.
 constexpr double kGatherOfPrecision = 4;
+// The last ball-pivoting pass uses this multiple of the first radius.
+constexpr double kLastBallOfFirst = 2;
 
 size_t peak_rss_kb()
 {
@@ -196,8 +198,11 @@ OffsetResult offset_mesh(const Mesh& mesh, const OffsetOptions& o, const Hooks& 
     StageTimer timer(st, hooks.progress);
 
     timer.begin("interior ball pivoting");
+    // Later passes grow the ball to twice its radius, not to 0.75 d: the large balls made big,
+    // badly placed triangles and left twisted holes (double torus: 1 crossing pair and a 20-edge
+    // hole before, none and 8 edges after); what they miss, hole patching closes better.
     const BallPivotResult bpa = ball_pivot_interior(
-        cloud.cloud, {.radius = st.ball_radius, .max_radius = kMaxBallOfDistance * st.distance, .passes = 3});
+        cloud.cloud, {.radius = st.ball_radius, .max_radius = std::min(kMaxBallOfDistance * st.distance, kLastBallOfFirst * st.ball_radius), .passes = 3});
     st.failed_edges = bpa.failed_edges;
     timer.end(bpa.mesh.num_triangles(), std::to_string(bpa.mesh.num_triangles()) + " triangles, " +
                                             std::to_string(bpa.failed_edges) + " failed edges");
