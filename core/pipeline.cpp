@@ -90,9 +90,7 @@ std::string OffsetStats::json() const
 
 SheetCloud make_sheet_cloud(const Mesh& mesh, const OffsetOptions& o)
 {
-    const CloudResult full = make_offset_cloud(mesh, o, {}, true);
-    return {full.sheets, full.stats.distance, full.stats.dense_spacing, kTrimSlackOfTolerance * full.stats.tolerance,
-            full.stats.spacing, kGatherOfPrecision * kCreasePrecisionOfTolerance * full.stats.tolerance};
+    return make_offset_cloud(mesh, o, {}, true).sheets;
 }
 
 CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Hooks& hooks)
@@ -108,6 +106,8 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
     const Spacing s = choose_spacing({.distance = o.distance, .tolerance = o.tolerance, .resolution = o.resolution});
     st.distance = s.distance, st.tolerance = s.tolerance, st.spacing = s.final, st.dense_spacing = s.dense;
     st.ball_radius = s.ball, st.spacing_capped = s.capped;
+    const double gather = kGatherOfPrecision * kCreasePrecisionOfTolerance * s.tolerance;
+    res.sheets = {{}, s.distance, s.dense, s.trim_slack, s.final, gather};
 
     timer.begin("dense sampling");
     const MeshTopology topo = build_topology(mesh);
@@ -125,14 +125,14 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
     timer.end(samples.size(), std::to_string(samples.size()) + " surface samples");
 
     timer.begin("offset sheets");
-    const SheetResult sheets =
+    SheetResult sheets =
         make_offset_sheets(mesh, topo, samples,
                            {.distance = s.distance, .spacing = s.dense, .edge_spacing = &dense_edge, .vertex_spacing = &dense_vertex});
     const OffsetCloud& cloud = sheets.cloud;
     st.dense_points = cloud.size();
     timer.end(cloud.size(), std::to_string(cloud.size()) + " sheet points");
     if (sheets_only) {
-        res.sheets = sheets.cloud;
+        res.sheets.cloud = std::move(sheets.cloud);
         return res;
     }
 
@@ -154,7 +154,6 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
 
     timer.begin("exact trim");
     const TriangleGrid grid(mesh, s.distance);
-    const double gather = kGatherOfPrecision * kCreasePrecisionOfTolerance * s.tolerance;
     const TrimResult trim = trim_exact(grid, cloud, surely,
                                        {.distance = s.distance, .slack = s.trim_slack, .search = s.final, .gather = gather});
     st.valid_points = trim.valid_count, st.near_points = trim.near_count;

@@ -54,7 +54,7 @@ SheetCloud make_sheet_cloud(const Mesh& mesh, const OffsetOptions& options);
 struct CloudResult {
     OrientedCloud cloud; // decimated, with normals and crease tags
     OffsetStats stats;
-    OffsetCloud sheets;  // only from make_sheet_cloud()
+    SheetCloud sheets;   // its cloud only with sheets_only (make_sheet_cloud)
 };
 
 struct OffsetResult {

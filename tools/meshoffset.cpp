@@ -73,17 +73,37 @@ struct Prepared {
     OffsetOptions options;
 };
 
+//! --distance and --tolerance as given: parsed before the mesh is loaded, so that a malformed
+//! number is reported first; resolved against the diagonal afterwards.
+struct Targets {
+    cli::DistanceArg distance, tolerance;
+};
+
+// The default accuracy promise, as a fraction of the bbox diagonal (offset-cloud issue §1).
+constexpr double kDefaultToleranceOfDiagonal = 1e-3;
+
+Targets parse_targets(const Args& a)
+{
+    return {cli::parse_distance(a.distance, "--distance"),
+            a.tolerance.empty() ? cli::DistanceArg{kDefaultToleranceOfDiagonal, true}
+                                : cli::parse_distance(a.tolerance, "--tolerance")};
+}
+
+//! Fills distance and tolerance of \p o in world units.
+void resolve_targets(const Targets& t, const Args& a, double diagonal, OffsetOptions& o)
+{
+    o.distance = cli::resolve_distance(t.distance, diagonal, a.force, "--distance");
+    o.tolerance = cli::resolve_distance(t.tolerance, diagonal, false, "--tolerance");
+}
+
 //! Everything an offset-like command checks before it starts work.
 Prepared prepare_offset(const Args& a, const std::string& out_ext)
 {
-    const auto dist_arg = cli::parse_distance(a.distance, "--distance");
-    const auto tol_arg = a.tolerance.empty() ? cli::DistanceArg{1e-3, true} : cli::parse_distance(a.tolerance, "--tolerance");
+    const Targets targets = parse_targets(a);
     Prepared p{load_mesh(a.input), {}};
     require_closed_manifold(p.in.report);
     if (p.in.flipped) print_warning("input was inverted (negative volume); flipped it outward");
-    const double diag = p.in.report.box.diagonal();
-    p.options.distance = cli::resolve_distance(dist_arg, diag, a.force, "--distance");
-    p.options.tolerance = cli::resolve_distance(tol_arg, diag, false, "--tolerance");
+    resolve_targets(targets, a, p.in.report.box.diagonal(), p.options);
     if (a.resolution < 0 || !std::isfinite(a.resolution))
         throw InputError(ExitCode::bad_distance, "--resolution must be a positive number");
     p.options.resolution = a.resolution;
@@ -178,16 +198,15 @@ int run_cloud(const Args& a)
 
 int run_eval(const Args& a)
 {
-    const auto dist_arg = cli::parse_distance(a.distance, "--distance");
+    const Targets targets = parse_targets(a);
     LoadResult in = load_mesh(a.input);
     require_closed_manifold(in.report);
     LoadResult off = load_mesh(a.output);
-    const double diag = in.report.box.diagonal();
-    const double d = cli::resolve_distance(dist_arg, diag, a.force, "--distance");
+    OffsetOptions o;
+    resolve_targets(targets, a, in.report.box.diagonal(), o);
     const auto limit = thread_limit(a.threads);
-    const auto tol_arg = a.tolerance.empty() ? cli::DistanceArg{1e-3, true} : cli::parse_distance(a.tolerance, "--tolerance");
-    const double t = cli::resolve_distance(tol_arg, diag, false, "--tolerance");
-    const EvalResult r = evaluate_offset(in.mesh, off.mesh, {.distance = d, .spacing = a.resolution, .tolerance = t});
+    const EvalResult r =
+        evaluate_offset(in.mesh, off.mesh, {.distance = o.distance, .spacing = a.resolution, .tolerance = o.tolerance});
     if (a.json) {
         std::printf("%s\n", r.json().c_str());
     } else {
@@ -239,14 +258,11 @@ int run_render(const Args& a)
 
 int run_profile(const Args& a)
 {
-    const auto dist_arg = cli::parse_distance(a.distance, "--distance");
-    const auto tol_arg = a.tolerance.empty() ? cli::DistanceArg{1e-3, true} : cli::parse_distance(a.tolerance, "--tolerance");
+    const Targets targets = parse_targets(a);
     LoadResult in = load_mesh(a.input);
     require_closed_manifold(in.report);
-    const double diag = in.report.box.diagonal();
     OffsetOptions o;
-    o.distance = cli::resolve_distance(dist_arg, diag, a.force, "--distance");
-    o.tolerance = cli::resolve_distance(tol_arg, diag, false, "--tolerance");
+    resolve_targets(targets, a, in.report.box.diagonal(), o);
     o.seed = a.seed;
     const auto limit = thread_limit(a.threads);
     const SheetCloud sc = make_sheet_cloud(in.mesh, o);
