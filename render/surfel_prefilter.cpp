@@ -26,54 +26,13 @@
 #include <glm/geometric.hpp>
 
 #include "parallel.h"
+#include "surfel_rule.h"
+#include "surfel_vulkan.h"
 
 namespace meshoffset::render {
 namespace {
 
-constexpr double kSurfelRadius = 2.5;     // disc radius in dense spacings (VULKAN-NOTES: >= 2.5 closes holes)
-constexpr double kPixelsPerSpacing = 2.0; // pixel = spacing / 2: a disc spans ~10 px
-constexpr double kMinFacing = 0.2;        // points more oblique than ~78 degrees are left to exact trim
-constexpr double kDepthEpsOfSlack = 0.5;  // eps_depth, below the slack as the argument needs
-constexpr int kTile = 256;                // pixels per tile edge; tiles are the parallel unit
-constexpr double kMaxPixelsPerAxis = 1 << 16;
-constexpr double kHalfDiagonal = 0.70710678118654752;
-
-struct View {
-    glm::dvec3 dir, e1, e2;
-    std::string name;
-};
-
-std::vector<View> make_views(int count)
-{
-    std::vector<glm::dvec3> dirs = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-    if (count >= 14)
-        for (int x : {-1, 1})
-            for (int y : {-1, 1})
-                for (int z : {-1, 1}) dirs.push_back(glm::normalize(glm::dvec3(x, y, z)));
-    if (count >= 26)
-        for (int a = 0; a < 3; ++a)
-            for (int s1 : {-1, 1})
-                for (int s2 : {-1, 1}) {
-                    glm::dvec3 v(0);
-                    v[(a + 1) % 3] = s1, v[(a + 2) % 3] = s2;
-                    dirs.push_back(glm::normalize(v));
-                }
-    std::vector<View> views;
-    for (const auto& d : dirs) {
-        View v;
-        v.dir = d;
-        const glm::dvec3 h = std::abs(d.x) < 0.6 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
-        v.e1 = glm::normalize(glm::cross(d, h));
-        v.e2 = glm::cross(d, v.e1);
-        char buf[64];
-        std::snprintf(buf, sizeof buf, "(%+.2f %+.2f %+.2f)", d.x, d.y, d.z);
-        v.name = buf;
-        views.push_back(v);
-    }
-    return views;
-}
-
-uint64_t sheet_key(const SheetRef& s) { return (uint64_t(s.kind) << 32) | s.entity; }
+constexpr int kTile = 256; // pixels per tile edge; tiles are the parallel unit
 
 struct Top2 {
     double v1 = -std::numeric_limits<double>::infinity(), v2 = -std::numeric_limits<double>::infinity();
@@ -95,45 +54,25 @@ struct Top2 {
 };
 
 //! One view: marks accepted points in `accept` (only ever sets to 1).
-size_t splat_view(const OffsetCloud& cloud, const View& view, double spacing, double eps, ValidMask& accept,
+size_t splat_view(const OffsetCloud& cloud, const View& view, const ViewFrame& f, double eps, ValidMask& accept,
                   size_t& tested)
 {
-    const size_t n = cloud.size();
-    const double radius = kSurfelRadius * spacing;
-    double h = spacing / kPixelsPerSpacing;
-    std::vector<uint32_t> facing;
-    double amin = 1e300, amax = -1e300, bmin = 1e300, bmax = -1e300;
-    for (uint32_t i = 0; i < n; ++i) {
-        if (glm::dot(cloud.normal[i], view.dir) <= 0) continue;
-        facing.push_back(i);
-        const double a = glm::dot(cloud.position[i], view.e1), b = glm::dot(cloud.position[i], view.e2);
-        amin = std::min(amin, a), amax = std::max(amax, a), bmin = std::min(bmin, b), bmax = std::max(bmax, b);
-    }
-    if (facing.empty()) return 0;
-    amin -= radius + h, bmin -= radius + h, amax += radius + h, bmax += radius + h;
-    h = std::max({h, (amax - amin) / kMaxPixelsPerAxis, (bmax - bmin) / kMaxPixelsPerAxis});
-    const int W = int(std::ceil((amax - amin) / h)), H = int(std::ceil((bmax - bmin) / h));
-    const int tx = (W + kTile - 1) / kTile, ty = (H + kTile - 1) / kTile;
-    const double reach = radius + h * kHalfDiagonal;
+    tested = 0;
+    if (f.facing.empty()) return 0;
+    const int tx = (f.W + kTile - 1) / kTile, ty = (f.H + kTile - 1) / kTile;
+    const double rp = f.reach_px;
 
     // Discs by tile (a disc straddling tiles is listed in each), and tested points by tile.
-    auto tile_range = [&](uint32_t i, int& x0, int& x1, int& y0, int& y1) {
-        const double a = (glm::dot(cloud.position[i], view.e1) - amin) / h, b = (glm::dot(cloud.position[i], view.e2) - bmin) / h;
-        x0 = std::max(0, int((a - reach / h) / kTile)), x1 = std::min(tx - 1, int((a + reach / h) / kTile));
-        y0 = std::max(0, int((b - reach / h) / kTile)), y1 = std::min(ty - 1, int((b + reach / h) / kTile));
-    };
-    auto own_tile = [&](uint32_t i) {
-        const int x = int((glm::dot(cloud.position[i], view.e1) - amin) / h) / kTile;
-        const int y = int((glm::dot(cloud.position[i], view.e2) - bmin) / h) / kTile;
-        return size_t(std::clamp(y, 0, ty - 1)) * tx + std::clamp(x, 0, tx - 1);
-    };
+    std::vector<Disc> disc(f.facing.size());
     std::vector<std::vector<uint32_t>> discs(size_t(tx) * ty), points(size_t(tx) * ty);
-    for (uint32_t i : facing) {
-        int x0, x1, y0, y1;
-        tile_range(i, x0, x1, y0, y1);
+    for (uint32_t k = 0; k < f.facing.size(); ++k) {
+        const Disc& d = disc[k] = disc_of(cloud, f.facing[k], view, f);
+        const int x0 = std::max(0, int((d.a - rp) / kTile)), x1 = std::min(tx - 1, int((d.a + rp) / kTile));
+        const int y0 = std::max(0, int((d.b - rp) / kTile)), y1 = std::min(ty - 1, int((d.b + rp) / kTile));
         for (int y = y0; y <= y1; ++y)
-            for (int x = x0; x <= x1; ++x) discs[size_t(y) * tx + x].push_back(i);
-        if (glm::dot(cloud.normal[i], view.dir) >= kMinFacing) points[own_tile(i)].push_back(i);
+            for (int x = x0; x <= x1; ++x) discs[size_t(y) * tx + x].push_back(k);
+        if (d.tested)
+            points[size_t(std::clamp(int(d.b) / kTile, 0, ty - 1)) * tx + std::clamp(int(d.a) / kTile, 0, tx - 1)].push_back(k);
     }
 
     std::vector<size_t> accepted_in(discs.size(), 0);
@@ -143,39 +82,30 @@ size_t splat_view(const OffsetCloud& cloud, const View& view, double spacing, do
             if (points[t].empty()) continue;
             std::fill(pix.begin(), pix.end(), Top2{});
             const int ox = int(t % tx) * kTile, oy = int(t / tx) * kTile;
-            for (uint32_t j : discs[t]) {
-                const glm::dvec3 p = cloud.position[j], nrm = cloud.normal[j];
-                const double na = glm::dot(nrm, view.e1), nb = glm::dot(nrm, view.e2), nv = glm::dot(nrm, view.dir);
-                const double a = (glm::dot(p, view.e1) - amin) / h, bb = (glm::dot(p, view.e2) - bmin) / h;
-                const double s = glm::dot(p, view.dir);
-                const double ga = -na / nv * h, gb = -nb / nv * h; // depth change per pixel
-                const double slope_bound = std::sqrt(ga * ga + gb * gb) * kHalfDiagonal;
-                const double disc_top = s + radius * std::sqrt(std::max(0.0, 1 - nv * nv));
-                const double rp = reach / h;
-                const int x0 = std::max(ox, int(std::floor(a - rp))), x1 = std::min(ox + kTile - 1, int(std::ceil(a + rp)));
-                const int y0 = std::max(oy, int(std::floor(bb - rp))), y1 = std::min(oy + kTile - 1, int(std::ceil(bb + rp)));
-                const uint64_t key = sheet_key(cloud.sheet[j]);
+            for (uint32_t k : discs[t]) {
+                const Disc& d = disc[k];
+                const int x0 = std::max(ox, int(std::floor(d.a - rp))), x1 = std::min(ox + kTile - 1, int(std::ceil(d.a + rp)));
+                const int y0 = std::max(oy, int(std::floor(d.b - rp))), y1 = std::min(oy + kTile - 1, int(std::ceil(d.b + rp)));
+                const uint64_t key = sheet_key(cloud.sheet[f.facing[k]]);
                 for (int y = y0; y <= y1; ++y)
                     for (int x = x0; x <= x1; ++x) {
-                        const double da = x + 0.5 - a, db = y + 0.5 - bb;
+                        const double da = x + 0.5 - d.a, db = y + 0.5 - d.b;
                         if (da * da + db * db > rp * rp) continue;
-                        const double top = std::min(s + ga * da + gb * db + slope_bound, disc_top);
-                        pix[size_t(y - oy) * kTile + (x - ox)].insert(top, key);
+                        pix[size_t(y - oy) * kTile + (x - ox)].insert(disc_bound(d, da, db), key);
                     }
             }
-            for (uint32_t i : points[t]) {
-                const glm::dvec3 p = cloud.position[i];
-                const int x = std::clamp(int((glm::dot(p, view.e1) - amin) / h) - ox, 0, kTile - 1);
-                const int y = std::clamp(int((glm::dot(p, view.e2) - bmin) / h) - oy, 0, kTile - 1);
+            for (uint32_t k : points[t]) {
+                const Disc& d = disc[k];
+                const uint32_t i = f.facing[k];
+                const int x = std::clamp(int(d.a) - ox, 0, kTile - 1), y = std::clamp(int(d.b) - oy, 0, kTile - 1);
                 const double front = pix[size_t(y) * kTile + x].other_than(sheet_key(cloud.sheet[i]));
-                if (glm::dot(p, view.dir) >= front - eps && !accept[i]) {
+                if (d.depth >= front - eps && !accept[i]) {
                     accept[i] = 1; // distinct i per tile: points are listed in one tile only
                     ++accepted_in[t];
                 }
             }
         }
     }, 1);
-    tested = 0;
     for (const auto& pts : points) tested += pts.size();
     size_t accepted = 0;
     for (size_t a : accepted_in) accepted += a;
@@ -188,8 +118,8 @@ SurfelResult run_surfel_prefilter(const OffsetCloud& cloud, const PrefilterReque
 {
     SurfelResult res;
     const auto t0 = std::chrono::steady_clock::now();
-    if (options.backend != "cpu") {
-        res.outcome.error = "unknown prefilter backend '" + options.backend + "' (cpu)";
+    if (options.backend != "cpu" && options.backend != "vulkan" && options.backend != "auto") {
+        res.outcome.error = "unknown prefilter backend '" + options.backend + "' (auto, vulkan or cpu)";
         return res;
     }
     if (options.views != 6 && options.views != 14 && options.views != 26) {
@@ -200,16 +130,65 @@ SurfelResult run_surfel_prefilter(const OffsetCloud& cloud, const PrefilterReque
         res.outcome.error = "prefilter needs a positive spacing and slack";
         return res;
     }
-    res.outcome.backend = "cpu splatter";
-    res.outcome.surely_valid.assign(cloud.size(), 0);
     const double eps = kDepthEpsOfSlack * request.slack;
-    for (const View& v : make_views(options.views)) {
-        const auto tv = std::chrono::steady_clock::now();
-        ViewStats vs;
-        vs.direction = v.name;
-        vs.accepted = splat_view(cloud, v, request.spacing, eps, res.outcome.surely_valid, vs.tested);
-        vs.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tv).count();
-        res.views.push_back(vs);
+    const std::vector<View> views = make_views(options.views);
+    res.outcome.surely_valid.assign(cloud.size(), 0);
+
+    // auto: Vulkan where the device is a real GPU; on lavapipe the CPU splatter, which
+    // bench/results/prefilter.md measured faster there.
+    std::unique_ptr<Context> ctx;
+    if (options.backend != "cpu") {
+        try {
+            ctx = std::make_unique<Context>();
+        } catch (const RenderError& e) {
+            if (options.backend == "vulkan") {
+                res.outcome.error = std::string("Vulkan: ") + e.what();
+                res.outcome.surely_valid.clear();
+                return res;
+            }
+        }
+        if (ctx && options.backend == "auto" && !ctx->info().is_gpu) ctx.reset();
+    }
+    if (ctx) {
+        res.outcome.backend = "vulkan: " + ctx->info().name;
+        try {
+            std::vector<uint32_t> sheet_id(cloud.size());
+            std::vector<std::pair<uint64_t, uint32_t>> keys(cloud.size());
+            for (uint32_t i = 0; i < cloud.size(); ++i) keys[i] = {sheet_key(cloud.sheet[i]), i};
+            std::sort(keys.begin(), keys.end());
+            uint32_t next = 0;
+            for (size_t k = 0; k < keys.size(); ++k) {
+                if (k && keys[k].first != keys[k - 1].first) ++next;
+                sheet_id[keys[k].second] = next;
+            }
+            VulkanSplatter splatter(*ctx, cloud.size());
+            for (const View& v : views) {
+                const auto tv = std::chrono::steady_clock::now();
+                ViewStats vs;
+                vs.direction = v.name;
+                VulkanSplatter::Times times;
+                vs.accepted = splatter.splat_view(cloud, sheet_id, v, frame_view(cloud, v, request.spacing), eps,
+                                                  res.outcome.surely_valid, vs.tested, times);
+                vs.readback_seconds = times.readback_s;
+                vs.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tv).count();
+                res.readback_seconds += vs.readback_seconds;
+                res.views.push_back(vs);
+            }
+        } catch (const RenderError& e) {
+            res = SurfelResult{};
+            res.outcome.error = std::string("Vulkan: ") + e.what();
+            return res;
+        }
+    } else {
+        res.outcome.backend = "cpu splatter";
+        for (const View& v : views) {
+            const auto tv = std::chrono::steady_clock::now();
+            ViewStats vs;
+            vs.direction = v.name;
+            vs.accepted = splat_view(cloud, v, frame_view(cloud, v, request.spacing), eps, res.outcome.surely_valid, vs.tested);
+            vs.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tv).count();
+            res.views.push_back(vs);
+        }
     }
     res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return res;

@@ -12,20 +12,20 @@
 namespace meshoffset::render {
 
 struct SurfelOptions {
-    std::string backend = "cpu"; // "cpu": the TBB software splatter
+    std::string backend = "auto"; // "vulkan" (compute shader), "cpu" (TBB splatter), "auto": vulkan on a GPU, else cpu
     int views = 6;               // 6 (+-x +-y +-z), 14 (+ the 8 cube diagonals), 26 (+ 12 edge diagonals)
 };
 
 struct ViewStats {
     std::string direction;
     size_t tested = 0, accepted = 0; // front-facing points, and those marked valid by this view
-    double seconds = 0;
+    double seconds = 0, readback_seconds = 0; // readback: Vulkan only, part of seconds
 };
 
 struct SurfelResult {
     PrefilterOutcome outcome;
     std::vector<ViewStats> views;
-    double seconds = 0;
+    double seconds = 0, readback_seconds = 0; // seconds: everything, device set-up included
 };
 
 //! \param request distance, dense spacing and the trim slack of the cloud

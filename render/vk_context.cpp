@@ -61,14 +61,15 @@ Context::Context()
         std::vector<VkQueueFamilyProperties> qs(nq);
         vkGetPhysicalDeviceQueueFamilyProperties(d, &nq, qs.data());
         for (uint32_t q = 0; q < nq; ++q)
-            if ((qs[q].queueFlags & VK_QUEUE_GRAPHICS_BIT) && device_rank(props.deviceType) < best_rank) {
+            if ((qs[q].queueFlags & VK_QUEUE_GRAPHICS_BIT) && (qs[q].queueFlags & VK_QUEUE_COMPUTE_BIT) &&
+                device_rank(props.deviceType) < best_rank) {
                 best_rank = device_rank(props.deviceType), physical_ = d, best = props, queue_family_ = q;
                 break;
             }
     }
     if (!physical_) {
         vkDestroyInstance(instance_, nullptr);
-        throw RenderError("no Vulkan device with a graphics queue");
+        throw RenderError("no Vulkan device with a graphics and compute queue");
     }
     info_.name = best.deviceName;
     info_.type = type_name(best.deviceType);
@@ -84,9 +85,7 @@ Context::Context()
     qci.queueFamilyIndex = queue_family_;
     qci.queueCount = 1;
     qci.pQueuePriorities = &priority;
-    VkPhysicalDeviceFeatures supported{}, wanted{};
-    vkGetPhysicalDeviceFeatures(physical_, &supported);
-    wanted.largePoints = supported.largePoints; // surfels use gl_PointSize
+    VkPhysicalDeviceFeatures wanted{}; // core Vulkan 1.1 only: the prefilter needs nothing optional
     VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
     dci.queueCreateInfoCount = 1;
     dci.pQueueCreateInfos = &qci;

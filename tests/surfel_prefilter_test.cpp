@@ -18,7 +18,7 @@ struct Profile {
     double recall() const { return valid ? double(found) / double(valid) : 1.0; }
 };
 
-Profile profile(const Mesh& m, double d_rel, int views)
+Profile profile(const Mesh& m, double d_rel, int views, const std::string& backend)
 {
     const double diag = bounding_box(m).diagonal();
     const SheetCloud sc = make_sheet_cloud(m, {.distance = d_rel * diag, .tolerance = 1e-3 * diag});
@@ -26,8 +26,12 @@ Profile profile(const Mesh& m, double d_rel, int views)
     const TrimResult truth =
         trim_exact(grid, sc.cloud, {}, {.distance = sc.distance, .slack = sc.trim_slack, .search = sc.spacing, .gather = sc.gather});
     const auto pf = render::run_surfel_prefilter(
-        sc.cloud, {.distance = sc.distance, .spacing = sc.dense_spacing, .slack = sc.trim_slack}, {.views = views});
+        sc.cloud, {.distance = sc.distance, .spacing = sc.dense_spacing, .slack = sc.trim_slack}, {.backend = backend, .views = views});
     EXPECT_TRUE(pf.outcome.error.empty()) << pf.outcome.error;
+    if (!pf.outcome.error.empty()) return {};
+    if (backend == "vulkan") {
+        EXPECT_EQ(pf.outcome.backend.rfind("vulkan", 0), 0u) << pf.outcome.backend;
+    }
     Profile p;
     p.valid = truth.valid_count;
     for (size_t i = 0; i < sc.cloud.size(); ++i)
@@ -35,35 +39,70 @@ Profile profile(const Mesh& m, double d_rel, int views)
     return p;
 }
 
-class PrefilterShape : public ::testing::TestWithParam<std::string> {};
+// Both backends, every shape, two distances. In CI the Vulkan one runs on lavapipe; a missing
+// device fails the test (the error check in profile()).
+class PrefilterShape : public ::testing::TestWithParam<std::tuple<std::string, std::string>> {};
 
 TEST_P(PrefilterShape, NoFalsePositivesAtTwoDistances)
 {
-    const Mesh m = shapes::by_name(GetParam());
+    const auto& [shape, backend] = GetParam();
+    const Mesh m = shapes::by_name(shape);
     for (double d : {0.02, 0.05}) {
-        const Profile p = profile(m, d, 6);
+        const Profile p = profile(m, d, 6, backend);
         EXPECT_EQ(p.false_positives, 0u) << "d = " << d;
         RecordProperty("recall_" + std::to_string(int(d * 100)), std::to_string(p.recall()));
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(Shapes, PrefilterShape, ::testing::ValuesIn(shapes::names()), [](const auto& param_info) {
-    std::string n = param_info.param;
-    for (auto& c : n) if (c == '-') c = '_';
-    return n;
-});
+INSTANTIATE_TEST_SUITE_P(Shapes, PrefilterShape,
+                         ::testing::Combine(::testing::ValuesIn(shapes::names()), ::testing::Values("cpu", "vulkan")),
+                         [](const auto& param_info) {
+                             std::string n = std::get<0>(param_info.param) + "_" + std::get<1>(param_info.param);
+                             for (auto& c : n) if (c == '-') c = '_';
+                             return n;
+                         });
 
 TEST(Prefilter, BundledPartHasNoFalsePositivesWith14Views)
 {
     const LoadResult part = load_mesh(std::string(MESHOFFSET_SOURCE_DIR) + "/samples/part.off");
-    for (double d : {0.02, 0.05}) EXPECT_EQ(profile(part.mesh, d, 14).false_positives, 0u);
+    for (const char* backend : {"cpu", "vulkan"})
+        for (double d : {0.02, 0.05}) EXPECT_EQ(profile(part.mesh, d, 14, backend).false_positives, 0u) << backend << " d = " << d;
 }
 
 TEST(Prefilter, RecallFloorOnAxisAlignedBlocks)
 {
     // Regression floor where the conservative rule has room: flat faces square to the views.
     // (Curved, finely tessellated parts get little recall: see the profile benchmark.)
-    for (const char* name : {"cube", "l-block", "staircase", "slot"}) EXPECT_GE(profile(shapes::by_name(name), 0.05, 6).recall(), 0.7) << name;
+    for (const char* backend : {"cpu", "vulkan"})
+        for (const char* name : {"cube", "l-block", "staircase", "slot"})
+            EXPECT_GE(profile(shapes::by_name(name), 0.05, 6, backend).recall(), 0.7) << name << " " << backend;
+}
+
+TEST(Prefilter, VulkanFindsWhatTheCpuSplatterFinds)
+{
+    // Same rule; the shader gives up only the float margin taken out of eps_depth.
+    const Mesh m = shapes::by_name("staircase");
+    const Profile cpu = profile(m, 0.05, 6, "cpu"), gpu = profile(m, 0.05, 6, "vulkan");
+    EXPECT_GT(cpu.found, 0u);
+    EXPECT_GE(double(gpu.found), 0.98 * double(cpu.found));
+    EXPECT_LE(gpu.found, cpu.found + cpu.found / 100);
+}
+
+TEST(Prefilter, OffsetIsTheSameWithAndWithoutIt)
+{
+    const Mesh m = shapes::by_name("l-block");
+    const double diag = bounding_box(m).diagonal();
+    const OffsetOptions o{.distance = 0.05 * diag, .tolerance = 1e-3 * diag};
+    const OffsetResult plain = offset_mesh(m, o);
+    for (const char* backend : {"cpu", "vulkan"}) {
+        const OffsetResult pre = offset_mesh(m, o, {.prefilter = render::make_surfel_prefilter({.backend = backend})});
+        EXPECT_GT(pre.stats.prefilter_valid, 0u) << backend;
+        EXPECT_EQ(pre.stats.prefilter.find("none"), std::string::npos) << pre.stats.prefilter;
+        ASSERT_EQ(pre.mesh.num_vertices(), plain.mesh.num_vertices()) << backend;
+        ASSERT_EQ(pre.mesh.num_triangles(), plain.mesh.num_triangles()) << backend;
+        for (size_t i = 0; i < plain.mesh.num_vertices(); ++i) ASSERT_EQ(pre.mesh.positions[i], plain.mesh.positions[i]);
+        for (size_t i = 0; i < plain.mesh.num_triangles(); ++i) ASSERT_EQ(pre.mesh.triangles[i], plain.mesh.triangles[i]);
+    }
 }
 
 } // namespace

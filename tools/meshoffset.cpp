@@ -41,7 +41,7 @@ struct Args {
     uint64_t seed = 1;
     bool json = false, force = false, no_prefilter = false, quiet = false, keep_defective = false;
     std::string shape;
-    std::string backend = "cpu";
+    std::string backend = "auto", prefilter = "auto";
     int views = 6;
     std::string render, view = "iso", size = "1024x768", overlay, reference;
     bool error_map = false;
@@ -121,11 +121,28 @@ Prepared prepare_offset(const Args& a, const std::string& out_ext)
     return p;
 }
 
-//! Progress lines on a terminal unless --quiet; no prefilter (see --no-prefilter's help).
+//! Progress lines on a terminal unless --quiet, and the prefilter --prefilter asks for. auto
+//! runs it only on a real GPU: on lavapipe and the CPU splatter it costs more than exact
+//! trimming saves (bench/results/prefilter.md), so there exact trimming alone is the faster way
+//! to the same output.
 Hooks terminal_hooks(const Args& a, TerminalProgress& progress)
 {
     Hooks hooks;
     hooks.progress = !a.quiet && isatty(2) ? &progress : nullptr;
+    if (a.no_prefilter) return hooks;
+    if (a.prefilter != "auto" && a.prefilter != "vulkan" && a.prefilter != "cpu")
+        throw InputError(ExitCode::usage, "--prefilter must be auto, vulkan or cpu");
+    if (a.prefilter == "auto") {
+        const auto probe = render::probe_vulkan();
+        if (!probe.ok || !probe.device.is_gpu) {
+            if (!a.quiet)
+                std::fprintf(stderr, "meshoffset: prefilter off, exact trimming only (%s)\n",
+                             probe.ok ? ("no GPU; " + probe.device.name + " is slower than exact trimming").c_str()
+                                      : ("no Vulkan device: " + probe.error).c_str());
+            return hooks;
+        }
+    }
+    hooks.prefilter = render::make_surfel_prefilter({.backend = a.prefilter == "auto" ? "vulkan" : a.prefilter});
     return hooks;
 }
 
@@ -290,13 +307,15 @@ int run_profile(const Args& a)
     const size_t left = sc.cloud.size() - found - false_pos;
     if (a.json) {
         std::printf("{\"backend\": \"%s\", \"views\": %d, \"points\": %zu, \"valid_points\": %zu, \"recall\": %.6f, "
-                    "\"false_positives\": %zu, \"points_left_for_exact_trim\": %zu, \"render_s\": %.4f, \"readback_s\": 0, "
+                    "\"false_positives\": %zu, \"points_left_for_exact_trim\": %zu, \"render_s\": %.4f, \"readback_s\": %.4f, "
                     "\"exact_trim_s\": %.4f, \"exact_trim_rest_s\": %.4f, \"net_saving_s\": %.4f, \"per_view\": [",
                     pf.outcome.backend.c_str(), a.views, sc.cloud.size(), truth.valid_count, recall, false_pos, left,
-                    pf.seconds, exact_s, rest_s, saving);
+                    pf.seconds - pf.readback_seconds, pf.readback_seconds, exact_s, rest_s, saving);
         for (size_t k = 0; k < pf.views.size(); ++k)
-            std::printf("%s{\"direction\": \"%s\", \"tested\": %zu, \"accepted\": %zu, \"seconds\": %.4f}", k ? ", " : "",
-                        pf.views[k].direction.c_str(), pf.views[k].tested, pf.views[k].accepted, pf.views[k].seconds);
+            std::printf("%s{\"direction\": \"%s\", \"tested\": %zu, \"accepted\": %zu, \"seconds\": %.4f, "
+                        "\"readback_s\": %.4f}",
+                        k ? ", " : "", pf.views[k].direction.c_str(), pf.views[k].tested, pf.views[k].accepted,
+                        pf.views[k].seconds, pf.views[k].readback_seconds);
         std::printf("]}\n");
     } else {
         std::printf("backend %s, %d views, %zu points, %zu valid\n", pf.outcome.backend.c_str(), a.views, sc.cloud.size(),
@@ -344,6 +363,10 @@ void add_offset_options(CLI::App* sub, Args& a)
     sub->add_option("--stats", a.stats, "write per-stage statistics as JSON to this file");
     sub->add_flag("--force", a.force, "accept a distance larger than 10x the bbox diagonal");
     sub->add_flag("-q,--quiet", a.quiet, "no progress lines");
+    sub->add_option("--prefilter", a.prefilter,
+                    "surfel prefilter before exact trimming: auto (Vulkan on a real GPU, otherwise off), vulkan, cpu; "
+                    "the output is the same either way, only the time differs");
+    sub->add_flag("--no-prefilter", a.no_prefilter, "trim every point exactly (same output)");
 }
 
 } // namespace
@@ -366,9 +389,6 @@ int main(int argc, char** argv)
     off->add_option("IN", a.input, "input mesh: closed, 2-manifold (.stl .obj .ply .off)")->required();
     off->add_option("OUT", a.output, "output mesh; the extension picks the format")->required();
     add_offset_options(off, a);
-    off->add_flag("--no-prefilter", a.no_prefilter,
-                  "trim every point exactly; this is what runs today: the CPU surfel prefilter costs more than "
-                  "it saves here (see profile-prefilter) and the Vulkan one is not built");
     off->add_flag("--keep-defective", a.keep_defective, "write the result even if it fails the watertight checks");
     off->add_option("--render", a.render, "also write a PNG of the result, the input drawn inside it");
     off->add_option("--view", a.view, "view of --render: iso, x, y, z, -x, -y, -z");
@@ -408,7 +428,9 @@ int main(int argc, char** argv)
     profile->add_option("-d,--distance", a.distance, "offset distance, absolute or \"2%\"")->required();
     profile->add_option("-t,--tolerance", a.tolerance, "tolerance (default 0.1% of the diagonal)");
     profile->add_option("--views", a.views, "6, 14 or 26 view directions");
-    profile->add_option("--backend", a.backend, "cpu (the TBB software splatter)");
+    profile->add_option("--backend", a.backend,
+                        "vulkan (compute shader on the Vulkan device), cpu (TBB software splatter), or auto: vulkan "
+                        "on a real GPU, cpu on lavapipe (measured faster there)");
     profile->add_option("--threads", a.threads, "worker threads");
     profile->add_option("--seed", a.seed, "sampling seed");
     profile->add_flag("--json", a.json, "print JSON");

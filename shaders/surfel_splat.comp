@@ -1,0 +1,80 @@
+#version 450
+// The surfel prefilter's visibility rule (render/surfel_prefilter.cpp) on one tile of one view,
+// in four passes over the tile's discs, each pass one dispatch:
+//   0: best1[px]  = max depth bound of any disc
+//   1: sheet1[px] = smallest sheet id among the discs reaching best1 (ties keep a defined sheet)
+//   2: best2[px]  = max depth bound of discs of sheets other than sheet1
+//   3: a tested point is accepted when its depth >= (bound of the sheets other than its own) - eps
+// If pass 1 ever found no disc equal to best1 (sheet1 stays ~0), pass 2 takes every sheet and
+// best2 = best1: the result can only lose recall, never accept more.
+// Depth bounds are stored as order-preserving uint keys, so atomicMax/atomicMin on 32-bit
+// storage buffers is all that is needed (no int64 or float atomics), and the result does not
+// depend on the order the invocations ran.
+layout(local_size_x = 64) in;
+
+layout(std430, set = 0, binding = 0) readonly buffer Geometry { vec4 geo[]; }; // 2 per disc
+layout(std430, set = 0, binding = 1) readonly buffer Meta { ivec4 meta[]; };   // pixel x, pixel y, sheet, tested
+layout(std430, set = 0, binding = 2) readonly buffer List { uint list[]; };    // the tile's discs
+layout(std430, set = 0, binding = 3) buffer Best1 { uint best1[]; };
+layout(std430, set = 0, binding = 4) buffer Sheet1 { uint sheet1[]; };
+layout(std430, set = 0, binding = 5) buffer Best2 { uint best2[]; };
+layout(std430, set = 0, binding = 6) buffer Accept { uint accept[]; };
+
+layout(push_constant) uniform Push {
+    uint pass;
+    uint count; // entries in list
+    int ox, oy; // tile origin, pixels
+    int tw, th; // tile size, pixels
+    float reach; // disc footprint radius, pixels
+    float eps;   // eps_depth less the float rounding margin (see surfel_vulkan.cpp)
+} pc;
+
+uint key_of(float f)
+{
+    uint u = floatBitsToUint(f);
+    return (u & 0x80000000u) != 0u ? ~u : (u | 0x80000000u);
+}
+
+float float_of(uint k) { return uintBitsToFloat((k & 0x80000000u) != 0u ? (k & 0x7fffffffu) : ~k); }
+
+void main()
+{
+    if (gl_GlobalInvocationID.x >= pc.count) return;
+    uint i = list[gl_GlobalInvocationID.x];
+    // geo[2i]: fractional pixel position (a, b) within the pixel meta.xy, depth s, ga;
+    // geo[2i+1]: gb, slope bound, highest depth of the disc.
+    vec4 g0 = geo[2u * i], g1 = geo[2u * i + 1u];
+    ivec4 m = meta[i];
+    int cx = m.x - pc.ox, cy = m.y - pc.oy;
+    uint sheet = uint(m.z);
+
+    if (pc.pass == 3u) {
+        if (m.w == 0 || cx < 0 || cy < 0 || cx >= pc.tw || cy >= pc.th) return;
+        uint px = uint(cy * pc.tw + cx);
+        uint front = sheet1[px] != sheet ? best1[px] : best2[px];
+        if (front == 0u || g0.z >= float_of(front) - pc.eps) accept[i] = 1u;
+        return;
+    }
+
+    int r = int(ceil(pc.reach)) + 1;
+    int x0 = max(cx - r, 0), x1 = min(cx + r, pc.tw - 1);
+    int y0 = max(cy - r, 0), y1 = min(cy + r, pc.th - 1);
+    float rr = pc.reach * pc.reach;
+    for (int y = y0; y <= y1; ++y) {
+        float db = float(y - cy) + 0.5 - g0.y;
+        for (int x = x0; x <= x1; ++x) {
+            float da = float(x - cx) + 0.5 - g0.x;
+            if (da * da + db * db > rr) continue;
+            precise float bound = min(g0.z + g0.w * da + g1.x * db + g1.y, g1.z);
+            uint k = key_of(bound);
+            uint px = uint(y * pc.tw + x);
+            if (pc.pass == 0u) {
+                atomicMax(best1[px], k);
+            } else if (pc.pass == 1u) {
+                if (k == best1[px]) atomicMin(sheet1[px], sheet);
+            } else if (sheet != sheet1[px]) {
+                atomicMax(best2[px], k);
+            }
+        }
+    }
+}
