@@ -25,6 +25,7 @@ namespace {
 constexpr uint32_t kTileEdge = 2048; // pixels; three uint maps of 16 MiB each
 constexpr uint32_t kGroup = 64;      // local_size_x of the shader
 constexpr double kMarginOfEpsMax = 0.5;
+constexpr uint32_t kBindings = 8;
 
 struct Push {
     uint32_t pass, count;
@@ -45,7 +46,7 @@ double seconds_since(std::chrono::steady_clock::time_point t)
 struct VulkanSplatter::Impl {
     Context& ctx;
     size_t capacity;
-    Buffer geo, meta, list, best1, sheet1, best2, accept;
+    Buffer geo0, geo1, meta, list, best1, sheet1, best2, accept;
     VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
     VkPipelineLayout layout = VK_NULL_HANDLE;
     VkPipeline pipeline = VK_NULL_HANDLE;
@@ -56,10 +57,11 @@ struct VulkanSplatter::Impl {
     {
         const VkDeviceSize limit = ctx.limits().maxStorageBufferRange;
         const VkDeviceSize pixels = VkDeviceSize(kTileEdge) * kTileEdge;
-        if (capacity * 32 > limit || pixels * 4 > limit)
+        if (capacity * 16 > limit || pixels * 4 > limit)
             throw RenderError("cloud of " + std::to_string(n) + " points exceeds the device's storage buffer range (" +
                               std::to_string(limit >> 20) + " MiB)");
-        geo = Buffer(ctx, capacity * 32, kStorage, kHost);
+        geo0 = Buffer(ctx, capacity * 16, kStorage, kHost);
+        geo1 = Buffer(ctx, capacity * 16, kStorage, kHost);
         meta = Buffer(ctx, capacity * 16, kStorage, kHost);
         list = Buffer(ctx, capacity * 4, kStorage, kHost);
         accept = Buffer(ctx, capacity * 4, kStorage, kHost);
@@ -68,11 +70,11 @@ struct VulkanSplatter::Impl {
         best2 = Buffer(ctx, pixels * 4, kStorage, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
         const VkDevice d = ctx.device();
 
-        VkDescriptorSetLayoutBinding bindings[7];
-        for (uint32_t b = 0; b < 7; ++b)
+        VkDescriptorSetLayoutBinding bindings[kBindings];
+        for (uint32_t b = 0; b < kBindings; ++b)
             bindings[b] = {b, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
         VkDescriptorSetLayoutCreateInfo sli{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-        sli.bindingCount = 7;
+        sli.bindingCount = kBindings;
         sli.pBindings = bindings;
         VK_CHECK(vkCreateDescriptorSetLayout(d, &sli, nullptr, &set_layout));
         VkPushConstantRange range{VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(Push)};
@@ -94,7 +96,7 @@ struct VulkanSplatter::Impl {
         vkDestroyShaderModule(d, module, nullptr);
         vk_check(r, "vkCreateComputePipelines");
 
-        VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 7};
+        VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kBindings};
         VkDescriptorPoolCreateInfo dpi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
         dpi.maxSets = 1;
         dpi.poolSizeCount = 1;
@@ -105,10 +107,10 @@ struct VulkanSplatter::Impl {
         ai.descriptorSetCount = 1;
         ai.pSetLayouts = &set_layout;
         VK_CHECK(vkAllocateDescriptorSets(d, &ai, &set));
-        const Buffer* buffers[7] = {&geo, &meta, &list, &best1, &sheet1, &best2, &accept};
-        VkDescriptorBufferInfo infos[7];
-        VkWriteDescriptorSet writes[7];
-        for (uint32_t b = 0; b < 7; ++b) {
+        const Buffer* buffers[kBindings] = {&geo0, &geo1, &meta, &list, &best1, &sheet1, &best2, &accept};
+        VkDescriptorBufferInfo infos[kBindings];
+        VkWriteDescriptorSet writes[kBindings];
+        for (uint32_t b = 0; b < kBindings; ++b) {
             infos[b] = {buffers[b]->buffer, 0, VK_WHOLE_SIZE};
             writes[b] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
             writes[b].dstSet = set;
@@ -117,7 +119,7 @@ struct VulkanSplatter::Impl {
             writes[b].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
             writes[b].pBufferInfo = &infos[b];
         }
-        vkUpdateDescriptorSets(d, 7, writes, 0, nullptr);
+        vkUpdateDescriptorSets(d, kBindings, writes, 0, nullptr);
     }
 
     ~Impl()
@@ -159,7 +161,7 @@ size_t VulkanSplatter::splat_view(const OffsetCloud& cloud, const std::vector<ui
         throw RenderError("float depth precision (" + std::to_string(margin) + ") too coarse for eps_depth " +
                           std::to_string(eps) + " at this size and tolerance");
 
-    std::vector<float> geo(8 * n);
+    std::vector<float> geo0(4 * n), geo1(4 * n);
     std::vector<int32_t> meta(4 * n);
     const int tx = int((f.W + kTileEdge - 1) / kTileEdge), ty = int((f.H + kTileEdge - 1) / kTileEdge);
     std::vector<std::vector<uint32_t>> lists(size_t(tx) * ty);
@@ -168,9 +170,10 @@ size_t VulkanSplatter::splat_view(const OffsetCloud& cloud, const std::vector<ui
     for (size_t k = 0; k < n; ++k) {
         const Disc& d = discs[k];
         const double fa = std::floor(d.a), fb = std::floor(d.b);
-        const float g[8] = {float(d.a - fa), float(d.b - fb), float(d.s0 - mid), float(d.ga),
-                            float(d.gb),     float(d.slope),  float(d.top - mid), 0.f};
-        std::memcpy(&geo[8 * k], g, sizeof g);
+        const float g0[4] = {float(d.a - fa), float(d.b - fb), float(d.s0 - mid), float(d.ga)};
+        const float g1[4] = {float(d.gb), float(d.slope), float(d.top - mid), 0.f};
+        std::memcpy(&geo0[4 * k], g0, sizeof g0);
+        std::memcpy(&geo1[4 * k], g1, sizeof g1);
         meta[4 * k] = int32_t(fa), meta[4 * k + 1] = int32_t(fb);
         meta[4 * k + 2] = int32_t(sheet_id[f.facing[k]]), meta[4 * k + 3] = d.tested;
         const int x0 = std::max(0, int((d.a - rp) / kTileEdge)), x1 = std::min(tx - 1, int((d.a + rp) / kTileEdge));
@@ -179,7 +182,8 @@ size_t VulkanSplatter::splat_view(const OffsetCloud& cloud, const std::vector<ui
             for (int x = x0; x <= x1; ++x) lists[size_t(y) * tx + x].push_back(uint32_t(k));
         if (d.tested) has_point[size_t(std::min(ty - 1, int(fb) / int(kTileEdge))) * tx + std::min(tx - 1, int(fa) / int(kTileEdge))] = 1;
     }
-    im.geo.upload(geo.data(), geo.size() * sizeof(float));
+    im.geo0.upload(geo0.data(), geo0.size() * sizeof(float));
+    im.geo1.upload(geo1.data(), geo1.size() * sizeof(float));
     im.meta.upload(meta.data(), meta.size() * sizeof(int32_t));
 
     const VkDeviceSize pixels = VkDeviceSize(kTileEdge) * kTileEdge * 4;

@@ -12,13 +12,15 @@
 // depend on the order the invocations ran.
 layout(local_size_x = 64) in;
 
-layout(std430, set = 0, binding = 0) readonly buffer Geometry { vec4 geo[]; }; // 2 per disc
-layout(std430, set = 0, binding = 1) readonly buffer Meta { ivec4 meta[]; };   // pixel x, pixel y, sheet, tested
-layout(std430, set = 0, binding = 2) readonly buffer List { uint list[]; };    // the tile's discs
-layout(std430, set = 0, binding = 3) buffer Best1 { uint best1[]; };
-layout(std430, set = 0, binding = 4) buffer Sheet1 { uint sheet1[]; };
-layout(std430, set = 0, binding = 5) buffer Best2 { uint best2[]; };
-layout(std430, set = 0, binding = 6) buffer Accept { uint accept[]; };
+// Two geometry arrays rather than one of pairs: lavapipe caps a storage buffer at 128 MiB.
+layout(std430, set = 0, binding = 0) readonly buffer Geometry0 { vec4 geo0[]; };
+layout(std430, set = 0, binding = 1) readonly buffer Geometry1 { vec4 geo1[]; };
+layout(std430, set = 0, binding = 2) readonly buffer Meta { ivec4 meta[]; }; // pixel x, pixel y, sheet, tested
+layout(std430, set = 0, binding = 3) readonly buffer List { uint list[]; };  // the tile's discs
+layout(std430, set = 0, binding = 4) buffer Best1 { uint best1[]; };
+layout(std430, set = 0, binding = 5) buffer Sheet1 { uint sheet1[]; };
+layout(std430, set = 0, binding = 6) buffer Best2 { uint best2[]; };
+layout(std430, set = 0, binding = 7) buffer Accept { uint accept[]; };
 
 layout(push_constant) uniform Push {
     uint pass;
@@ -41,9 +43,9 @@ void main()
 {
     if (gl_GlobalInvocationID.x >= pc.count) return;
     uint i = list[gl_GlobalInvocationID.x];
-    // geo[2i]: fractional pixel position (a, b) within the pixel meta.xy, depth s, ga;
-    // geo[2i+1]: gb, slope bound, highest depth of the disc.
-    vec4 g0 = geo[2u * i], g1 = geo[2u * i + 1u];
+    // geo0: fractional pixel position (a, b) within the pixel meta.xy, depth s0, ga;
+    // geo1: gb, slope bound, highest depth of the disc.
+    vec4 g0 = geo0[i], g1 = geo1[i];
     ivec4 m = meta[i];
     int cx = m.x - pc.ox, cy = m.y - pc.oy;
     uint sheet = uint(m.z);

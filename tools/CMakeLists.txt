@@ -1,3 +1,3 @@
-add_executable(meshoffset meshoffset.cpp cli_options.cpp image_io.cpp render_command.cpp)
+add_executable(meshoffset meshoffset.cpp batch.cpp cli_options.cpp image_io.cpp render_command.cpp)
 target_link_libraries(meshoffset PRIVATE meshoffset_core meshoffset_render TBB::tbb ZLIB::ZLIB)
 meshoffset_warnings(meshoffset)

@@ -19,6 +19,7 @@
 #include "pipeline.h"
 #include "index/triangle_grid.h"
 #include "render_command.h"
+#include "batch.h"
 #include "surfel_prefilter.h"
 #include "trim_exact.h"
 #include "error.h"
@@ -442,6 +443,29 @@ int main(int argc, char** argv)
     shape->add_option("NAME", a.shape, "one of: " + shape_names)->required();
     shape->add_option("OUT", a.output, "output mesh")->required();
 
+    batch::Options bo;
+    std::string shard;
+    auto* bat = app.add_subcommand(
+        "batch", "Offset every part of a manifest, each in its own process; resumable and shardable.\n"
+                 "MANIFEST is CSV: input, distance[, tolerance[, output name]] per line (distance absolute or \"2%\";\n"
+                 "relative inputs are found from the manifest's folder; # comments and an 'input,...' header are\n"
+                 "skipped). Prints one JSON line per part, a table at the end, writes OUT_DIR/summary.jsonl;\n"
+                 "exit 0 if every part is ok, 10 if some failed. Per-part logs and summaries: OUT_DIR/.batch/.");
+    bat->add_option("MANIFEST", bo.manifest, "the CSV manifest")->required();
+    bat->add_option("--out-dir", bo.out_dir, "folder for the results (created)")->required();
+    bat->add_option("--jobs", bo.jobs, "parts run at once (default 1); each gets cores/jobs threads");
+    bat->add_option("--shard", shard,
+                    "I/N: take the parts whose index modulo N is I (0 <= I < N), for job arrays; the summary "
+                    "is then summary.I-of-N.jsonl");
+    bat->add_flag("--resume", bo.resume,
+                  "skip parts whose output and summary exist and match the manifest line and the input's bytes");
+    bat->add_flag("--eval", bo.eval, "run the evaluator on each result and put its figures in the summary");
+    bat->add_flag("--render", bo.render, "write a PNG of each result next to it");
+    bat->add_option("--part-timeout", bo.part_timeout, "seconds a part may take (offset and eval); 0 = no limit");
+    bat->add_option("--part-memory", bo.part_memory, "MiB of address space a part may use; 0 = no limit");
+    bat->add_option("--threads", bo.threads, "threads per part (default: cores / jobs)");
+    bat->add_flag("-q,--quiet", bo.quiet, "no JSON lines or table");
+
     auto* device = app.add_subcommand("device", "Print the Vulkan device the prefilter and renders use");
     device->add_flag("--json", a.json, "print JSON");
 
@@ -467,6 +491,11 @@ int main(int argc, char** argv)
         if (profile->parsed()) return run_profile(a);
         if (shape->parsed()) return run_shape(a);
         if (device->parsed()) return run_device(a);
+        if (bat->parsed()) {
+            if (!shard.empty()) batch::parse_shard(shard, bo.shard, bo.shards);
+            bo.self = std::filesystem::read_symlink("/proc/self/exe").string();
+            return batch::run(bo);
+        }
     } catch (const InputError& e) {
         std::fprintf(stderr, "meshoffset: %s\n", e.what());
         return int(e.code());
