@@ -1,0 +1,6 @@
+# Built only with -DMESHOFFSET_BENCH=ON (scripts/install-bench-deps.sh installs what it needs).
+list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB /usr/local/lib/cmake/OpenVDB)
+find_package(OpenVDB REQUIRED COMPONENTS openvdb)
+add_executable(vdb_offset vdb_offset.cpp)
+target_link_libraries(vdb_offset PRIVATE meshoffset_core OpenVDB::openvdb)
+meshoffset_warnings(vdb_offset)
