@@ -149,7 +149,11 @@ def main():
     ap.add_argument("--models", nargs="*", default=None)
     ap.add_argument("--distances", nargs="*", type=float, default=[1, 2, 5])
     ap.add_argument("--no-scaling", action="store_true")
+    ap.add_argument("--page-only", action="store_true", help="rewrite docs/benchmarks.md from the recorded JSON")
     args = ap.parse_args()
+    if args.page_only:
+        write_page(json.load(open(os.path.join(ROOT, "bench/results/vdb-compare.json"))))
+        return
     models = args.models or [os.path.join(ROOT, "samples/part.off")] + sorted(
         os.path.join(ROOT, "../shared/models", f) for f in os.listdir(os.path.join(ROOT, "../shared/models"))
         if f.endswith((".off", ".obj")))
@@ -202,7 +206,8 @@ def render_images(model, tmp):
         src = os.path.join(tmp, f"show-{tag}.ply")
         if os.path.exists(src):
             subprocess.run([MESHOFFSET, "render", src, os.path.join(img, f"bench-{tag}-error.png"), "--error-map",
-                            "--reference", model, "--distance", "2%", "--size", "800x600"], check=True)
+                            "--reference", model, "--distance", "2%", "--size", "800x600", "--scale", "0.2%"],
+                           check=True)
 
 
 def write_page(r):
@@ -239,6 +244,19 @@ def write_page(r):
         cr = m["crease_rel"] / max(o["eval"]["crease_error_rel"], 1e-12)
         L.append(f"| {c['model']} | {c['d_pct']:g}% | {o['eval']['hausdorff_rel']:.2e} | {m['seconds'] / o['seconds']:.2f} | "
                  f"{m['rss_mb'] / o['rss_mb']:.2f} | {m['triangles'] / o['triangles']:.1f} | {cr:.1f} | {m['note']} |")
+    L += ["", "## Against the targets", "", "Cases meeting each target of the benchmark issue (at matched Hausdorff):", ""]
+    cases = r["cases"]
+    def count(pred):
+        return f"{sum(1 for c in cases if pred(c))} of {len(cases)}"
+    o_ = lambda c: c["ours"]
+    L.append("- closed, manifold, no self-intersections (ours): " + count(
+        lambda c: o_(c)["eval"]["boundary_edges"] == 0 and o_(c)["eval"]["nonmanifold_edges"] == 0
+        and o_(c)["eval"]["self_intersections"] == 0))
+    L.append("- crease error at least 5x smaller: " + count(
+        lambda c: c["matched"]["crease_rel"] >= 5 * max(o_(c)["eval"]["crease_error_rel"], 1e-12)))
+    L.append("- at least 5x faster: " + count(lambda c: c["matched"]["seconds"] >= 5 * o_(c)["seconds"]))
+    L.append("- at most a fifth of the peak memory: " + count(lambda c: c["matched"]["rss_mb"] >= 5 * o_(c)["rss_mb"]))
+    L.append("- at most a tenth of the faces: " + count(lambda c: c["matched"]["triangles"] >= 10 * o_(c)["triangles"]))
     if r["scaling"]:
         L += ["", "## Scaling (the paper's Fig. 7)", "",
               "The bundled part at fixed absolute d (2% of its diagonal) and t (1e-3 of it): scaled up (size) with",
@@ -257,8 +275,11 @@ def write_page(r):
         two = {(s["kind"], s["value"]): s["seconds"] for s in r["scaling"] if s["threads"] == 2}
         L.append("- 2-thread speed-up: " + ", ".join(f"{k[0]} {k[1]}: {one[k] / two[k]:.2f}x" for k in one if k in two))
     L += ["", "## Pictures", "",
-          "Distance error per face (blue 0, red the largest shown) of the bundled part at d = 2%: meshoffset,",
-          "then OpenVDB at voxel d/8 (1/400 of the diagonal).", "",
+          "Distance error per face of the bundled part at d = 2%, one colour scale for both (blue 0, red",
+          "2e-3 of the diagonal): meshoffset,",
+          "then OpenVDB at voxel d/8 (1/400 of the diagonal). The map colours each face by its centre's",
+          "distance error, so the baseline's rounded creases show only as thin strips along them; its",
+          "Hausdorff comes from the true crease lying far from its surface.", "",
           "![meshoffset](images/bench-ours-error.png)", "![OpenVDB at d/8](images/bench-vdb-error.png)", ""]
     open(os.path.join(ROOT, "docs/benchmarks.md"), "w").write("\n".join(L))
 
