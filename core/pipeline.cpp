@@ -139,7 +139,8 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
     ValidMask surely;
     if (hooks.prefilter) {
         timer.begin("surfel prefilter");
-        PrefilterOutcome pf = hooks.prefilter(cloud, {.distance = s.distance, .spacing = s.dense, .slack = s.trim_slack});
+        PrefilterOutcome pf = hooks.prefilter(
+            cloud, {.distance = s.distance, .spacing = s.dense, .slack = s.trim_slack, .mesh = &mesh, .topology = &topo});
         if (pf.error.empty() && pf.surely_valid.size() == cloud.size()) {
             surely = std::move(pf.surely_valid);
             st.prefilter = pf.backend;

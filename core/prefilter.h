@@ -7,6 +7,8 @@
 #include <string>
 
 #include "types/clouds.h"
+#include "types/mesh.h"
+#include "types/topology.h"
 
 namespace meshoffset {
 
@@ -14,6 +16,9 @@ struct PrefilterRequest {
     double distance = 0; // d, world units
     double spacing = 0;  // dense cloud spacing, world units
     double slack = 0;    // trim slack: an accepted point must have dist >= d - slack
+    // The input, for the sheets' exact extents (discs are clipped to them); may be null.
+    const Mesh* mesh = nullptr;
+    const MeshTopology* topology = nullptr;
 };
 
 struct PrefilterOutcome {

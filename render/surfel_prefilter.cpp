@@ -54,8 +54,8 @@ struct Top2 {
 };
 
 //! One view: marks accepted points in `accept` (only ever sets to 1).
-size_t splat_view(const OffsetCloud& cloud, const View& view, const ViewFrame& f, double eps, ValidMask& accept,
-                  size_t& tested)
+size_t splat_view(const OffsetCloud& cloud, const View& view, const ViewFrame& f, const SheetIds& ids,
+                  const std::vector<Extent>& extent, double eps, ValidMask& accept, size_t& tested)
 {
     tested = 0;
     if (f.facing.empty()) return 0;
@@ -86,11 +86,12 @@ size_t splat_view(const OffsetCloud& cloud, const View& view, const ViewFrame& f
                 const Disc& d = disc[k];
                 const int x0 = std::max(ox, int(std::floor(d.a - rp))), x1 = std::min(ox + kTile - 1, int(std::ceil(d.a + rp)));
                 const int y0 = std::max(oy, int(std::floor(d.b - rp))), y1 = std::min(oy + kTile - 1, int(std::ceil(d.b + rp)));
-                const uint64_t key = sheet_key(cloud.sheet[f.facing[k]]);
+                const uint32_t key = ids.id[f.facing[k]];
+                const Extent& clip = extent[key];
                 for (int y = y0; y <= y1; ++y)
                     for (int x = x0; x <= x1; ++x) {
                         const double da = x + 0.5 - d.a, db = y + 0.5 - d.b;
-                        if (da * da + db * db > rp * rp) continue;
+                        if (da * da + db * db > rp * rp || !clip.contains(x + 0.5, y + 0.5)) continue;
                         pix[size_t(y - oy) * kTile + (x - ox)].insert(disc_bound(d, da, db), key);
                     }
             }
@@ -98,7 +99,7 @@ size_t splat_view(const OffsetCloud& cloud, const View& view, const ViewFrame& f
                 const Disc& d = disc[k];
                 const uint32_t i = f.facing[k];
                 const int x = std::clamp(int(d.a) - ox, 0, kTile - 1), y = std::clamp(int(d.b) - oy, 0, kTile - 1);
-                const double front = pix[size_t(y) * kTile + x].other_than(sheet_key(cloud.sheet[i]));
+                const double front = pix[size_t(y) * kTile + x].other_than(ids.id[i]);
                 if (d.depth >= front - eps && !accept[i]) {
                     accept[i] = 1; // distinct i per tile: points are listed in one tile only
                     ++accepted_in[t];
@@ -133,6 +134,11 @@ SurfelResult run_surfel_prefilter(const OffsetCloud& cloud, const PrefilterReque
     const double eps = kDepthEpsOfSlack * request.slack;
     const std::vector<View> views = make_views(options.views);
     res.outcome.surely_valid.assign(cloud.size(), 0);
+    const SheetIds ids = dense_sheet_ids(cloud);
+    auto extents = [&](const View& v, const ViewFrame& frame) {
+        return sheet_extents(ids, request.mesh, request.topology, request.distance, request.spacing / request.distance, v,
+                             frame);
+    };
 
     // auto: Vulkan where the device is a real GPU; on lavapipe the CPU splatter, which
     // bench/results/prefilter.md measured faster there.
@@ -152,23 +158,15 @@ SurfelResult run_surfel_prefilter(const OffsetCloud& cloud, const PrefilterReque
     if (ctx) {
         res.outcome.backend = "vulkan: " + ctx->info().name;
         try {
-            std::vector<uint32_t> sheet_id(cloud.size());
-            std::vector<std::pair<uint64_t, uint32_t>> keys(cloud.size());
-            for (uint32_t i = 0; i < cloud.size(); ++i) keys[i] = {sheet_key(cloud.sheet[i]), i};
-            std::sort(keys.begin(), keys.end());
-            uint32_t next = 0;
-            for (size_t k = 0; k < keys.size(); ++k) {
-                if (k && keys[k].first != keys[k - 1].first) ++next;
-                sheet_id[keys[k].second] = next;
-            }
-            VulkanSplatter splatter(*ctx, cloud.size());
+            VulkanSplatter splatter(*ctx, cloud.size(), ids.sheet.size());
             for (const View& v : views) {
                 const auto tv = std::chrono::steady_clock::now();
                 ViewStats vs;
                 vs.direction = v.name;
                 VulkanSplatter::Times times;
-                vs.accepted = splatter.splat_view(cloud, sheet_id, v, frame_view(cloud, v, request.spacing), eps,
-                                                  res.outcome.surely_valid, vs.tested, times);
+                const ViewFrame frame = frame_view(cloud, v, request.spacing);
+                vs.accepted = splatter.splat_view(cloud, ids, extents(v, frame), v, frame, eps, res.outcome.surely_valid,
+                                                  vs.tested, times);
                 vs.readback_seconds = times.readback_s;
                 vs.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tv).count();
                 res.readback_seconds += vs.readback_seconds;
@@ -185,7 +183,8 @@ SurfelResult run_surfel_prefilter(const OffsetCloud& cloud, const PrefilterReque
             const auto tv = std::chrono::steady_clock::now();
             ViewStats vs;
             vs.direction = v.name;
-            vs.accepted = splat_view(cloud, v, frame_view(cloud, v, request.spacing), eps, res.outcome.surely_valid, vs.tested);
+            const ViewFrame frame = frame_view(cloud, v, request.spacing);
+            vs.accepted = splat_view(cloud, v, frame, ids, extents(v, frame), eps, res.outcome.surely_valid, vs.tested);
             vs.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tv).count();
             res.views.push_back(vs);
         }

@@ -4,6 +4,7 @@
 // a disc whose per-pixel depth upper bound is `disc_bound()`.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -12,6 +13,8 @@
 #include <glm/geometric.hpp>
 
 #include "types/clouds.h"
+#include "types/mesh.h"
+#include "types/topology.h"
 
 namespace meshoffset::render {
 
@@ -119,5 +122,151 @@ inline Disc disc_of(const OffsetCloud& cloud, uint32_t j, const View& view, cons
 inline double disc_bound(const Disc& d, double da, double db) { return std::min(d.s0 + d.ga * da + d.gb * db + d.slope, d.top); }
 
 inline uint64_t sheet_key(const SheetRef& s) { return (uint64_t(s.kind) << 32) | s.entity; }
+
+//! Dense 32-bit sheet ids: id[i] for each point, and the sheet of each id.
+struct SheetIds {
+    std::vector<uint32_t> id;
+    std::vector<SheetRef> sheet;
+};
+
+inline SheetIds dense_sheet_ids(const OffsetCloud& cloud)
+{
+    SheetIds r;
+    r.id.resize(cloud.size());
+    std::vector<std::pair<uint64_t, uint32_t>> keys(cloud.size());
+    for (uint32_t i = 0; i < cloud.size(); ++i) keys[i] = {sheet_key(cloud.sheet[i]), i};
+    std::sort(keys.begin(), keys.end());
+    for (size_t k = 0; k < keys.size(); ++k) {
+        if (k == 0 || keys[k].first != keys[k - 1].first) r.sheet.push_back(cloud.sheet[keys[k].second]);
+        r.id[keys[k].second] = uint32_t(r.sheet.size() - 1);
+    }
+    return r;
+}
+
+// Discs are clipped to their sheet's exact extent: the part of the sheet where it can be the
+// offset surface O. A point q of O on a plane sheet lies on the face moved by d; on a cylinder
+// sheet its direction from the edge lies in the wedge of the two face normals (q's foot is on
+// the edge and q - foot is in the normal cone there). The argument at the top of
+// surfel_prefilter.cpp needs only discs over the pixel of such a q, and that pixel's square
+// meets the extent's projection; so a pixel whose centre is within half a pixel diagonal of
+// the projected extent keeps the disc, any other drops it. Without the clip a disc stands
+// above a neighbouring sheet near every junction and costs that sheet its recall. A sphere
+// sheet's extent is the cap its samples were made on (offset_sheets.cpp: around the mean
+// normal, out to the farthest face normal plus `widen`), which holds the vertex's normal cone.
+constexpr int kClipEdges = 10;
+constexpr double kClipGrowth = kHalfDiagonal + 0.05; // + float rounding of the Vulkan test (< 0.01 px)
+
+//! Convex polygon in pixel coordinates: inside iff nx x + ny y + c >= 0 for every edge.
+struct Extent {
+    std::array<std::array<double, 3>, kClipEdges> edge{};
+    int edges = 0; // 0: not clipped
+    bool contains(double x, double y) const
+    {
+        for (int k = 0; k < edges; ++k)
+            if (edge[k][0] * x + edge[k][1] * y + edge[k][2] < 0) return false;
+        return true;
+    }
+};
+
+inline Extent extent_of_points(std::vector<std::array<double, 2>> pts)
+{
+    // Andrew's monotone chain, counter-clockwise, collinear points dropped.
+    std::sort(pts.begin(), pts.end());
+    auto cross = [](const std::array<double, 2>& o, const std::array<double, 2>& a, const std::array<double, 2>& b) {
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+    };
+    std::vector<std::array<double, 2>> hull(2 * pts.size());
+    size_t k = 0;
+    for (size_t i = 0; i < pts.size(); ++i) {
+        while (k >= 2 && cross(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
+        hull[k++] = pts[i];
+    }
+    for (size_t i = pts.size() - 1, t = k + 1; i-- > 0;) {
+        while (k >= t && cross(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
+        hull[k++] = pts[i];
+    }
+    hull.resize(k > 0 ? k - 1 : 0);
+    Extent e;
+    if (hull.size() < 3 || hull.size() > size_t(kClipEdges)) return e; // degenerate seen edge-on: no clip
+    for (size_t i = 0; i < hull.size(); ++i) {
+        const auto& p = hull[i];
+        const auto& q = hull[(i + 1) % hull.size()];
+        const double dx = q[0] - p[0], dy = q[1] - p[1], len = std::hypot(dx, dy);
+        if (!(len > 0)) return Extent{};
+        const double nx = -dy / len, ny = dx / len;
+        e.edge[i] = {nx, ny, -(nx * p[0] + ny * p[1]) + kClipGrowth};
+    }
+    e.edges = int(hull.size());
+    return e;
+}
+
+//! The extent of every sheet in one view; empty (no clipping) without a mesh.
+inline std::vector<Extent> sheet_extents(const SheetIds& ids, const Mesh* mesh, const MeshTopology* topo, double d,
+                                         double widen, const View& view, const ViewFrame& f)
+{
+    std::vector<Extent> ext(ids.sheet.size());
+    if (!mesh || !topo || f.h <= 0) return ext;
+    auto px = [&](const glm::dvec3& p) {
+        return std::array<double, 2>{(glm::dot(p, view.e1) - f.amin) / f.h, (glm::dot(p, view.e2) - f.bmin) / f.h};
+    };
+    auto normal_of = [&](uint32_t face) {
+        const auto& t = mesh->triangles[face];
+        const glm::dvec3 n = glm::cross(mesh->positions[t[1]] - mesh->positions[t[0]], mesh->positions[t[2]] - mesh->positions[t[0]]);
+        const double l = glm::length(n);
+        return l > 0 ? n / l : glm::dvec3(0);
+    };
+    for (size_t s = 0; s < ids.sheet.size(); ++s) {
+        const SheetRef sh = ids.sheet[s];
+        if (sh.kind == SheetKind::plane) {
+            const glm::dvec3 n = normal_of(sh.entity);
+            if (glm::dot(n, n) == 0) continue;
+            std::vector<std::array<double, 2>> pts;
+            for (uint32_t v : mesh->triangles[sh.entity]) pts.push_back(px(mesh->positions[v] + d * n));
+            ext[s] = extent_of_points(pts);
+        } else if (sh.kind == SheetKind::cylinder) {
+            const auto& ed = topo->edges[sh.entity];
+            if (ed.face_count != 2) continue;
+            const glm::dvec3 u = normal_of(ed.faces[0]), n1 = normal_of(ed.faces[1]);
+            const glm::dvec3 w0 = n1 - glm::dot(n1, u) * u;
+            if (glm::dot(u, u) == 0 || glm::length(w0) < 1e-12) continue;
+            const glm::dvec3 w = glm::normalize(w0);
+            const double alpha = std::atan2(glm::dot(n1, w), glm::dot(n1, u));
+            if (!(alpha > 0) || alpha >= 3.1) continue;
+            // The arc of each half lies in the triangle of its ends and their tangents' meeting point.
+            auto dir = [&](double phi) { return std::cos(phi) * u + std::sin(phi) * w; };
+            const glm::dvec3 r0 = dir(0), r1 = dir(alpha / 2), r2 = dir(alpha);
+            const double lift = 1 + std::cos(alpha / 2);
+            const glm::dvec3 dirs[5] = {r0, r1, r2, (r0 + r1) / lift, (r1 + r2) / lift};
+            std::vector<std::array<double, 2>> pts;
+            for (uint32_t v : ed.v)
+                for (const glm::dvec3& r : dirs) pts.push_back(px(mesh->positions[v] + d * r));
+            ext[s] = extent_of_points(pts);
+        } else if (sh.kind == SheetKind::sphere) {
+            const uint32_t v = sh.entity;
+            glm::dvec3 axis(0);
+            for (uint32_t k = topo->vertex_offsets[v]; k < topo->vertex_offsets[v + 1]; ++k) axis += normal_of(topo->vertex_faces[k]);
+            if (glm::length(axis) < 1e-12) continue;
+            axis = glm::normalize(axis);
+            double angle = 0;
+            for (uint32_t k = topo->vertex_offsets[v]; k < topo->vertex_offsets[v + 1]; ++k)
+                angle = std::max(angle, std::acos(std::clamp(glm::dot(axis, normal_of(topo->vertex_faces[k])), -1.0, 1.0)));
+            angle += widen;
+            if (angle > 1.2) continue; // the cone around a wide cap reaches far out: no clip
+            // The cap lies in the cone from axis / cos(angle) to its rim circle; an octagon
+            // around the rim circle and that apex hold it.
+            const glm::dvec3 e1 = glm::normalize(std::abs(axis.x) < 0.6 ? glm::cross(axis, glm::dvec3(1, 0, 0))
+                                                                         : glm::cross(axis, glm::dvec3(0, 1, 0)));
+            const glm::dvec3 e2 = glm::cross(axis, e1);
+            const double rim = std::sin(angle) / std::cos(3.14159265358979 / 8), z = std::cos(angle);
+            std::vector<std::array<double, 2>> pts{px(mesh->positions[v] + d / z * axis)};
+            for (int k = 0; k < 8; ++k) {
+                const double a = k * 3.14159265358979 / 4;
+                pts.push_back(px(mesh->positions[v] + d * (z * axis + rim * (std::cos(a) * e1 + std::sin(a) * e2))));
+            }
+            ext[s] = extent_of_points(pts);
+        }
+    }
+    return ext;
+}
 
 } // namespace meshoffset::render

@@ -25,7 +25,7 @@ namespace {
 constexpr uint32_t kTileEdge = 2048; // pixels; three uint maps of 16 MiB each
 constexpr uint32_t kGroup = 64;      // local_size_x of the shader
 constexpr double kMarginOfEpsMax = 0.5;
-constexpr uint32_t kBindings = 8;
+constexpr uint32_t kBindings = 9;
 
 struct Push {
     uint32_t pass, count;
@@ -46,18 +46,19 @@ double seconds_since(std::chrono::steady_clock::time_point t)
 struct VulkanSplatter::Impl {
     Context& ctx;
     size_t capacity;
-    Buffer geo0, geo1, meta, list, best1, sheet1, best2, accept;
+    Buffer geo0, geo1, meta, list, clip, best1, sheet1, best2, accept;
     VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
     VkPipelineLayout layout = VK_NULL_HANDLE;
     VkPipeline pipeline = VK_NULL_HANDLE;
     VkDescriptorPool pool = VK_NULL_HANDLE;
     VkDescriptorSet set = VK_NULL_HANDLE;
 
-    Impl(Context& c, size_t n) : ctx(c), capacity(std::max<size_t>(n, 1))
+    Impl(Context& c, size_t n, size_t sheets) : ctx(c), capacity(std::max<size_t>(n, 1))
     {
         const VkDeviceSize limit = ctx.limits().maxStorageBufferRange;
         const VkDeviceSize pixels = VkDeviceSize(kTileEdge) * kTileEdge;
-        if (capacity * 16 > limit || pixels * 4 > limit)
+        const VkDeviceSize clip_bytes = std::max<size_t>(sheets, 1) * kClipEdges * 16;
+        if (capacity * 16 > limit || pixels * 4 > limit || clip_bytes > limit)
             throw RenderError("cloud of " + std::to_string(n) + " points exceeds the device's storage buffer range (" +
                               std::to_string(limit >> 20) + " MiB)");
         geo0 = Buffer(ctx, capacity * 16, kStorage, kHost);
@@ -65,6 +66,7 @@ struct VulkanSplatter::Impl {
         meta = Buffer(ctx, capacity * 16, kStorage, kHost);
         list = Buffer(ctx, capacity * 4, kStorage, kHost);
         accept = Buffer(ctx, capacity * 4, kStorage, kHost);
+        clip = Buffer(ctx, clip_bytes, kStorage, kHost);
         best1 = Buffer(ctx, pixels * 4, kStorage, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
         sheet1 = Buffer(ctx, pixels * 4, kStorage, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
         best2 = Buffer(ctx, pixels * 4, kStorage, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
@@ -107,7 +109,7 @@ struct VulkanSplatter::Impl {
         ai.descriptorSetCount = 1;
         ai.pSetLayouts = &set_layout;
         VK_CHECK(vkAllocateDescriptorSets(d, &ai, &set));
-        const Buffer* buffers[kBindings] = {&geo0, &geo1, &meta, &list, &best1, &sheet1, &best2, &accept};
+        const Buffer* buffers[kBindings] = {&geo0, &geo1, &meta, &list, &best1, &sheet1, &best2, &accept, &clip};
         VkDescriptorBufferInfo infos[kBindings];
         VkWriteDescriptorSet writes[kBindings];
         for (uint32_t b = 0; b < kBindings; ++b) {
@@ -133,11 +135,15 @@ struct VulkanSplatter::Impl {
     }
 };
 
-VulkanSplatter::VulkanSplatter(Context& ctx, size_t max_points) : impl_(std::make_unique<Impl>(ctx, max_points)) {}
+VulkanSplatter::VulkanSplatter(Context& ctx, size_t max_points, size_t sheets)
+    : impl_(std::make_unique<Impl>(ctx, max_points, sheets))
+{
+}
 VulkanSplatter::~VulkanSplatter() = default;
 
-size_t VulkanSplatter::splat_view(const OffsetCloud& cloud, const std::vector<uint32_t>& sheet_id, const View& view,
-                                  const ViewFrame& f, double eps, ValidMask& accept, size_t& tested, Times& times)
+size_t VulkanSplatter::splat_view(const OffsetCloud& cloud, const SheetIds& ids, const std::vector<Extent>& extent,
+                                  const View& view, const ViewFrame& f, double eps, ValidMask& accept, size_t& tested,
+                                  Times& times)
 {
     Impl& im = *impl_;
     tested = 0;
@@ -175,13 +181,21 @@ size_t VulkanSplatter::splat_view(const OffsetCloud& cloud, const std::vector<ui
         std::memcpy(&geo0[4 * k], g0, sizeof g0);
         std::memcpy(&geo1[4 * k], g1, sizeof g1);
         meta[4 * k] = int32_t(fa), meta[4 * k + 1] = int32_t(fb);
-        meta[4 * k + 2] = int32_t(sheet_id[f.facing[k]]), meta[4 * k + 3] = d.tested;
+        meta[4 * k + 2] = int32_t(ids.id[f.facing[k]]), meta[4 * k + 3] = d.tested;
         const int x0 = std::max(0, int((d.a - rp) / kTileEdge)), x1 = std::min(tx - 1, int((d.a + rp) / kTileEdge));
         const int y0 = std::max(0, int((d.b - rp) / kTileEdge)), y1 = std::min(ty - 1, int((d.b + rp) / kTileEdge));
         for (int y = y0; y <= y1; ++y)
             for (int x = x0; x <= x1; ++x) lists[size_t(y) * tx + x].push_back(uint32_t(k));
         if (d.tested) has_point[size_t(std::min(ty - 1, int(fb) / int(kTileEdge))) * tx + std::min(tx - 1, int(fa) / int(kTileEdge))] = 1;
     }
+    std::vector<float> clip(extent.size() * kClipEdges * 4, 0.f);
+    for (size_t sh = 0; sh < extent.size(); ++sh)
+        for (int k = 0; k < kClipEdges; ++k) {
+            float* e = &clip[(sh * kClipEdges + k) * 4];
+            if (k < extent[sh].edges) e[0] = float(extent[sh].edge[k][0]), e[1] = float(extent[sh].edge[k][1]), e[2] = float(extent[sh].edge[k][2]);
+            else e[2] = 1.f; // always inside
+        }
+    im.clip.upload(clip.data(), clip.size() * sizeof(float));
     im.geo0.upload(geo0.data(), geo0.size() * sizeof(float));
     im.geo1.upload(geo1.data(), geo1.size() * sizeof(float));
     im.meta.upload(meta.data(), meta.size() * sizeof(int32_t));

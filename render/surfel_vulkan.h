@@ -12,8 +12,8 @@ namespace meshoffset::render {
 
 class VulkanSplatter {
 public:
-    //! Buffers are sized for \p max_points discs and reused by every view.
-    VulkanSplatter(Context& ctx, size_t max_points);
+    //! Buffers are sized for \p max_points discs and \p sheets extents, reused by every view.
+    VulkanSplatter(Context& ctx, size_t max_points, size_t sheets);
     ~VulkanSplatter();
     VulkanSplatter(const VulkanSplatter&) = delete;
     VulkanSplatter& operator=(const VulkanSplatter&) = delete;
@@ -21,8 +21,8 @@ public:
     struct Times {
         double render_s = 0, readback_s = 0;
     };
-    //! One view, like the CPU splatter's; \p sheet_id is a dense 32-bit id per cloud point.
-    size_t splat_view(const OffsetCloud& cloud, const std::vector<uint32_t>& sheet_id, const View& view,
+    //! One view, like the CPU splatter's.
+    size_t splat_view(const OffsetCloud& cloud, const SheetIds& ids, const std::vector<Extent>& extent, const View& view,
                       const ViewFrame& frame, double eps, ValidMask& accept, size_t& tested, Times& times);
 
 private:

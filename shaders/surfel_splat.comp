@@ -21,6 +21,11 @@ layout(std430, set = 0, binding = 4) buffer Best1 { uint best1[]; };
 layout(std430, set = 0, binding = 5) buffer Sheet1 { uint sheet1[]; };
 layout(std430, set = 0, binding = 6) buffer Best2 { uint best2[]; };
 layout(std430, set = 0, binding = 7) buffer Accept { uint accept[]; };
+// Each sheet's extent as kClipEdges half-planes in global pixel coordinates (surfel_rule.h);
+// unused edges are (0, 0, 1). Pixel centres are exact in float (< 2^16), the test's rounding
+// stays below 0.01 px, inside the 0.05 px the extents were grown by beyond the half diagonal.
+const uint kClipEdges = 10u;
+layout(std430, set = 0, binding = 8) readonly buffer Clip { vec4 clip[]; };
 
 layout(push_constant) uniform Push {
     uint pass;
@@ -62,11 +67,22 @@ void main()
     int x0 = max(cx - r, 0), x1 = min(cx + r, pc.tw - 1);
     int y0 = max(cy - r, 0), y1 = min(cy + r, pc.th - 1);
     float rr = pc.reach * pc.reach;
+    vec4 h[kClipEdges];
+    uint edges = 0u;
+    for (uint e = 0u; e < kClipEdges; ++e) {
+        vec4 v = clip[sheet * kClipEdges + e];
+        if (v.x != 0.0 || v.y != 0.0) h[edges++] = v;
+    }
     for (int y = y0; y <= y1; ++y) {
         float db = float(y - cy) + 0.5 - g0.y;
         for (int x = x0; x <= x1; ++x) {
             float da = float(x - cx) + 0.5 - g0.x;
             if (da * da + db * db > rr) continue;
+            vec2 c = vec2(float(x + pc.ox) + 0.5, float(y + pc.oy) + 0.5);
+            bool inside = true;
+            for (uint e = 0u; e < edges; ++e)
+                if (h[e].x * c.x + h[e].y * c.y + h[e].z < 0.0) inside = false;
+            if (!inside) continue;
             precise float bound = min(g0.z + g0.w * da + g1.x * db + g1.y, g1.z);
             uint k = key_of(bound);
             uint px = uint(y * pc.tw + x);

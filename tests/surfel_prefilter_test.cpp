@@ -25,8 +25,11 @@ Profile profile(const Mesh& m, double d_rel, int views, const std::string& backe
     const TriangleGrid grid(m, sc.distance);
     const TrimResult truth =
         trim_exact(grid, sc.cloud, {}, {.distance = sc.distance, .slack = sc.trim_slack, .search = sc.spacing, .gather = sc.gather});
+    const MeshTopology topo = build_topology(m);
     const auto pf = render::run_surfel_prefilter(
-        sc.cloud, {.distance = sc.distance, .spacing = sc.dense_spacing, .slack = sc.trim_slack}, {.backend = backend, .views = views});
+        sc.cloud,
+        {.distance = sc.distance, .spacing = sc.dense_spacing, .slack = sc.trim_slack, .mesh = &m, .topology = &topo},
+        {.backend = backend, .views = views});
     EXPECT_TRUE(pf.outcome.error.empty()) << pf.outcome.error;
     if (!pf.outcome.error.empty()) return {};
     if (backend == "vulkan") {

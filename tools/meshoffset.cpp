@@ -290,8 +290,10 @@ int run_profile(const Args& a)
     auto t0 = clock::now();
     const TrimResult truth = trim_exact(grid, sc.cloud, {}, rule);
     const double exact_s = std::chrono::duration<double>(clock::now() - t0).count();
+    const MeshTopology topo = build_topology(in.mesh);
     const render::SurfelResult pf = render::run_surfel_prefilter(
-        sc.cloud, {.distance = sc.distance, .spacing = sc.dense_spacing, .slack = sc.trim_slack},
+        sc.cloud,
+        {.distance = sc.distance, .spacing = sc.dense_spacing, .slack = sc.trim_slack, .mesh = &in.mesh, .topology = &topo},
         {.backend = a.backend, .views = a.views});
     if (!pf.outcome.error.empty()) throw InputError(ExitCode::usage, "prefilter: " + pf.outcome.error);
     t0 = clock::now();
