@@ -1,24 +1,30 @@
 // Paper §3.3 (surfel prefilter) with a visibility rule that cannot accept an invalid point:
 //
-//  * Every front-facing point is drawn as a disc of radius kSurfelRadius x spacing in its
-//    tangent plane. A plane sheet's disc lies on the sheet; a cylinder's or sphere's lies
-//    outside it (a tangent plane of a convex surface). So wherever a sheet's valid discs cover
-//    the image, the frontmost disc is at or in front of the offset surface O.
-//  * Each pixel keeps an upper bound of every disc's depth over the whole pixel (the depth at
-//    the centre plus the slope times half the pixel diagonal), the two largest from distinct
-//    sheets. A point is compared with the largest bound from sheets other than its own: its
-//    own sheet can never be in front of it (a ray leaving a plane, or a convex cylinder or
-//    sphere, never meets it again).
+//  * Every front-facing point is a disc of radius kSurfelRadius x spacing in its tangent
+//    plane. A plane sheet's disc lies on the sheet; a cylinder's or sphere's lies outside it (a
+//    tangent plane of a convex surface). So wherever a sheet's discs cover an image position,
+//    the highest of them there is at or in front of the sheet.
+//  * A tested point p is compared with the discs of sheets other than its own that lie over
+//    its own image position, each clipped to its sheet's exact extent (surfel_rule.h). Its own
+//    sheet can never be in front of it (a ray leaving a plane, or a convex cylinder or sphere,
+//    never meets it again).
 //  * An invalid point lies more than `slack` inside the offset solid (dist is 1-Lipschitz), so
-//    the ray towards the camera leaves the solid through O more than `slack` in front of it,
-//    where some other sheet's disc bound is at least that high. Accepting only points with
-//    depth >= bound - eps_depth, eps_depth = kDepthEpsOfSlack * slack < slack, rejects it.
+//    the ray towards the camera leaves the solid through O at a point q more than `slack` in
+//    front of it. q lies on some sheet within that sheet's extent, and that sheet's discs cover
+//    q's image position (= p's), at least as high as q. Accepting p only when no such disc is
+//    higher than depth(p) + eps_depth, eps_depth = kDepthEpsOfSlack * slack < slack, rejects it.
 //  The premise is coverage: discs of radius 2.5 x the dense spacing close every gap between a
 //  sheet's samples. A valid patch smaller than the spacing that got no sample is not covered;
 //  the profile command measures false positives against exact trimming on every run.
+//  Departure from rasterising surfels into an ID + depth image: the test looks the discs up at
+//  the point's exact image position (a grid of cells one disc radius wide holds them), so no
+//  pixel-sized bound is needed; a per-pixel depth bound of a tilted disc, or of one clipped at
+//  pixel granularity, stood above the neighbouring sheet along every junction and cost ~1/3 of
+//  the recall on tessellated parts.
 #include "surfel_prefilter.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -32,84 +38,41 @@
 namespace meshoffset::render {
 namespace {
 
-constexpr int kTile = 256; // pixels per tile edge; tiles are the parallel unit
-
-struct Top2 {
-    double v1 = -std::numeric_limits<double>::infinity(), v2 = -std::numeric_limits<double>::infinity();
-    uint64_t k1 = ~0ull, k2 = ~0ull;
-    void insert(double v, uint64_t k)
-    {
-        if (k == k1) {
-            v1 = std::max(v1, v);
-        } else if (k == k2) {
-            v2 = std::max(v2, v);
-            if (v2 > v1) std::swap(v1, v2), std::swap(k1, k2);
-        } else if (v > v1) {
-            v2 = v1, k2 = k1, v1 = v, k1 = k;
-        } else if (v > v2) {
-            v2 = v, k2 = k;
-        }
-    }
-    double other_than(uint64_t k) const { return k1 != k ? v1 : v2; }
-};
-
 //! One view: marks accepted points in `accept` (only ever sets to 1).
-size_t splat_view(const OffsetCloud& cloud, const View& view, const ViewFrame& f, const SheetIds& ids,
+size_t splat_view(const ViewDiscs& v, const SheetIds& ids, const std::vector<std::array<uint32_t, kAlsoOn>>& also,
                   const std::vector<Extent>& extent, double eps, ValidMask& accept, size_t& tested)
 {
     tested = 0;
-    if (f.facing.empty()) return 0;
-    const int tx = (f.W + kTile - 1) / kTile, ty = (f.H + kTile - 1) / kTile;
-    const double rp = f.reach_px;
-
-    // Discs by tile (a disc straddling tiles is listed in each), and tested points by tile.
-    std::vector<Disc> disc(f.facing.size());
-    std::vector<std::vector<uint32_t>> discs(size_t(tx) * ty), points(size_t(tx) * ty);
-    for (uint32_t k = 0; k < f.facing.size(); ++k) {
-        const Disc& d = disc[k] = disc_of(cloud, f.facing[k], view, f);
-        const int x0 = std::max(0, int((d.a - rp) / kTile)), x1 = std::min(tx - 1, int((d.a + rp) / kTile));
-        const int y0 = std::max(0, int((d.b - rp) / kTile)), y1 = std::min(ty - 1, int((d.b + rp) / kTile));
-        for (int y = y0; y <= y1; ++y)
-            for (int x = x0; x <= x1; ++x) discs[size_t(y) * tx + x].push_back(k);
-        if (d.tested)
-            points[size_t(std::clamp(int(d.b) / kTile, 0, ty - 1)) * tx + std::clamp(int(d.a) / kTile, 0, tx - 1)].push_back(k);
-    }
-
-    std::vector<size_t> accepted_in(discs.size(), 0);
-    parallel_for(discs.size(), [&](size_t b, size_t e) {
-        std::vector<Top2> pix(size_t(kTile) * kTile);
-        for (size_t t = b; t < e; ++t) {
-            if (points[t].empty()) continue;
-            std::fill(pix.begin(), pix.end(), Top2{});
-            const int ox = int(t % tx) * kTile, oy = int(t / tx) * kTile;
-            for (uint32_t k : discs[t]) {
-                const Disc& d = disc[k];
-                const int x0 = std::max(ox, int(std::floor(d.a - rp))), x1 = std::min(ox + kTile - 1, int(std::ceil(d.a + rp)));
-                const int y0 = std::max(oy, int(std::floor(d.b - rp))), y1 = std::min(oy + kTile - 1, int(std::ceil(d.b + rp)));
-                const uint32_t key = ids.id[f.facing[k]];
-                const Extent& clip = extent[key];
-                for (int y = y0; y <= y1; ++y)
-                    for (int x = x0; x <= x1; ++x) {
-                        const double da = x + 0.5 - d.a, db = y + 0.5 - d.b;
-                        if (da * da + db * db > rp * rp || !clip.contains(x + 0.5, y + 0.5)) continue;
-                        pix[size_t(y - oy) * kTile + (x - ox)].insert(disc_bound(d, da, db), key);
-                    }
-            }
-            for (uint32_t k : points[t]) {
-                const Disc& d = disc[k];
-                const uint32_t i = f.facing[k];
-                const int x = std::clamp(int(d.a) - ox, 0, kTile - 1), y = std::clamp(int(d.b) - oy, 0, kTile - 1);
-                const double front = pix[size_t(y) * kTile + x].other_than(ids.id[i]);
-                if (d.depth >= front - eps && !accept[i]) {
-                    accept[i] = 1; // distinct i per tile: points are listed in one tile only
-                    ++accepted_in[t];
+    for (const Disc& d : v.disc) tested += d.tested;
+    auto accepts = [&](size_t k) {
+        const Disc& p = v.disc[k];
+        if (!p.tested) return false;
+        const uint32_t own = ids.id[v.facing[k]];
+        const auto& skip = also[v.facing[k]];
+        const int cx = std::clamp(int((p.a - v.amin) / v.cell), 0, v.W - 1), cy = std::clamp(int((p.b - v.bmin) / v.cell), 0, v.H - 1);
+        for (int y = std::max(0, cy - 1); y <= std::min(v.H - 1, cy + 1); ++y)
+            for (int x = std::max(0, cx - 1); x <= std::min(v.W - 1, cx + 1); ++x) {
+                const size_t c = size_t(y) * v.W + x;
+                for (uint32_t t = v.start[c]; t < v.start[c + 1]; ++t) {
+                    const uint32_t j = v.items[t];
+                    const uint32_t sheet = ids.id[v.facing[j]];
+                    double bound;
+                    if (sheet == own || !disc_over(v.disc[j], v.radius, p.a, p.b, bound) || bound <= p.depth + eps) continue;
+                    if (std::find(skip.begin(), skip.end(), sheet) != skip.end()) continue;
+                    if (extent[sheet].contains(p.a, p.b)) return false;
                 }
             }
-        }
-    }, 1);
-    for (const auto& pts : points) tested += pts.size();
-    size_t accepted = 0;
-    for (size_t a : accepted_in) accepted += a;
+        const uint32_t i = v.facing[k];
+        if (accept[i]) return false;
+        accept[i] = 1; // one k per point: facing lists each point once
+        return true;
+    };
+    std::atomic<size_t> accepted{0};
+    parallel_for(v.disc.size(), [&](size_t b, size_t e) {
+        size_t n = 0;
+        for (size_t k = b; k < e; ++k) n += accepts(k);
+        accepted += n;
+    });
     return accepted;
 }
 
@@ -135,9 +98,10 @@ SurfelResult run_surfel_prefilter(const OffsetCloud& cloud, const PrefilterReque
     const std::vector<View> views = make_views(options.views);
     res.outcome.surely_valid.assign(cloud.size(), 0);
     const SheetIds ids = dense_sheet_ids(cloud);
-    auto extents = [&](const View& v, const ViewFrame& frame) {
-        return sheet_extents(ids, request.mesh, request.topology, request.distance, request.spacing / request.distance, v,
-                             frame);
+    const auto also = sheets_also_on(cloud, ids, request.mesh, request.topology);
+    auto extents = [&](const View& v, const ViewDiscs& discs) {
+        return sheet_extents(ids, request.mesh, request.topology, request.distance, request.spacing / request.distance,
+                             extent_growth(discs), v, discs);
     };
 
     // auto: Vulkan where the device is a real GPU; on lavapipe the CPU splatter, which
@@ -164,8 +128,8 @@ SurfelResult run_surfel_prefilter(const OffsetCloud& cloud, const PrefilterReque
                 ViewStats vs;
                 vs.direction = v.name;
                 VulkanSplatter::Times times;
-                const ViewFrame frame = frame_view(cloud, v, request.spacing);
-                vs.accepted = splatter.splat_view(cloud, ids, extents(v, frame), v, frame, eps, res.outcome.surely_valid,
+                const ViewDiscs discs = view_discs(cloud, v, request.spacing);
+                vs.accepted = splatter.splat_view(discs, ids, also, extents(v, discs), eps, res.outcome.surely_valid,
                                                   vs.tested, times);
                 vs.readback_seconds = times.readback_s;
                 vs.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tv).count();
@@ -183,8 +147,8 @@ SurfelResult run_surfel_prefilter(const OffsetCloud& cloud, const PrefilterReque
             const auto tv = std::chrono::steady_clock::now();
             ViewStats vs;
             vs.direction = v.name;
-            const ViewFrame frame = frame_view(cloud, v, request.spacing);
-            vs.accepted = splat_view(cloud, v, frame, ids, extents(v, frame), eps, res.outcome.surely_valid, vs.tested);
+            const ViewDiscs discs = view_discs(cloud, v, request.spacing);
+            vs.accepted = splat_view(discs, ids, also, extents(v, discs), eps, res.outcome.surely_valid, vs.tested);
             vs.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tv).count();
             res.views.push_back(vs);
         }

@@ -1,9 +1,11 @@
 #pragma once
 // Internal to render/: the visibility rule both surfel backends share (the argument is at the
 // top of surfel_prefilter.cpp). One view is an orthographic frame; every front-facing point is
-// a disc whose per-pixel depth upper bound is `disc_bound()`.
+// a disc in its tangent plane, binned in a grid of cells one disc radius wide; a tested point
+// looks up the discs of other sheets over its own image position.
 
 #include <algorithm>
+#include <cfloat>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -18,12 +20,11 @@
 
 namespace meshoffset::render {
 
-constexpr double kSurfelRadius = 2.5;     // disc radius in dense spacings (VULKAN-NOTES: >= 2.5 closes holes)
-constexpr double kPixelsPerSpacing = 2.0; // pixel = spacing / 2: a disc spans ~10 px
-constexpr double kMinFacing = 0.2;        // points more oblique than ~78 degrees are left to exact trim
-constexpr double kDepthEpsOfSlack = 0.5;  // eps_depth, below the slack as the argument needs
-constexpr double kMaxPixelsPerAxis = 1 << 16;
-constexpr double kHalfDiagonal = 0.70710678118654752;
+constexpr double kSurfelRadius = 2.5; // disc radius in dense spacings (VULKAN-NOTES: >= 2.5 closes holes)
+constexpr double kMinFacing = 0.2;    // points more oblique than ~78 degrees are left to exact trim
+constexpr double kDepthEpsOfSlack = 0.5; // eps_depth, below the slack as the argument needs
+constexpr double kSteepDisc = 0.1;    // a disc more oblique than this is bounded by its highest depth alone
+constexpr double kMaxCellsPerAxis = 1 << 14;
 
 struct View {
     glm::dvec3 dir, e1, e2; // dir points at the camera; depth = dot(p, dir), larger is nearer
@@ -60,66 +61,83 @@ inline std::vector<View> make_views(int count)
     return views;
 }
 
-//! The image of one view: pixel size h, origin (amin, bmin), W x H pixels, and its discs.
-struct ViewFrame {
-    double amin = 0, bmin = 0, h = 0, radius = 0, reach_px = 0;
-    int W = 0, H = 0;
-    std::vector<uint32_t> facing; // points whose disc is drawn (normal towards the camera)
-};
-
-inline ViewFrame frame_view(const OffsetCloud& cloud, const View& view, double spacing)
-{
-    ViewFrame f;
-    f.radius = kSurfelRadius * spacing;
-    double h = spacing / kPixelsPerSpacing;
-    double amin = 1e300, amax = -1e300, bmin = 1e300, bmax = -1e300;
-    for (uint32_t i = 0; i < cloud.size(); ++i) {
-        if (glm::dot(cloud.normal[i], view.dir) <= 0) continue;
-        f.facing.push_back(i);
-        const double a = glm::dot(cloud.position[i], view.e1), b = glm::dot(cloud.position[i], view.e2);
-        amin = std::min(amin, a), amax = std::max(amax, a), bmin = std::min(bmin, b), bmax = std::max(bmax, b);
-    }
-    if (f.facing.empty()) return f;
-    amin -= f.radius + h, bmin -= f.radius + h, amax += f.radius + h, bmax += f.radius + h;
-    h = std::max({h, (amax - amin) / kMaxPixelsPerAxis, (bmax - bmin) / kMaxPixelsPerAxis});
-    f.amin = amin, f.bmin = bmin, f.h = h;
-    f.W = int(std::ceil((amax - amin) / h)), f.H = int(std::ceil((bmax - bmin) / h));
-    f.reach_px = (f.radius + h * kHalfDiagonal) / h;
-    return f;
-}
-
-constexpr double kSteepDisc = 0.1; // a disc more oblique than this is bounded by its highest depth alone
-
-//! A disc in pixel units: centre (a, b), its point's depth, the plane's depth s0 at the centre,
-//! depth change per pixel (ga, gb), the slope's bound over half a pixel diagonal, and the disc's
-//! highest depth anywhere. A steep disc is a flat bound at its top (s0 = top, no slope), which
-//! is still an upper bound and keeps the numbers small enough for float (surfel_vulkan.cpp).
+//! A disc in view coordinates (a, b across the view, depth towards the camera, all relative to
+//! the middle of the view's discs): its point's depth, the plane's depth s0 at the centre,
+//! depth change per unit (ga, gb) and the disc's highest depth. A steep disc is a flat bound at
+//! its top (s0 = top, no slope): still an upper bound, and the numbers stay small for float.
 struct Disc {
-    double a, b, depth, s0, ga, gb, slope, top;
-    bool tested; // facing enough for its own point to be judged by this view
+    double a, b, depth, s0, ga, gb, top;
+    bool steep, tested; // tested: facing enough for its own point to be judged by this view
 };
 
-inline Disc disc_of(const OffsetCloud& cloud, uint32_t j, const View& view, const ViewFrame& f)
-{
-    const glm::dvec3 p = cloud.position[j], nrm = cloud.normal[j];
-    const double na = glm::dot(nrm, view.e1), nb = glm::dot(nrm, view.e2), nv = glm::dot(nrm, view.dir);
-    Disc d;
-    d.a = (glm::dot(p, view.e1) - f.amin) / f.h, d.b = (glm::dot(p, view.e2) - f.bmin) / f.h;
-    d.depth = glm::dot(p, view.dir);
-    d.top = d.depth + f.radius * std::sqrt(std::max(0.0, 1 - nv * nv));
-    if (nv >= kSteepDisc) {
-        d.s0 = d.depth, d.ga = -na / nv * f.h, d.gb = -nb / nv * f.h;
-        d.slope = std::sqrt(d.ga * d.ga + d.gb * d.gb) * kHalfDiagonal;
-    } else {
-        d.s0 = d.top, d.ga = d.gb = d.slope = 0;
+struct ViewDiscs {
+    double a_mid = 0, b_mid = 0, s_mid = 0; // world coordinates of the relative origin
+    double radius = 0, cell = 0, amin = 0, bmin = 0;
+    int W = 0, H = 0;              // cells
+    std::vector<uint32_t> facing;  // cloud index of each disc
+    std::vector<Disc> disc;
+    std::vector<uint32_t> start, items; // discs of cell c: items[start[c] .. start[c + 1])
+    double extent_ab = 0, extent_depth = 0; // largest |a|, |b| and |depth| (for float margins)
+    int cell_of(double a, double b) const
+    {
+        const int x = std::clamp(int((a - amin) / cell), 0, W - 1), y = std::clamp(int((b - bmin) / cell), 0, H - 1);
+        return y * W + x;
     }
-    d.tested = nv >= kMinFacing;
-    static_assert(kMinFacing >= kSteepDisc, "a tested point's s0 is its depth");
-    return d;
+};
+
+inline ViewDiscs view_discs(const OffsetCloud& cloud, const View& view, double spacing)
+{
+    ViewDiscs v;
+    v.radius = kSurfelRadius * spacing;
+    for (uint32_t i = 0; i < cloud.size(); ++i)
+        if (glm::dot(cloud.normal[i], view.dir) > 0) v.facing.push_back(i);
+    if (v.facing.empty()) return v;
+    double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+    for (uint32_t i : v.facing) {
+        const glm::dvec3 p = cloud.position[i];
+        const double c[3] = {glm::dot(p, view.e1), glm::dot(p, view.e2), glm::dot(p, view.dir)};
+        for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], c[k]), hi[k] = std::max(hi[k], c[k]);
+    }
+    v.a_mid = 0.5 * (lo[0] + hi[0]), v.b_mid = 0.5 * (lo[1] + hi[1]), v.s_mid = 0.5 * (lo[2] + hi[2]);
+    v.cell = std::max({v.radius, (hi[0] - lo[0]) / kMaxCellsPerAxis, (hi[1] - lo[1]) / kMaxCellsPerAxis});
+    v.amin = lo[0] - v.a_mid - v.cell, v.bmin = lo[1] - v.b_mid - v.cell;
+    v.W = int((hi[0] - lo[0]) / v.cell) + 3, v.H = int((hi[1] - lo[1]) / v.cell) + 3;
+    v.disc.resize(v.facing.size());
+    for (size_t k = 0; k < v.facing.size(); ++k) {
+        const glm::dvec3 p = cloud.position[v.facing[k]], nrm = cloud.normal[v.facing[k]];
+        const double na = glm::dot(nrm, view.e1), nb = glm::dot(nrm, view.e2), nv = glm::dot(nrm, view.dir);
+        Disc& d = v.disc[k];
+        d.a = glm::dot(p, view.e1) - v.a_mid, d.b = glm::dot(p, view.e2) - v.b_mid, d.depth = glm::dot(p, view.dir) - v.s_mid;
+        d.top = d.depth + v.radius * std::sqrt(std::max(0.0, 1 - nv * nv));
+        d.steep = nv < kSteepDisc;
+        if (!d.steep) d.s0 = d.depth, d.ga = -na / nv, d.gb = -nb / nv;
+        else d.s0 = d.top, d.ga = d.gb = 0;
+        d.tested = nv >= kMinFacing;
+        static_assert(kMinFacing >= kSteepDisc, "a tested point's s0 is its depth");
+        v.extent_ab = std::max({v.extent_ab, std::abs(d.a), std::abs(d.b)});
+        v.extent_depth = std::max({v.extent_depth, std::abs(d.depth), std::abs(d.top)});
+    }
+    std::vector<uint32_t> count(size_t(v.W) * v.H + 1, 0);
+    for (const Disc& d : v.disc) ++count[v.cell_of(d.a, d.b) + 1];
+    for (size_t c = 1; c < count.size(); ++c) count[c] += count[c - 1];
+    v.start = count;
+    v.items.resize(v.disc.size());
+    for (uint32_t k = 0; k < v.disc.size(); ++k) v.items[count[v.cell_of(v.disc[k].a, v.disc[k].b)]++] = k;
+    return v;
 }
 
-//! Upper bound of the disc's depth over the pixel whose centre is (da, db) pixels from its centre.
-inline double disc_bound(const Disc& d, double da, double db) { return std::min(d.s0 + d.ga * da + d.gb * db + d.slope, d.top); }
+//! Does disc \p d reach the image position (x, y), and how high is it there? The test is the
+//! disc's circle of radius R around its centre, not its projected ellipse: a point q of the
+//! sheet within R of the disc's point projects inside that circle, and there both the disc's
+//! plane (q is on its inner side, and the plane faces the camera) and its top are at least as
+//! high as q. The ellipse would miss such a q near a curved sheet's silhouette.
+inline bool disc_over(const Disc& d, double radius, double x, double y, double& bound)
+{
+    const double dx = x - d.a, dy = y - d.b;
+    if (dx * dx + dy * dy > radius * radius) return false;
+    bound = std::min(d.s0 + d.ga * dx + d.gb * dy, d.top);
+    return true;
+}
 
 inline uint64_t sheet_key(const SheetRef& s) { return (uint64_t(s.kind) << 32) | s.entity; }
 
@@ -143,20 +161,89 @@ inline SheetIds dense_sheet_ids(const OffsetCloud& cloud)
     return r;
 }
 
+// A point on the line where its plane sheet meets an edge's cylinder (a sample on the face's
+// edge) lies on that cylinder too, with the same normal; a ring point at an edge's end lies on
+// the vertex's sphere. Those sheets can no more be in front of it than its own (a ray leaving a
+// plane, cylinder or sphere outwards never meets it again), but their tangent discs stand
+// above it by up to R^2/2d: they are skipped like its own sheet. At most kAlsoOn per point;
+// any further ones are simply not skipped.
+constexpr int kAlsoOn = 4;
+constexpr uint32_t kNoSheet = ~0u;
+
+inline std::vector<std::array<uint32_t, kAlsoOn>> sheets_also_on(const OffsetCloud& cloud, const SheetIds& ids,
+                                                                 const Mesh* mesh, const MeshTopology* topo)
+{
+    std::vector<std::array<uint32_t, kAlsoOn>> also(cloud.size());
+    for (auto& a : also) a.fill(kNoSheet);
+    if (!mesh || !topo) return also;
+    auto id_of = [&](SheetKind kind, uint32_t entity) {
+        const SheetRef key{kind, entity};
+        auto it = std::lower_bound(ids.sheet.begin(), ids.sheet.end(), key,
+                                   [](const SheetRef& x, const SheetRef& y) { return sheet_key(x) < sheet_key(y); });
+        return it != ids.sheet.end() && sheet_key(*it) == sheet_key(key) ? uint32_t(it - ids.sheet.begin()) : kNoSheet;
+    };
+    auto add = [&](size_t i, uint32_t id) {
+        if (id == kNoSheet) return;
+        for (uint32_t& slot : also[i])
+            if (slot == kNoSheet || slot == id) {
+                slot = id;
+                return;
+            }
+    };
+    auto edge_of = [&](uint32_t f, uint32_t va, uint32_t vb) {
+        for (uint32_t e : topo->face_edges[f]) {
+            const auto& ed = topo->edges[e];
+            if ((ed.v[0] == va && ed.v[1] == vb) || (ed.v[0] == vb && ed.v[1] == va)) return e;
+        }
+        return kNoSheet;
+    };
+    for (size_t i = 0; i < cloud.size(); ++i) {
+        const SheetRef sh = cloud.sheet[i];
+        const glm::dvec3 b = cloud.base[i];
+        if (sh.kind == SheetKind::plane) {
+            const auto& t = mesh->triangles[sh.entity];
+            const glm::dvec3 p0 = mesh->positions[t[0]], e1 = mesh->positions[t[1]] - p0, e2 = mesh->positions[t[2]] - p0;
+            const glm::dvec3 n = glm::cross(e1, e2);
+            const double nn = glm::dot(n, n);
+            if (!(nn > 0)) continue;
+            // Barycentric coordinates of the foot; a zero one puts it on the opposite edge.
+            const glm::dvec3 r = b - p0;
+            const double l1 = glm::dot(glm::cross(r, e2), n) / nn, l2 = glm::dot(glm::cross(e1, r), n) / nn;
+            const double lambda[3] = {1 - l1 - l2, l1, l2};
+            constexpr double kOnEdge = 1e-9;
+            for (int k = 0; k < 3; ++k) {
+                if (std::abs(lambda[k]) > kOnEdge) continue;
+                const uint32_t e = edge_of(sh.entity, t[(k + 1) % 3], t[(k + 2) % 3]);
+                if (e != kNoSheet) add(i, id_of(SheetKind::cylinder, e));
+                for (int m = 1; m <= 2; ++m)
+                    if (std::abs(lambda[(k + m) % 3] - 1) <= kOnEdge) add(i, id_of(SheetKind::sphere, t[(k + m) % 3]));
+            }
+        } else if (sh.kind == SheetKind::cylinder) {
+            const auto& ed = topo->edges[sh.entity];
+            for (uint32_t v : ed.v)
+                if (b == mesh->positions[v]) add(i, id_of(SheetKind::sphere, v));
+        }
+    }
+    return also;
+}
+
 // Discs are clipped to their sheet's exact extent: the part of the sheet where it can be the
 // offset surface O. A point q of O on a plane sheet lies on the face moved by d; on a cylinder
 // sheet its direction from the edge lies in the wedge of the two face normals (q's foot is on
 // the edge and q - foot is in the normal cone there). The argument at the top of
-// surfel_prefilter.cpp needs only discs over the pixel of such a q, and that pixel's square
-// meets the extent's projection; so a pixel whose centre is within half a pixel diagonal of
-// the projected extent keeps the disc, any other drops it. Without the clip a disc stands
-// above a neighbouring sheet near every junction and costs that sheet its recall. A sphere
+// surfel_prefilter.cpp needs only discs over the image position of such a q, which is the
+// tested point's own; so a disc counts only over its sheet's projected extent. Without the
+// clip a disc stands above a neighbouring sheet near every junction and costs that sheet its
+// recall. A sphere
 // sheet's extent is the cap its samples were made on (offset_sheets.cpp: around the mean
 // normal, out to the farthest face normal plus `widen`), which holds the vertex's normal cone.
 constexpr int kClipEdges = 10;
-constexpr double kClipGrowth = kHalfDiagonal + 0.05; // + float rounding of the Vulkan test (< 0.01 px)
+//! How far extents are grown: a point on an extent's edge (where two faces meet, or a view
+//! grazing a face's edge: CAD parts are full of both) must test inside in double and in the
+//! Vulkan shader's float (whose rounding stays below 16 FLT_EPSILON of the coordinates).
+inline double extent_growth(const ViewDiscs& v) { return 16 * double(FLT_EPSILON) * (v.extent_ab + v.radius); }
 
-//! Convex polygon in pixel coordinates: inside iff nx x + ny y + c >= 0 for every edge.
+//! Convex polygon in view coordinates: inside iff nx x + ny y + c >= 0 for every edge.
 struct Extent {
     std::array<std::array<double, 3>, kClipEdges> edge{};
     int edges = 0; // 0: not clipped
@@ -168,7 +255,8 @@ struct Extent {
     }
 };
 
-inline Extent extent_of_points(std::vector<std::array<double, 2>> pts)
+//! \param growth how far the edges move out (the float rounding of the Vulkan test)
+inline Extent extent_of_points(std::vector<std::array<double, 2>> pts, double growth)
 {
     // Andrew's monotone chain, counter-clockwise, collinear points dropped.
     std::sort(pts.begin(), pts.end());
@@ -194,7 +282,7 @@ inline Extent extent_of_points(std::vector<std::array<double, 2>> pts)
         const double dx = q[0] - p[0], dy = q[1] - p[1], len = std::hypot(dx, dy);
         if (!(len > 0)) return Extent{};
         const double nx = -dy / len, ny = dx / len;
-        e.edge[i] = {nx, ny, -(nx * p[0] + ny * p[1]) + kClipGrowth};
+        e.edge[i] = {nx, ny, -(nx * p[0] + ny * p[1]) + growth};
     }
     e.edges = int(hull.size());
     return e;
@@ -202,12 +290,12 @@ inline Extent extent_of_points(std::vector<std::array<double, 2>> pts)
 
 //! The extent of every sheet in one view; empty (no clipping) without a mesh.
 inline std::vector<Extent> sheet_extents(const SheetIds& ids, const Mesh* mesh, const MeshTopology* topo, double d,
-                                         double widen, const View& view, const ViewFrame& f)
+                                         double widen, double growth, const View& view, const ViewDiscs& f)
 {
     std::vector<Extent> ext(ids.sheet.size());
-    if (!mesh || !topo || f.h <= 0) return ext;
+    if (!mesh || !topo || f.disc.empty()) return ext;
     auto px = [&](const glm::dvec3& p) {
-        return std::array<double, 2>{(glm::dot(p, view.e1) - f.amin) / f.h, (glm::dot(p, view.e2) - f.bmin) / f.h};
+        return std::array<double, 2>{glm::dot(p, view.e1) - f.a_mid, glm::dot(p, view.e2) - f.b_mid};
     };
     auto normal_of = [&](uint32_t face) {
         const auto& t = mesh->triangles[face];
@@ -222,7 +310,7 @@ inline std::vector<Extent> sheet_extents(const SheetIds& ids, const Mesh* mesh, 
             if (glm::dot(n, n) == 0) continue;
             std::vector<std::array<double, 2>> pts;
             for (uint32_t v : mesh->triangles[sh.entity]) pts.push_back(px(mesh->positions[v] + d * n));
-            ext[s] = extent_of_points(pts);
+            ext[s] = extent_of_points(pts, growth);
         } else if (sh.kind == SheetKind::cylinder) {
             const auto& ed = topo->edges[sh.entity];
             if (ed.face_count != 2) continue;
@@ -232,15 +320,27 @@ inline std::vector<Extent> sheet_extents(const SheetIds& ids, const Mesh* mesh, 
             const glm::dvec3 w = glm::normalize(w0);
             const double alpha = std::atan2(glm::dot(n1, w), glm::dot(n1, u));
             if (!(alpha > 0) || alpha >= 3.1) continue;
+            // q leaves the solid there, so its normal faces the camera: only the facing part of
+            // the wedge, [lo, hi], can hold it (the back part would project over the
+            // neighbouring face's sheet from some views).
+            const double facing = std::atan2(glm::dot(w, view.dir), glm::dot(u, view.dir));
+            double lo = 1, hi = 0;
+            for (int k = -1; k <= 1; ++k) {
+                const double c = facing + k * 2 * 3.14159265358979;
+                const double l = std::max(0.0, c - 1.5707963267949), h = std::min(alpha, c + 1.5707963267949);
+                if (l <= h) lo = l, hi = h;
+            }
+            if (lo > hi) continue; // not facing: it has no discs in this view
             // The arc of each half lies in the triangle of its ends and their tangents' meeting point.
             auto dir = [&](double phi) { return std::cos(phi) * u + std::sin(phi) * w; };
-            const glm::dvec3 r0 = dir(0), r1 = dir(alpha / 2), r2 = dir(alpha);
-            const double lift = 1 + std::cos(alpha / 2);
+            const double mid = 0.5 * (lo + hi);
+            const glm::dvec3 r0 = dir(lo), r1 = dir(mid), r2 = dir(hi);
+            const double lift = 1 + std::cos(0.5 * (hi - lo));
             const glm::dvec3 dirs[5] = {r0, r1, r2, (r0 + r1) / lift, (r1 + r2) / lift};
             std::vector<std::array<double, 2>> pts;
             for (uint32_t v : ed.v)
                 for (const glm::dvec3& r : dirs) pts.push_back(px(mesh->positions[v] + d * r));
-            ext[s] = extent_of_points(pts);
+            ext[s] = extent_of_points(pts, growth);
         } else if (sh.kind == SheetKind::sphere) {
             const uint32_t v = sh.entity;
             glm::dvec3 axis(0);
@@ -263,7 +363,7 @@ inline std::vector<Extent> sheet_extents(const SheetIds& ids, const Mesh* mesh, 
                 const double a = k * 3.14159265358979 / 4;
                 pts.push_back(px(mesh->positions[v] + d * (z * axis + rim * (std::cos(a) * e1 + std::sin(a) * e2))));
             }
-            ext[s] = extent_of_points(pts);
+            ext[s] = extent_of_points(pts, growth);
         }
     }
     return ext;

@@ -1,6 +1,6 @@
 #pragma once
 // Internal to render/: the Vulkan backend of the surfel prefilter. A compute pipeline applies
-// the rule of surfel_rule.h with 32-bit atomics on storage buffers; errors throw RenderError.
+// the rule of surfel_rule.h, one invocation per disc; errors throw RenderError.
 
 #include <memory>
 #include <vector>
@@ -21,9 +21,10 @@ public:
     struct Times {
         double render_s = 0, readback_s = 0;
     };
-    //! One view, like the CPU splatter's.
-    size_t splat_view(const OffsetCloud& cloud, const SheetIds& ids, const std::vector<Extent>& extent, const View& view,
-                      const ViewFrame& frame, double eps, ValidMask& accept, size_t& tested, Times& times);
+    //! One view, like the CPU backend's.
+    size_t splat_view(const ViewDiscs& discs, const SheetIds& ids, const std::vector<std::array<uint32_t, kAlsoOn>>& also,
+                      const std::vector<Extent>& extent, double eps,
+                      ValidMask& accept, size_t& tested, Times& times);
 
 private:
     struct Impl;

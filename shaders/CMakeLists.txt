@@ -1,7 +1,7 @@
 # Shaders are compiled to SPIR-V in the build tree and embedded as uint32_t arrays
 # (glslangValidator --vn), so nothing is loaded from the working directory at run time.
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
-set(MESHOFFSET_SHADERS mesh.vert mesh.frag surfel_splat.comp)
+set(MESHOFFSET_SHADERS mesh.vert mesh.frag surfel_gather.comp)
 set(generated)
 foreach(shader ${MESHOFFSET_SHADERS})
     string(REPLACE "." "_" var ${shader})

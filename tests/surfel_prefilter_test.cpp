@@ -72,13 +72,14 @@ TEST(Prefilter, BundledPartHasNoFalsePositivesWith14Views)
         for (double d : {0.02, 0.05}) EXPECT_EQ(profile(part.mesh, d, 14, backend).false_positives, 0u) << backend << " d = " << d;
 }
 
-TEST(Prefilter, RecallFloorOnAxisAlignedBlocks)
+TEST(Prefilter, RecallFloor)
 {
-    // Regression floor where the conservative rule has room: flat faces square to the views.
-    // (Curved, finely tessellated parts get little recall: see the profile benchmark.)
+    // Regression floor: measured 0.87-0.99 on these, 0.89 on the sample part (6 views, d = 5 % and 2 %).
     for (const char* backend : {"cpu", "vulkan"})
         for (const char* name : {"cube", "l-block", "staircase", "slot"})
-            EXPECT_GE(profile(shapes::by_name(name), 0.05, 6, backend).recall(), 0.7) << name << " " << backend;
+            EXPECT_GE(profile(shapes::by_name(name), 0.05, 6, backend).recall(), 0.85) << name << " " << backend;
+    const LoadResult part = load_mesh(std::string(MESHOFFSET_SOURCE_DIR) + "/samples/part.off");
+    EXPECT_GE(profile(part.mesh, 0.02, 6, "cpu").recall(), 0.85);
 }
 
 TEST(Prefilter, VulkanFindsWhatTheCpuSplatterFinds)
