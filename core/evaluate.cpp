@@ -75,6 +75,14 @@ size_t count_self_intersections(const Mesh& m)
 
 EvalResult evaluate_offset(const Mesh& input, const Mesh& offset, const EvalOptions& o)
 {
+    if (o.distance < 0) {
+        // The reference of an inward offset is the outward one of the complement (pipeline.cpp).
+        EvalOptions outward = o;
+        outward.distance = -o.distance;
+        EvalResult r = evaluate_offset(reversed(input), reversed(offset), outward);
+        r.volume = -r.volume;
+        return r;
+    }
     EvalResult r;
     r.diagonal = bounding_box(input).diagonal();
     const double d = o.distance;

@@ -79,7 +79,7 @@ std::string OffsetStats::json() const
       << "\",\n  \"prefilter_valid\": " << prefilter_valid << ",\n  \"triangles\": " << triangles
       << ",\n  \"failed_edges\": " << failed_edges << ",\n  \"holes_patched\": " << holes_patched
       << ",\n  \"largest_hole\": " << largest_hole << ",\n  \"vertices_split\": " << vertices_split << ",\n  \"boundary_edges\": " << boundary_edges
-      << ",\n  \"nonmanifold_edges\": " << nonmanifold_edges << ",\n  \"nonmanifold_vertices\": " << nonmanifold_vertices
+      << ",\n  \"components\": " << components << ",\n  \"nonmanifold_edges\": " << nonmanifold_edges << ",\n  \"nonmanifold_vertices\": " << nonmanifold_vertices
       << ",\n  \"seconds\": " << seconds << ",\n  \"stages\": [";
     for (size_t i = 0; i < stages.size(); ++i)
         s << (i ? "," : "") << "\n    {\"name\": \"" << stages[i].name << "\", \"seconds\": " << stages[i].seconds
@@ -191,6 +191,19 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
 
 OffsetResult offset_mesh(const Mesh& mesh, const OffsetOptions& o, const Hooks& hooks)
 {
+    if (o.distance < 0) {
+        // Inward by D is outward by D from the complement, whose boundary is the mesh reversed:
+        // its convex edges (cylinders) are the concave ones of the part, the ball rolls inside
+        // the complement's offset solid, and the result faces the complement's way until it is
+        // reversed back. Distances to M are unsigned, so the trim is unchanged.
+        OffsetOptions inward = o;
+        inward.distance = -o.distance;
+        OffsetResult r = offset_mesh(reversed(mesh), inward, hooks);
+        r.mesh = reversed(std::move(r.mesh));
+        for (auto& n : r.cloud.normal) n = -n;
+        r.stats.distance = o.distance;
+        return r;
+    }
     CloudResult cloud = make_offset_cloud(mesh, o, hooks);
     OffsetResult res;
     res.stats = std::move(cloud.stats);
@@ -215,7 +228,7 @@ OffsetResult offset_mesh(const Mesh& mesh, const OffsetOptions& o, const Hooks& 
     const MeshReport rep = validate_mesh(closed.mesh);
     st.triangles = closed.mesh.num_triangles();
     st.boundary_edges = rep.boundary_edges, st.nonmanifold_edges = rep.nonmanifold_edges;
-    st.nonmanifold_vertices = rep.nonmanifold_vertices;
+    st.nonmanifold_vertices = rep.nonmanifold_vertices, st.components = rep.components;
     timer.end(st.triangles, std::to_string(closed.holes_patched) + " holes patched, " +
                                 std::to_string(rep.boundary_edges) + " boundary edges left");
     res.mesh = std::move(closed.mesh);

@@ -38,14 +38,16 @@ DistanceArg parse_distance(const std::string& text, const char* name)
     return arg;
 }
 
-double resolve_distance(const DistanceArg& arg, double diagonal, bool force, const char* name)
+double resolve_distance(const DistanceArg& arg, double diagonal, bool force, const char* name, bool allow_negative)
 {
     const double d = arg.relative ? arg.value * diagonal : arg.value;
     std::ostringstream v;
     v << d;
     if (!std::isfinite(d)) throw InputError(ExitCode::bad_distance, std::string(name) + " is not finite");
-    if (d <= 0) throw InputError(ExitCode::bad_distance, std::string(name) + " must be > 0, got " + v.str());
-    if (d > kMaxRelativeDistance * diagonal && !force) {
+    if (d == 0 || (d < 0 && !allow_negative))
+        throw InputError(ExitCode::bad_distance, std::string(name) + (allow_negative ? " must not be 0" : " must be > 0, got ") +
+                                                     (allow_negative ? "" : v.str()));
+    if (std::abs(d) > kMaxRelativeDistance * diagonal && !force) {
         std::ostringstream dg;
         dg << diagonal;
         throw InputError(ExitCode::bad_distance, std::string(name) + " " + v.str() + " is more than 10x the bbox diagonal " +

@@ -17,9 +17,9 @@ struct DistanceArg {
 //! Parse "0.5", "2%", "1e-3". \throw InputError(bad_distance) when it is not a finite number.
 DistanceArg parse_distance(const std::string& text, const char* name);
 
-//! Resolve against the diagonal and check: > 0, finite, and at most kMaxRelativeDistance
-//! times the diagonal unless \p force. \throw InputError(bad_distance).
-double resolve_distance(const DistanceArg& arg, double diagonal, bool force, const char* name);
+//! Resolve against the diagonal and check: > 0 (or != 0 with \p allow_negative), finite, and
+//! |d| at most kMaxRelativeDistance times the diagonal unless \p force. \throw InputError(bad_distance).
+double resolve_distance(const DistanceArg& arg, double diagonal, bool force, const char* name, bool allow_negative = false);
 
 //! Above this multiple of the bbox diagonal a distance is almost surely a unit mistake.
 inline constexpr double kMaxRelativeDistance = 10.0;

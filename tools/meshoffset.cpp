@@ -46,6 +46,7 @@ struct Args {
     int views = 6;
     std::string render, view = "iso", size = "1024x768", overlay, reference;
     bool error_map = false;
+    std::string wall; // hollow
 };
 
 void print_warning(const std::string& msg) { std::fprintf(stderr, "meshoffset: warning: %s\n", msg.c_str()); }
@@ -93,7 +94,7 @@ Targets parse_targets(const Args& a)
 //! Fills distance and tolerance of \p o in world units.
 void resolve_targets(const Targets& t, const Args& a, double diagonal, OffsetOptions& o)
 {
-    o.distance = cli::resolve_distance(t.distance, diagonal, a.force, "--distance");
+    o.distance = cli::resolve_distance(t.distance, diagonal, a.force, "--distance", true);
     o.tolerance = cli::resolve_distance(t.tolerance, diagonal, false, "--tolerance");
 }
 
@@ -173,6 +174,23 @@ int run_info(const Args& a)
     return 0;
 }
 
+//! An empty inward offset means the part vanished; a defective one is written only with --keep-defective.
+void require_result(const OffsetResult& r, double distance, const char* what_option, const Args& a)
+{
+    if (r.mesh.num_triangles() == 0) {
+        std::ostringstream s;
+        s << "nothing is left: the part is nowhere thicker than 2 x " << -distance << " (" << what_option << ")";
+        throw InputError(ExitCode::bad_distance, s.str());
+    }
+    if (r.ok()) return;
+    const std::string what = "result is not watertight: " + std::to_string(r.stats.boundary_edges) + " boundary edges, " +
+                             std::to_string(r.stats.nonmanifold_edges) + " non-manifold edges, " +
+                             std::to_string(r.stats.nonmanifold_vertices) + " non-manifold vertices";
+    if (!a.keep_defective) throw InputError(ExitCode::defective_result, what + " (not written; --keep-defective writes it)");
+    write_mesh(r.mesh, a.output);
+    throw InputError(ExitCode::defective_result, what + " (written anyway: --keep-defective)");
+}
+
 int run_offset(const Args& a)
 {
     Prepared p = prepare_offset(a, "");
@@ -181,24 +199,53 @@ int run_offset(const Args& a)
     const Hooks hooks = terminal_hooks(a, progress);
     const OffsetResult r = offset_mesh(p.in.mesh, p.options, hooks);
     if (!a.stats.empty()) write_text_atomic(a.stats, r.stats.json());
-    if (!r.ok()) {
-        const std::string what = "result is not watertight: " + std::to_string(r.stats.boundary_edges) +
-                                 " boundary edges, " + std::to_string(r.stats.nonmanifold_edges) +
-                                 " non-manifold edges, " + std::to_string(r.stats.nonmanifold_vertices) +
-                                 " non-manifold vertices";
-        if (!a.keep_defective) throw InputError(ExitCode::defective_result, what + " (not written; --keep-defective writes it)");
-        write_mesh(r.mesh, a.output);
-        throw InputError(ExitCode::defective_result, what + " (written anyway: --keep-defective)");
-    }
+    require_result(r, p.options.distance, "--distance", a);
     write_mesh(r.mesh, a.output);
     if (!a.render.empty()) {
+        // The smaller body goes inside the translucent larger one.
         cli::RenderArgs ra;
-        ra.view = a.view, ra.size = a.size, ra.overlay = &p.in.mesh;
-        cli::render_png(r.mesh, a.render, ra);
+        ra.view = a.view, ra.size = a.size;
+        const bool inward = p.options.distance < 0;
+        ra.overlay = inward ? &r.mesh : &p.in.mesh;
+        cli::render_png(inward ? p.in.mesh : r.mesh, a.render, ra);
     }
     if (!a.quiet)
-        std::fprintf(stderr, "meshoffset: wrote %s (%zu triangles, %.2f s)\n", a.output.c_str(), r.mesh.num_triangles(),
-                     r.stats.seconds);
+        std::fprintf(stderr, "meshoffset: wrote %s (%zu triangles, %zu component%s, %.2f s)\n", a.output.c_str(),
+                     r.mesh.num_triangles(), r.stats.components, r.stats.components == 1 ? "" : "s", r.stats.seconds);
+    return 0;
+}
+
+int run_hollow(const Args& a)
+{
+    const cli::DistanceArg wall = cli::parse_distance(a.wall, "--wall");
+    if (!(wall.value > 0)) throw InputError(ExitCode::bad_distance, "--wall must be > 0");
+    Args inner_args = a;
+    inner_args.distance = "-" + a.wall; // the inner wall is the inward offset of the outer surface
+    Prepared p = prepare_offset(inner_args, "");
+    const auto limit = thread_limit(a.threads);
+    TerminalProgress progress;
+    const Hooks hooks = terminal_hooks(a, progress);
+    Mesh outer = p.in.mesh;
+    if (!a.distance.empty()) {
+        OffsetOptions o = p.options;
+        o.distance = cli::resolve_distance(cli::parse_distance(a.distance, "--distance"), p.in.report.box.diagonal(), a.force,
+                                           "--distance");
+        OffsetResult r = offset_mesh(outer, o, hooks);
+        require_result(r, o.distance, "--distance", a);
+        outer = std::move(r.mesh);
+    }
+    const OffsetResult inner = offset_mesh(outer, p.options, hooks);
+    if (!a.stats.empty()) write_text_atomic(a.stats, inner.stats.json());
+    require_result(inner, p.options.distance, "--wall", a);
+    // One mesh, two shells: the outer surface facing out, the cavity's facing into the cavity.
+    Mesh shell = outer;
+    const uint32_t base = uint32_t(shell.positions.size());
+    shell.positions.insert(shell.positions.end(), inner.mesh.positions.begin(), inner.mesh.positions.end());
+    for (auto t : reversed(inner.mesh).triangles) shell.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+    write_mesh(shell, a.output);
+    if (!a.quiet)
+        std::fprintf(stderr, "meshoffset: wrote %s (%zu triangles; cavity of %zu component%s)\n", a.output.c_str(),
+                     shell.num_triangles(), inner.stats.components, inner.stats.components == 1 ? "" : "s");
     return 0;
 }
 
@@ -208,7 +255,12 @@ int run_cloud(const Args& a)
     const auto limit = thread_limit(a.threads);
     TerminalProgress progress;
     const Hooks hooks = terminal_hooks(a, progress);
-    const CloudResult r = make_offset_cloud(p.in.mesh, p.options, hooks);
+    const bool inward = p.options.distance < 0;
+    OffsetOptions o = p.options;
+    o.distance = std::abs(o.distance);
+    CloudResult r = make_offset_cloud(inward ? reversed(p.in.mesh) : p.in.mesh, o, hooks);
+    if (inward)
+        for (auto& n : r.cloud.normal) n = -n;
     if (!a.stats.empty()) write_text_atomic(a.stats, r.stats.json());
     write_text_atomic(a.output, cloud_ply(r.cloud));
     return 0;
@@ -283,6 +335,7 @@ int run_profile(const Args& a)
     resolve_targets(targets, a, in.report.box.diagonal(), o);
     o.seed = a.seed;
     const auto limit = thread_limit(a.threads);
+    if (o.distance < 0) throw InputError(ExitCode::usage, "profile-prefilter takes an outward (positive) distance");
     const SheetCloud sc = make_sheet_cloud(in.mesh, o);
     const TriangleGrid grid(in.mesh, sc.distance);
     const TrimOptions rule{.distance = sc.distance, .slack = sc.trim_slack, .search = sc.spacing, .gather = sc.gather};
@@ -388,7 +441,7 @@ int main(int argc, char** argv)
     info->add_option("IN", a.input, "input mesh")->required();
     info->add_flag("--json", a.json, "print JSON instead of text");
 
-    auto* off = app.add_subcommand("offset", "Offset a closed mesh outward by a distance");
+    auto* off = app.add_subcommand("offset", "Offset a closed mesh by a distance: outward, or inward when it is negative");
     off->add_option("IN", a.input, "input mesh: closed, 2-manifold (.stl .obj .ply .off)")->required();
     off->add_option("OUT", a.output, "output mesh; the extension picks the format")->required();
     add_offset_options(off, a);
@@ -396,6 +449,21 @@ int main(int argc, char** argv)
     off->add_option("--render", a.render, "also write a PNG of the result, the input drawn inside it");
     off->add_option("--view", a.view, "view of --render: iso, x, y, z, -x, -y, -z");
     off->add_option("--size", a.size, "size of --render, WIDTHxHEIGHT");
+
+    auto* hollow = app.add_subcommand(
+        "hollow", "Hollow a closed part: the outer surface (the input, or its offset by --distance) and an inner wall at "
+                  "--wall inside it, facing the cavity, in one closed two-shell mesh");
+    hollow->add_option("IN", a.input, "input mesh: closed, 2-manifold")->required();
+    hollow->add_option("OUT", a.output, "output mesh")->required();
+    hollow->add_option("-w,--wall", a.wall, "wall thickness, absolute or \"1%\" of the bbox diagonal")->required();
+    hollow->add_option("-d,--distance", a.distance, "offset the outer surface outward by this first (default: the input)");
+    hollow->add_option("-t,--tolerance", a.tolerance, "accuracy of each offset surface (default 0.1% of the diagonal)");
+    hollow->add_option("--threads", a.threads, "worker threads");
+    hollow->add_option("--seed", a.seed, "sampling seed");
+    hollow->add_option("--stats", a.stats, "per-stage statistics of the inner wall as JSON");
+    hollow->add_flag("--force", a.force, "accept a distance larger than 10x the bbox diagonal");
+    hollow->add_flag("-q,--quiet", a.quiet, "no progress lines");
+    hollow->add_flag("--no-prefilter", a.no_prefilter, "trim every point exactly (same output)");
 
     auto* render = app.add_subcommand("render", "Write a shaded PNG of a mesh (headless Vulkan)");
     render->add_option("IN", a.input, "mesh to draw")->required();
@@ -487,6 +555,7 @@ int main(int argc, char** argv)
     try {
         if (info->parsed()) return run_info(a);
         if (off->parsed()) return run_offset(a);
+        if (hollow->parsed()) return run_hollow(a);
         if (cloud->parsed()) return run_cloud(a);
         if (eval->parsed()) return run_eval(a);
         if (render->parsed()) return run_render(a);

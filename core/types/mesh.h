@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <utility>
 #include <cstdint>
 #include <vector>
 
@@ -36,5 +37,12 @@ Box bounding_box(const Mesh& mesh);
 
 //! Remove vertices no triangle uses, renumbering the rest in order.
 void weld_unreferenced(Mesh& mesh);
+
+//! The same surface facing the other way (the boundary of the complement).
+inline Mesh reversed(Mesh mesh)
+{
+    for (auto& t : mesh.triangles) std::swap(t[1], t[2]);
+    return mesh;
+}
 
 } // namespace meshoffset
