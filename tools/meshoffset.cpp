@@ -110,6 +110,13 @@ Prepared prepare_offset(const Args& a, const std::string& out_ext)
         throw InputError(ExitCode::bad_distance, "--resolution must be a positive number");
     p.options.resolution = a.resolution;
     p.options.seed = a.seed;
+    const glm::dvec3 size = p.in.report.box.hi - p.in.report.box.lo;
+    if (p.options.distance < 0 && -2 * p.options.distance >= std::min({size.x, size.y, size.z})) {
+        std::ostringstream s;
+        s << "nothing is left: the part is nowhere thicker than its smallest box side " << std::min({size.x, size.y, size.z})
+          << " <= 2 x " << -p.options.distance;
+        throw InputError(ExitCode::bad_distance, s.str());
+    }
     check_output_path(a.output, a.input, out_ext);
     if (!a.render.empty()) {
         check_output_path(a.render, a.input, "png");
@@ -137,7 +144,7 @@ Hooks terminal_hooks(const Args& a, TerminalProgress& progress)
     if (a.prefilter == "auto") {
         const auto probe = render::probe_vulkan();
         if (!probe.ok || !probe.device.is_gpu) {
-            if (!a.quiet)
+            if (hooks.progress) // a note for the terminal, like the progress lines (the stats say it too)
                 std::fprintf(stderr, "meshoffset: prefilter off, exact trimming only (%s)\n",
                              probe.ok ? ("no GPU; " + probe.device.name + " is slower than exact trimming").c_str()
                                       : ("no Vulkan device: " + probe.error).c_str());
