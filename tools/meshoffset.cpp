@@ -414,10 +414,14 @@ int run_device(const Args& a)
 }
 
 //! The options `offset` and `cloud` share.
-void add_offset_options(CLI::App* sub, Args& a)
+//! \param distance_help with \p distance_required false, the help of an optional --distance
+void add_offset_options(CLI::App* sub, Args& a, bool distance_required = true, const char* distance_help = nullptr)
 {
-    sub->add_option("-d,--distance", a.distance, "offset distance, absolute or a percentage of the bbox diagonal (\"2%\")")
-        ->required();
+    auto* d = sub->add_option("-d,--distance", a.distance,
+                              distance_help ? distance_help
+                                            : "offset distance, absolute or a percentage of the bbox diagonal (\"2%\"); "
+                                              "negative: inward");
+    if (distance_required) d->required();
     sub->add_option("-t,--tolerance", a.tolerance, "accuracy promise (Hausdorff to the true offset), absolute or \"0.1%\"; "
                                                    "default 0.1% of the bbox diagonal");
     sub->add_option("--resolution", a.resolution, "point spacing r in world units (overrides the one from the tolerance)");
@@ -463,14 +467,7 @@ int main(int argc, char** argv)
     hollow->add_option("IN", a.input, "input mesh: closed, 2-manifold")->required();
     hollow->add_option("OUT", a.output, "output mesh")->required();
     hollow->add_option("-w,--wall", a.wall, "wall thickness, absolute or \"1%\" of the bbox diagonal")->required();
-    hollow->add_option("-d,--distance", a.distance, "offset the outer surface outward by this first (default: the input)");
-    hollow->add_option("-t,--tolerance", a.tolerance, "accuracy of each offset surface (default 0.1% of the diagonal)");
-    hollow->add_option("--threads", a.threads, "worker threads");
-    hollow->add_option("--seed", a.seed, "sampling seed");
-    hollow->add_option("--stats", a.stats, "per-stage statistics of the inner wall as JSON");
-    hollow->add_flag("--force", a.force, "accept a distance larger than 10x the bbox diagonal");
-    hollow->add_flag("-q,--quiet", a.quiet, "no progress lines");
-    hollow->add_flag("--no-prefilter", a.no_prefilter, "trim every point exactly (same output)");
+    add_offset_options(hollow, a, false, "offset the outer surface outward by this first (default: the input itself)");
 
     auto* render = app.add_subcommand("render", "Write a shaded PNG of a mesh (headless Vulkan)");
     render->add_option("IN", a.input, "mesh to draw")->required();
