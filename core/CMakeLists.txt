@@ -19,6 +19,7 @@ add_library(meshoffset_core STATIC
     poisson_decimate.cpp
     ball_pivot_interior.cpp
     patch_holes.cpp
+    two_sided.cpp
     pipeline.cpp
     write_cloud.cpp
     evaluate.cpp

@@ -43,7 +43,8 @@ LocalSpacingResult local_spacing(const Mesh& mesh, const MeshTopology& topo, con
     res.edge.assign(topo.edges.size(), o.spacing);
     res.vertex.assign(mesh.positions.size(), o.spacing);
     auto mid_normal = [&](uint32_t e) {
-        return glm::normalize(normals[topo.edges[e].faces[0]] + normals[topo.edges[e].faces[1]]);
+        return is_fold(mesh, topo, normals, e) ? fold_outward(mesh, topo, normals, e)
+                                               : glm::normalize(normals[topo.edges[e].faces[0]] + normals[topo.edges[e].faces[1]]);
     };
     std::vector<uint32_t> around;
     for (uint32_t v = 0; v < mesh.positions.size(); ++v) {

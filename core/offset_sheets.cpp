@@ -59,9 +59,27 @@ std::vector<uint8_t> convex_edges(const Mesh& mesh, const MeshTopology& topo, co
         const glm::dvec3 a = mesh.positions[ed.v[0]];
         const glm::dvec3 c = mesh.positions[opposite_vertex(mesh.triangles[ed.faces[1]], ed.v[0], ed.v[1])];
         const double h = glm::dot(normals[ed.faces[0]], c - a);
-        convex[e] = h < -kFlatSine * glm::length(c - a);
+        convex[e] = h < -kFlatSine * glm::length(c - a) || is_fold(mesh, topo, normals, uint32_t(e));
     }
     return convex;
+}
+
+bool is_fold(const Mesh& mesh, const MeshTopology& topo, const std::vector<glm::dvec3>& normals, uint32_t e)
+{
+    const auto& ed = topo.edges[e];
+    if (ed.face_count != 2) return false;
+    const glm::dvec3 c0 = mesh.positions[opposite_vertex(mesh.triangles[ed.faces[0]], ed.v[0], ed.v[1])];
+    const glm::dvec3 c1 = mesh.positions[opposite_vertex(mesh.triangles[ed.faces[1]], ed.v[0], ed.v[1])];
+    return c0 == c1 && glm::dot(normals[ed.faces[0]], normals[ed.faces[1]]) < -1 + 1e-12;
+}
+
+glm::dvec3 fold_outward(const Mesh& mesh, const MeshTopology& topo, const std::vector<glm::dvec3>& normals, uint32_t e)
+{
+    const auto& ed = topo.edges[e];
+    const glm::dvec3 a = mesh.positions[ed.v[0]], b = mesh.positions[ed.v[1]];
+    const glm::dvec3 c = mesh.positions[opposite_vertex(mesh.triangles[ed.faces[0]], ed.v[0], ed.v[1])];
+    glm::dvec3 w = glm::normalize(glm::cross(b - a, normals[ed.faces[0]]));
+    return glm::dot(w, c - a) > 0 ? -w : w;
 }
 
 SheetResult make_offset_sheets(const Mesh& mesh, const MeshTopology& topo, const Samples& samples,
@@ -85,8 +103,16 @@ SheetResult make_offset_sheets(const Mesh& mesh, const MeshTopology& topo, const
         Arc& arc = arcs[e];
         arc.u = n0;
         const glm::dvec3 w = n1 - glm::dot(n1, n0) * n0;
-        arc.w = glm::normalize(w);
-        arc.alpha = std::atan2(glm::dot(n1, arc.w), glm::dot(n1, n0));
+        // A fold (a thickened sheet's boundary, where the sheet meets its reversed copy) gets
+        // the half cylinder from n0 over the edge's outward side to n1 = -n0.
+        // (alpha = pi exactly: atan2 of a rounded -0 would give -pi)
+        if (is_fold(mesh, topo, normals, uint32_t(e))) {
+            arc.w = fold_outward(mesh, topo, normals, uint32_t(e));
+            arc.alpha = std::numbers::pi;
+        } else {
+            arc.w = glm::normalize(w);
+            arc.alpha = std::atan2(glm::dot(n1, arc.w), glm::dot(n1, n0));
+        }
     }
     std::vector<Cap> caps(mesh.positions.size());
     std::vector<uint8_t> convex_vertex(mesh.positions.size(), 0);
@@ -98,6 +124,16 @@ SheetResult make_offset_sheets(const Mesh& mesh, const MeshTopology& topo, const
         glm::dvec3 m(0);
         for (uint32_t k = topo.vertex_offsets[v]; k < topo.vertex_offsets[v + 1]; ++k) m += normals[topo.vertex_faces[k]];
         Cap& cap = caps[v];
+        if (glm::length(m) <= 1e-12) {
+            // On a fold the faces cancel (a sheet and its reversed copy): the cap looks outward
+            // across the sheet's boundary, between its fold edges' outward directions.
+            m = glm::dvec3(0);
+            for (uint32_t k = topo.vertex_offsets[v]; k < topo.vertex_offsets[v + 1]; ++k)
+                for (uint32_t e : topo.face_edges[topo.vertex_faces[k]]) {
+                    const auto& ed = topo.edges[e];
+                    if ((ed.v[0] == v || ed.v[1] == v) && is_fold(mesh, topo, normals, e)) m += fold_outward(mesh, topo, normals, e);
+                }
+        }
         cap.axis = glm::length(m) > 1e-12 ? glm::normalize(m) : normals[topo.vertex_faces[topo.vertex_offsets[v]]];
         for (uint32_t k = topo.vertex_offsets[v]; k < topo.vertex_offsets[v + 1]; ++k)
             cap.angle = std::max(cap.angle, std::acos(std::clamp(glm::dot(cap.axis, normals[topo.vertex_faces[k]]), -1.0, 1.0)));

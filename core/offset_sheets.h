@@ -30,6 +30,12 @@ SheetResult make_offset_sheets(const Mesh& mesh, const MeshTopology& topo, const
                                const SheetOptions& options);
 
 //! Unit face normals (right-hand rule, outward for a CCW mesh).
+//! A fold: the edge's two faces are the same triangle facing opposite ways (where a thickened
+//! sheet meets its reversed copy, make_two_sided()). Folds count as convex (a half cylinder).
+bool is_fold(const Mesh& mesh, const MeshTopology& topo, const std::vector<glm::dvec3>& normals, uint32_t edge);
+//! The direction across a fold away from its faces, in their plane.
+glm::dvec3 fold_outward(const Mesh& mesh, const MeshTopology& topo, const std::vector<glm::dvec3>& normals, uint32_t edge);
+
 std::vector<glm::dvec3> face_normals(const Mesh& mesh);
 
 //! True where the dihedral angle at the edge is convex seen from outside (the two face normals

@@ -46,4 +46,8 @@ std::string report_json(const MeshReport& r);
 //! consistently oriented surface without degenerate faces. The message names the counts.
 void require_closed_manifold(const MeshReport& r);
 
+//! The same for an open sheet (meshoffset thicken): a consistently oriented 2-manifold that has
+//! a boundary.
+void require_sheet(const MeshReport& r);
+
 } // namespace meshoffset

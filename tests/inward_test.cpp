@@ -1,6 +1,7 @@
 // Beyond the paper: inward (negative) offsets and hollowing, against closed-form answers.
 
 #include <cmath>
+#include <numbers>
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -12,6 +13,7 @@
 #include "pipeline.h"
 #include "shapes.h"
 #include "support/test_util.h"
+#include "two_sided.h"
 #include "validate_mesh.h"
 #include "write_mesh.h"
 
@@ -84,6 +86,70 @@ TEST(Hollow, CubeHasTwoShellsAndTheWallVolume)
     const test::CliRun thick = test::run_cli("hollow " + dir.path("cube.off") + " " + dir.path("x.ply") + " --wall 0.6 -q");
     EXPECT_EQ(thick.exit_code, int(ExitCode::bad_distance)) << thick.err;
     EXPECT_FALSE(std::filesystem::exists(dir.path("x.ply")));
+}
+
+} // namespace
+
+namespace {
+
+//! An n x n grid sheet over [0, 1]^2 at z = 0, optionally bent up along x = 1 (then 2n x n).
+Mesh grid_sheet(int n, bool bent)
+{
+    Mesh m;
+    const int nx = bent ? 2 * n : n;
+    for (int j = 0; j <= n; ++j)
+        for (int i = 0; i <= nx; ++i) {
+            const double x = double(i) / n, y = double(j) / n;
+            m.positions.push_back(x <= 1 ? glm::dvec3(x, y, 0) : glm::dvec3(1 + 0.6 * (x - 1), y, 0.8 * (x - 1)));
+        }
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < nx; ++i) {
+            const uint32_t a = uint32_t(j * (nx + 1) + i), b = a + 1, c = a + uint32_t(nx + 1), d = c + 1;
+            m.triangles.push_back({a, b, d});
+            m.triangles.push_back({a, d, c});
+        }
+    return m;
+}
+
+TEST(Thicken, FlatSquareHasTheSteinerVolume)
+{
+    // A flat convex sheet of area A and perimeter P thickened by D: 2AD + (pi/2)PD^2 + (4/3)pi D^3.
+    const Mesh sheet = grid_sheet(4, false);
+    const double D = 0.1, t = 1e-3 * bounding_box(sheet).diagonal();
+    const OffsetResult r = offset_mesh(make_two_sided(sheet), {.distance = D, .tolerance = t});
+    ASSERT_TRUE(r.ok()) << r.stats.json();
+    const double want = 2 * D + std::numbers::pi / 2 * 4 * D * D + 4.0 / 3 * std::numbers::pi * D * D * D;
+    const MeshReport rep = validate_mesh(r.mesh);
+    const double area = 2 + 4 * std::numbers::pi * D + 4 * std::numbers::pi * D * D; // of the thickened surface
+    EXPECT_NEAR(rep.signed_volume, want, area * t);
+    EXPECT_EQ(rep.components, 1u);
+    EXPECT_EQ(rep.genus, 0);
+    const EvalResult e = evaluate_offset(make_two_sided(sheet), r.mesh, {.distance = D, .tolerance = t});
+    EXPECT_LE(e.hausdorff(), t) << e.json();
+    EXPECT_EQ(e.self_intersections, 0u);
+}
+
+TEST(Thicken, BentSheetThroughTheCli)
+{
+    test::TempDir dir;
+    write_mesh(grid_sheet(6, true), dir.path("bent.off"));
+    // offset refuses an open sheet and names thicken; thicken refuses a closed mesh.
+    const test::CliRun off = test::run_cli("offset " + dir.path("bent.off") + " " + dir.path("x.ply") + " -d 0.08");
+    EXPECT_EQ(off.exit_code, int(ExitCode::input_topology));
+    EXPECT_NE(off.err.find("meshoffset thicken"), std::string::npos) << off.err;
+    write_mesh(shapes::cube(), dir.path("cube.off"));
+    EXPECT_EQ(test::run_cli("thicken " + dir.path("cube.off") + " " + dir.path("x.ply") + " -d 0.1").exit_code,
+              int(ExitCode::input_topology));
+    const test::CliRun r = test::run_cli("thicken " + dir.path("bent.off") + " " + dir.path("t.ply") + " -d 0.08 -q");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const test::CliRun e = test::run_cli("eval " + dir.path("bent.off") + " " + dir.path("t.ply") + " -d 0.08 --json");
+    ASSERT_EQ(e.exit_code, 0) << e.err;
+    const double t = 1e-3 * std::sqrt(1.6 * 1.6 + 1 + 0.8 * 0.8);
+    const auto value = [&](const std::string& key) { return std::stod(e.out.substr(e.out.find("\"" + key + "\": ") + key.size() + 4)); };
+    EXPECT_LE(value("hausdorff"), t) << e.out;
+    EXPECT_LE(value("crease_error"), t) << e.out;
+    EXPECT_EQ(value("self_intersections"), 0) << e.out;
+    EXPECT_EQ(value("boundary_edges"), 0) << e.out;
 }
 
 } // namespace

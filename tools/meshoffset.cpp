@@ -20,6 +20,7 @@
 #include "index/triangle_grid.h"
 #include "render_command.h"
 #include "batch.h"
+#include "two_sided.h"
 #include "surfel_prefilter.h"
 #include "trim_exact.h"
 #include "error.h"
@@ -99,11 +100,19 @@ void resolve_targets(const Targets& t, const Args& a, double diagonal, OffsetOpt
 }
 
 //! Everything an offset-like command checks before it starts work.
-Prepared prepare_offset(const Args& a, const std::string& out_ext)
+//! \param sheet the input is an open sheet to thicken: it is checked as one and replaced by
+//! its two-sided closed surface (two_sided.h)
+Prepared prepare_offset(const Args& a, const std::string& out_ext, bool sheet = false)
 {
     const Targets targets = parse_targets(a);
     Prepared p{load_mesh(a.input), {}};
-    require_closed_manifold(p.in.report);
+    if (sheet) {
+        require_sheet(p.in.report);
+        if (targets.distance.value < 0) throw InputError(ExitCode::bad_distance, "thicken takes a positive --distance");
+        p.in.mesh = make_two_sided(p.in.mesh);
+    } else {
+        require_closed_manifold(p.in.report);
+    }
     if (p.in.flipped) print_warning("input was inverted (negative volume); flipped it outward");
     resolve_targets(targets, a, p.in.report.box.diagonal(), p.options);
     if (a.resolution < 0 || !std::isfinite(a.resolution))
@@ -198,9 +207,9 @@ void require_result(const OffsetResult& r, double distance, const char* what_opt
     throw InputError(ExitCode::defective_result, what + " (written anyway: --keep-defective)");
 }
 
-int run_offset(const Args& a)
+int run_offset(const Args& a, bool sheet = false)
 {
-    Prepared p = prepare_offset(a, "");
+    Prepared p = prepare_offset(a, "", sheet);
     const auto limit = thread_limit(a.threads);
     TerminalProgress progress;
     const Hooks hooks = terminal_hooks(a, progress);
@@ -213,7 +222,7 @@ int run_offset(const Args& a)
         cli::RenderArgs ra;
         ra.view = a.view, ra.size = a.size;
         const bool inward = p.options.distance < 0;
-        ra.overlay = inward ? &r.mesh : &p.in.mesh;
+        ra.overlay = inward ? &r.mesh : sheet ? nullptr : &p.in.mesh;
         cli::render_png(inward ? p.in.mesh : r.mesh, a.render, ra);
     }
     if (!a.quiet)
@@ -277,7 +286,12 @@ int run_eval(const Args& a)
 {
     const Targets targets = parse_targets(a);
     LoadResult in = load_mesh(a.input);
-    require_closed_manifold(in.report);
+    if (in.report.boundary_edges && in.report.manifold()) {
+        require_sheet(in.report); // a thickened sheet: distances to S are distances to its two-sided surface
+        in.mesh = make_two_sided(in.mesh);
+    } else {
+        require_closed_manifold(in.report);
+    }
     LoadResult off = load_mesh(a.output);
     OffsetOptions o;
     resolve_targets(targets, a, in.report.box.diagonal(), o);
@@ -461,6 +475,17 @@ int main(int argc, char** argv)
     off->add_option("--view", a.view, "view of --render: iso, x, y, z, -x, -y, -z");
     off->add_option("--size", a.size, "size of --render, WIDTHxHEIGHT");
 
+    auto* thicken = app.add_subcommand(
+        "thicken", "Thicken an open sheet: the closed surface at distance D from it (both sides, half cylinders along "
+                   "its boundary, spheres at its corners)");
+    thicken->add_option("IN", a.input, "input sheet: a 2-manifold with boundary")->required();
+    thicken->add_option("OUT", a.output, "output mesh")->required();
+    add_offset_options(thicken, a, true, "distance D > 0, absolute or \"2%\" of the bbox diagonal");
+    thicken->add_flag("--keep-defective", a.keep_defective, "write the result even if it fails the watertight checks");
+    thicken->add_option("--render", a.render, "also write a PNG of the result");
+    thicken->add_option("--view", a.view, "view of --render: iso, x, y, z, -x, -y, -z");
+    thicken->add_option("--size", a.size, "size of --render, WIDTHxHEIGHT");
+
     auto* hollow = app.add_subcommand(
         "hollow", "Hollow a closed part: the outer surface (the input, or its offset by --distance) and an inner wall at "
                   "--wall inside it, facing the cavity, in one closed two-shell mesh");
@@ -560,6 +585,7 @@ int main(int argc, char** argv)
         if (info->parsed()) return run_info(a);
         if (off->parsed()) return run_offset(a);
         if (hollow->parsed()) return run_hollow(a);
+        if (thicken->parsed()) return run_offset(a, true);
         if (cloud->parsed()) return run_cloud(a);
         if (eval->parsed()) return run_eval(a);
         if (render->parsed()) return run_render(a);
