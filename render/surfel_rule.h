@@ -16,6 +16,7 @@
 
 #include "types/clouds.h"
 #include "types/mesh.h"
+#include "offset_sheets.h"
 #include "types/topology.h"
 
 namespace meshoffset::render {
@@ -234,9 +235,9 @@ inline std::vector<std::array<uint32_t, kAlsoOn>> sheets_also_on(const OffsetClo
 // surfel_prefilter.cpp needs only discs over the image position of such a q, which is the
 // tested point's own; so a disc counts only over its sheet's projected extent. Without the
 // clip a disc stands above a neighbouring sheet near every junction and costs that sheet its
-// recall. A sphere
-// sheet's extent is the cap its samples were made on (offset_sheets.cpp: around the mean
-// normal, out to the farthest face normal plus `widen`), which holds the vertex's normal cone.
+// recall. A sphere sheet's extent is a cap around the mean normal out to the farthest face
+// normal, which holds a convex vertex's normal cone (spanned by its face normals); at other
+// vertices the cap its samples were made on (plus `widen`, offset_sheets.cpp).
 constexpr int kClipEdges = 10;
 //! How far extents are grown: a point on an extent's edge (where two faces meet, or a view
 //! grazing a face's edge: CAD parts are full of both) must test inside in double and in the
@@ -297,6 +298,7 @@ inline std::vector<Extent> sheet_extents(const SheetIds& ids, const Mesh* mesh, 
     auto px = [&](const glm::dvec3& p) {
         return std::array<double, 2>{glm::dot(p, view.e1) - f.a_mid, glm::dot(p, view.e2) - f.b_mid};
     };
+    const std::vector<uint8_t> convex = convex_edges(*mesh, *topo, face_normals(*mesh));
     auto normal_of = [&](uint32_t face) {
         const auto& t = mesh->triangles[face];
         const glm::dvec3 n = glm::cross(mesh->positions[t[1]] - mesh->positions[t[0]], mesh->positions[t[2]] - mesh->positions[t[0]]);
@@ -350,7 +352,13 @@ inline std::vector<Extent> sheet_extents(const SheetIds& ids, const Mesh* mesh, 
             double angle = 0;
             for (uint32_t k = topo->vertex_offsets[v]; k < topo->vertex_offsets[v + 1]; ++k)
                 angle = std::max(angle, std::acos(std::clamp(glm::dot(axis, normal_of(topo->vertex_faces[k])), -1.0, 1.0)));
-            angle += widen;
+            // A convex vertex's normal cone is spanned by its face normals, so the cap out to the
+            // farthest of them holds it; elsewhere keep the sampled cap's widening.
+            bool convex_vertex = true;
+            for (uint32_t k = topo->vertex_offsets[v]; k < topo->vertex_offsets[v + 1] && convex_vertex; ++k)
+                for (uint32_t e : topo->face_edges[topo->vertex_faces[k]])
+                    if ((topo->edges[e].v[0] == v || topo->edges[e].v[1] == v) && !convex[e]) convex_vertex = false;
+            if (!convex_vertex) angle += widen;
             if (angle > 1.2) continue; // the cone around a wide cap reaches far out: no clip
             // The cap lies in the cone from axis / cos(angle) to its rim circle; an octagon
             // around the rim circle and that apex hold it.
