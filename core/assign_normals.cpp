@@ -42,14 +42,21 @@ NormalResult assign_normals(const TriangleGrid& grid, const OffsetCloud& cloud, 
 
     std::vector<glm::dvec3> normal(creases.size());
     std::vector<uint8_t> ok(creases.size(), 0); // 0 dropped, 1 crease, 2 corner, 3 smooth junction
+    const bool known = creases.meet_count.size() == creases.size() && creases.meet_sum.size() == creases.size();
     parallel_for(creases.size(), [&](size_t b, size_t e) {
         for (size_t i = b; i < e; ++i) {
-            const auto dirs = meeting_normals(grid, creases.position[i], o.distance + o.gather);
             glm::dvec3 m(0);
-            for (const auto& u : dirs) m += u;
-            if (dirs.empty() || glm::length(m) < kMinMeanNormal * double(dirs.size())) continue;
+            size_t count = 0;
+            if (known) {
+                m = creases.meet_sum[i], count = creases.meet_count[i];
+            } else {
+                const auto dirs = meeting_normals(grid, creases.position[i], o.distance + o.gather);
+                for (const auto& u : dirs) m += u;
+                count = dirs.size();
+            }
+            if (count == 0 || glm::length(m) < kMinMeanNormal * double(count)) continue;
             normal[i] = glm::normalize(m);
-            ok[i] = dirs.size() == 1 ? 3 : dirs.size() >= 3 ? 2 : 1;
+            ok[i] = count == 1 ? 3 : count >= 3 ? 2 : 1;
         }
     });
     for (size_t i = 0; i < creases.size(); ++i) {

@@ -166,11 +166,13 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
                          {.distance = s.distance, .slack = s.trim_slack, .search = s.final,
                           .precision = kCreasePrecisionOfTolerance * s.tolerance, .gather = gather});
     TrimPoints crease_points = creases.points;
-    const TrimPoints corners = find_corner_points(grid, creases.points,
+    const TrimPoints corners = find_corner_points(grid, crease_points,
                                                   {.distance = s.distance, .slack = s.trim_slack, .search = s.final,
                                                    .precision = kCreasePrecisionOfTolerance * s.tolerance, .gather = gather});
     crease_points.position.insert(crease_points.position.end(), corners.position.begin(), corners.position.end());
     crease_points.sheet.insert(crease_points.sheet.end(), corners.sheet.begin(), corners.sheet.end());
+    crease_points.meet_sum.insert(crease_points.meet_sum.end(), corners.meet_sum.begin(), corners.meet_sum.end());
+    crease_points.meet_count.insert(crease_points.meet_count.end(), corners.meet_count.begin(), corners.meet_count.end());
     timer.end(crease_points.size(), std::to_string(creases.points.size()) + " crease points, " +
                                         std::to_string(corners.size()) + " at corners");
 

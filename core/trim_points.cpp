@@ -123,13 +123,27 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
     return res;
 }
 
-TrimPoints find_corner_points(const TriangleGrid& grid, const TrimPoints& creases, const TrimPointOptions& o)
+namespace {
+
+void record_meet(const std::vector<glm::dvec3>& dirs, glm::dvec3& sum, uint8_t& count)
 {
+    sum = glm::dvec3(0);
+    for (const auto& u : dirs) sum += u;
+    count = uint8_t(std::min<size_t>(dirs.size(), 255));
+}
+
+} // namespace
+
+TrimPoints find_corner_points(const TriangleGrid& grid, TrimPoints& creases, const TrimPointOptions& o)
+{
+    creases.meet_sum.assign(creases.size(), glm::dvec3(0));
+    creases.meet_count.assign(creases.size(), 0);
     const double gather = o.gather;
     const TrimOptions rule{.distance = o.distance, .slack = o.slack, .search = o.search, .gather = o.gather};
     auto valid_at = [&](const glm::dvec3& x) { return on_offset(grid, x, rule); };
     struct Found {
-        glm::dvec3 p[4];
+        glm::dvec3 p[4], sum[4];
+        uint8_t count[4];
         int n = 0;
     };
     std::vector<Found> found(creases.size());
@@ -138,6 +152,7 @@ TrimPoints find_corner_points(const TriangleGrid& grid, const TrimPoints& crease
         for (size_t i = b; i < e; ++i) {
             const glm::dvec3 x = creases.position[i];
             const auto dirs = meeting_normals(grid, x, o.distance + gather);
+            record_meet(dirs, creases.meet_sum[i], creases.meet_count[i]);
             if (dirs.size() != 2) continue;
             const glm::dvec3 c = glm::cross(dirs[0], dirs[1]);
             if (glm::length(c) < std::sin(kMinCreaseAngle)) continue;
@@ -146,8 +161,14 @@ TrimPoints find_corner_points(const TriangleGrid& grid, const TrimPoints& crease
                 // Fill: the point half a spacing along the crease, if it is still on it (two
                 // sheets meet there; a curved crease leaves its tangent and fails this).
                 const glm::dvec3 half = x + sgn * fill * t;
-                if (valid_at(half) && meeting_normals(grid, half, o.distance + gather).size() == 2)
-                    found[i].p[found[i].n++] = half;
+                if (valid_at(half)) {
+                    const auto at_half = meeting_normals(grid, half, o.distance + gather);
+                    if (at_half.size() == 2) {
+                        Found& f = found[i];
+                        record_meet(at_half, f.sum[f.n], f.count[f.n]);
+                        f.p[f.n++] = half;
+                    }
+                }
                 const glm::dvec3 far = x + sgn * o.search * t;
                 if (valid_at(far)) continue;
                 double lo = 0, hi = o.search; // lo valid, hi invalid
@@ -158,7 +179,12 @@ TrimPoints find_corner_points(const TriangleGrid& grid, const TrimPoints& crease
                 // Only a corner if three sheets meet there; else the line just left the crease
                 // (a curved crease, or the end of a sheet).
                 const glm::dvec3 q = x + sgn * lo * t;
-                if (meeting_normals(grid, q, o.distance + gather).size() >= 3) found[i].p[found[i].n++] = q;
+                const auto at_q = meeting_normals(grid, q, o.distance + gather);
+                if (at_q.size() >= 3) {
+                    Found& f = found[i];
+                    record_meet(at_q, f.sum[f.n], f.count[f.n]);
+                    f.p[f.n++] = q;
+                }
             }
         }
     });
@@ -167,6 +193,8 @@ TrimPoints find_corner_points(const TriangleGrid& grid, const TrimPoints& crease
         for (int k = 0; k < found[i].n; ++k) {
             out.position.push_back(found[i].p[k]);
             out.sheet.push_back(creases.sheet[i]);
+            out.meet_sum.push_back(found[i].sum[k]);
+            out.meet_count.push_back(found[i].count[k]);
         }
     return out;
 }

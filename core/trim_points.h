@@ -34,6 +34,8 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
 //! ways; where it turns invalid, bisection finds the corner; the points half a search along it
 //! that still lie on the crease are added too, so no gap along a crease exceeds the spacing (DESIGN.md: the crease is where accuracy
 //! is won or lost, and a corner is where three creases end).
-TrimPoints find_corner_points(const TriangleGrid& grid, const TrimPoints& creases, const TrimPointOptions& options);
+//! Also records the meeting sheets of every crease point in creases.meet_*, and of every point
+//! it returns in theirs.
+TrimPoints find_corner_points(const TriangleGrid& grid, TrimPoints& creases, const TrimPointOptions& options);
 
 } // namespace meshoffset

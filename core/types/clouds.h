@@ -45,6 +45,10 @@ using ValidMask = std::vector<uint8_t>;
 struct TrimPoints {
     std::vector<glm::dvec3> position;
     std::vector<SheetRef> sheet; // the sheet the point was searched along
+    // Optional, one per point when set: sum and count of the sheet directions meeting there
+    // (meeting_normals at radius d + gather), so the normal stage need not find them again.
+    std::vector<glm::dvec3> meet_sum;
+    std::vector<uint8_t> meet_count;
     size_t size() const { return position.size(); }
 };
 
