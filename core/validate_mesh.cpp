@@ -216,43 +216,49 @@ std::string report_json(const MeshReport& r)
     return s.str();
 }
 
-void require_sheet(const MeshReport& r)
+namespace {
+
+void require_faces_finite(const MeshReport& r)
 {
     if (r.faces == 0) throw InputError(ExitCode::input_corrupt, "mesh has no triangles");
     if (r.nonfinite_vertices)
         throw InputError(ExitCode::input_nonfinite,
                          "mesh has " + std::to_string(r.nonfinite_vertices) + " vertices with NaN or Inf coordinates");
+}
+
+void require_oriented_nondegenerate(const MeshReport& r, const std::string& noun)
+{
+    if (!r.oriented())
+        throw InputError(ExitCode::input_topology,
+                         noun + " orientation is inconsistent on " + std::to_string(r.inconsistent_edges) + " edges");
+    if (r.degenerate_faces)
+        throw InputError(ExitCode::input_topology,
+                         noun + " has " + std::to_string(r.degenerate_faces) + " degenerate (zero-area) faces");
+}
+
+} // namespace
+
+void require_sheet(const MeshReport& r)
+{
+    require_faces_finite(r);
     if (r.closed()) throw InputError(ExitCode::input_topology, "mesh is closed: offset it with meshoffset offset");
     if (!r.manifold())
         throw InputError(ExitCode::input_topology, "sheet is not a 2-manifold with boundary: " +
                                                        std::to_string(r.nonmanifold_edges) + " non-manifold edges, " +
                                                        std::to_string(r.nonmanifold_vertices) + " non-manifold vertices");
-    if (!r.oriented())
-        throw InputError(ExitCode::input_topology, "sheet orientation is inconsistent on " +
-                                                       std::to_string(r.inconsistent_edges) + " edges");
-    if (r.degenerate_faces)
-        throw InputError(ExitCode::input_topology,
-                         "sheet has " + std::to_string(r.degenerate_faces) + " degenerate (zero-area) faces");
+    require_oriented_nondegenerate(r, "sheet");
 }
 
 void require_closed_manifold(const MeshReport& r)
 {
-    if (r.faces == 0) throw InputError(ExitCode::input_corrupt, "mesh has no triangles");
-    if (r.nonfinite_vertices)
-        throw InputError(ExitCode::input_nonfinite,
-                         "mesh has " + std::to_string(r.nonfinite_vertices) + " vertices with NaN or Inf coordinates");
+    require_faces_finite(r);
     if (!r.closed() || !r.manifold())
         throw InputError(ExitCode::input_topology,
                          "mesh is not a closed 2-manifold: " + std::to_string(r.boundary_edges) + " boundary edges, " +
                              std::to_string(r.nonmanifold_edges) + " non-manifold edges, " +
                              std::to_string(r.nonmanifold_vertices) + " non-manifold vertices" +
                              (r.manifold() ? " (an open sheet is thickened by meshoffset thicken)" : ""));
-    if (!r.oriented())
-        throw InputError(ExitCode::input_topology, "mesh orientation is inconsistent on " +
-                                                       std::to_string(r.inconsistent_edges) + " edges");
-    if (r.degenerate_faces)
-        throw InputError(ExitCode::input_topology,
-                         "mesh has " + std::to_string(r.degenerate_faces) + " degenerate (zero-area) faces");
+    require_oriented_nondegenerate(r, "mesh");
 }
 
 } // namespace meshoffset

@@ -450,6 +450,15 @@ void add_offset_options(CLI::App* sub, Args& a, bool distance_required = true, c
     sub->add_flag("--no-prefilter", a.no_prefilter, "trim every point exactly (same output)");
 }
 
+//! What offset and thicken do with their result.
+void add_result_options(CLI::App* sub, Args& a, const char* render_help)
+{
+    sub->add_flag("--keep-defective", a.keep_defective, "write the result even if it fails the watertight checks");
+    sub->add_option("--render", a.render, render_help);
+    sub->add_option("--view", a.view, "view of --render: iso, x, y, z, -x, -y, -z");
+    sub->add_option("--size", a.size, "size of --render, WIDTHxHEIGHT");
+}
+
 } // namespace
 
 int main(int argc, char** argv)
@@ -470,10 +479,7 @@ int main(int argc, char** argv)
     off->add_option("IN", a.input, "input mesh: closed, 2-manifold (.stl .obj .ply .off)")->required();
     off->add_option("OUT", a.output, "output mesh; the extension picks the format")->required();
     add_offset_options(off, a);
-    off->add_flag("--keep-defective", a.keep_defective, "write the result even if it fails the watertight checks");
-    off->add_option("--render", a.render, "also write a PNG of the result, the input drawn inside it");
-    off->add_option("--view", a.view, "view of --render: iso, x, y, z, -x, -y, -z");
-    off->add_option("--size", a.size, "size of --render, WIDTHxHEIGHT");
+    add_result_options(off, a, "also write a PNG of the result, the smaller body drawn inside the larger");
 
     auto* thicken = app.add_subcommand(
         "thicken", "Thicken an open sheet: the closed surface at distance D from it (both sides, half cylinders along "
@@ -481,10 +487,7 @@ int main(int argc, char** argv)
     thicken->add_option("IN", a.input, "input sheet: a 2-manifold with boundary")->required();
     thicken->add_option("OUT", a.output, "output mesh")->required();
     add_offset_options(thicken, a, true, "distance D > 0, absolute or \"2%\" of the bbox diagonal");
-    thicken->add_flag("--keep-defective", a.keep_defective, "write the result even if it fails the watertight checks");
-    thicken->add_option("--render", a.render, "also write a PNG of the result");
-    thicken->add_option("--view", a.view, "view of --render: iso, x, y, z, -x, -y, -z");
-    thicken->add_option("--size", a.size, "size of --render, WIDTHxHEIGHT");
+    add_result_options(thicken, a, "also write a PNG of the result");
 
     auto* hollow = app.add_subcommand(
         "hollow", "Hollow a closed part: the outer surface (the input, or its offset by --distance) and an inner wall at "
