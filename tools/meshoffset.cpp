@@ -463,9 +463,10 @@ void add_result_options(CLI::App* sub, Args& a, const char* render_help)
 
 int main(int argc, char** argv)
 {
-    CLI::App app{"meshoffset: the positive offset of a closed triangle mesh at distance d, with sharp concave\n"
-                 "creases kept. Samples the offset sheets, trims them exactly, and triangulates the cloud by\n"
-                 "rolling a ball inside the offset solid (interior ball pivoting).",
+    CLI::App app{"meshoffset: the offset of a closed triangle mesh at distance d (outward, or inward when d < 0),\n"
+                 "with sharp creases kept; also hollowing and thickening of open sheets. Samples the offset\n"
+                 "sheets, trims them exactly, and triangulates the cloud by rolling a ball inside the offset\n"
+                 "solid (interior ball pivoting).",
                  "meshoffset"};
     app.footer(cli::kExitCodes);
     app.require_subcommand(1);
