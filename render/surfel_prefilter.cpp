@@ -49,7 +49,8 @@ size_t splat_view(const ViewDiscs& v, const SheetIds& ids, const std::vector<std
         if (!p.tested) return false;
         const uint32_t own = ids.id[v.facing[k]];
         const auto& skip = also[v.facing[k]];
-        const int cx = std::clamp(int((p.a - v.amin) / v.cell), 0, v.W - 1), cy = std::clamp(int((p.b - v.bmin) / v.cell), 0, v.H - 1);
+        int cx, cy;
+        v.cell_xy(p.a, p.b, cx, cy);
         for (int y = std::max(0, cy - 1); y <= std::min(v.H - 1, cy + 1); ++y)
             for (int x = std::max(0, cx - 1); x <= std::min(v.W - 1, cx + 1); ++x) {
                 const size_t c = size_t(y) * v.W + x;
@@ -99,9 +100,10 @@ SurfelResult run_surfel_prefilter(const OffsetCloud& cloud, const PrefilterReque
     res.outcome.surely_valid.assign(cloud.size(), 0);
     const SheetIds ids = dense_sheet_ids(cloud);
     const auto also = sheets_also_on(cloud, ids, request.mesh, request.topology);
+    const std::vector<SheetShape> shapes =
+        sheet_shapes(ids, request.mesh, request.topology, request.distance, request.spacing / request.distance);
     auto extents = [&](const View& v, const ViewDiscs& discs) {
-        return sheet_extents(ids, request.mesh, request.topology, request.distance, request.spacing / request.distance,
-                             extent_growth(discs), v, discs);
+        return sheet_extents(shapes, request.distance, extent_growth(discs), v, discs);
     };
 
     // auto: Vulkan where the device is a real GPU; on lavapipe the CPU splatter, which

@@ -68,7 +68,7 @@ inline std::vector<View> make_views(int count)
 //! its top (s0 = top, no slope): still an upper bound, and the numbers stay small for float.
 struct Disc {
     double a, b, depth, s0, ga, gb, top;
-    bool steep, tested; // tested: facing enough for its own point to be judged by this view
+    bool tested; // facing enough for its own point to be judged by this view
 };
 
 struct ViewDiscs {
@@ -79,9 +79,14 @@ struct ViewDiscs {
     std::vector<Disc> disc;
     std::vector<uint32_t> start, items; // discs of cell c: items[start[c] .. start[c + 1])
     double extent_ab = 0, extent_depth = 0; // largest |a|, |b| and |depth| (for float margins)
+    void cell_xy(double a, double b, int& x, int& y) const
+    {
+        x = std::clamp(int((a - amin) / cell), 0, W - 1), y = std::clamp(int((b - bmin) / cell), 0, H - 1);
+    }
     int cell_of(double a, double b) const
     {
-        const int x = std::clamp(int((a - amin) / cell), 0, W - 1), y = std::clamp(int((b - bmin) / cell), 0, H - 1);
+        int x, y;
+        cell_xy(a, b, x, y);
         return y * W + x;
     }
 };
@@ -110,8 +115,7 @@ inline ViewDiscs view_discs(const OffsetCloud& cloud, const View& view, double s
         Disc& d = v.disc[k];
         d.a = glm::dot(p, view.e1) - v.a_mid, d.b = glm::dot(p, view.e2) - v.b_mid, d.depth = glm::dot(p, view.dir) - v.s_mid;
         d.top = d.depth + v.radius * std::sqrt(std::max(0.0, 1 - nv * nv));
-        d.steep = nv < kSteepDisc;
-        if (!d.steep) d.s0 = d.depth, d.ga = -na / nv, d.gb = -nb / nv;
+        if (nv >= kSteepDisc) d.s0 = d.depth, d.ga = -na / nv, d.gb = -nb / nv;
         else d.s0 = d.top, d.ga = d.gb = 0;
         d.tested = nv >= kMinFacing;
         static_assert(kMinFacing >= kSteepDisc, "a tested point's s0 is its depth");
@@ -289,15 +293,22 @@ inline Extent extent_of_points(std::vector<std::array<double, 2>> pts, double gr
     return e;
 }
 
-//! The extent of every sheet in one view; empty (no clipping) without a mesh.
-inline std::vector<Extent> sheet_extents(const SheetIds& ids, const Mesh* mesh, const MeshTopology* topo, double d,
-                                         double widen, double growth, const View& view, const ViewDiscs& f)
+//! What of a sheet's extent does not depend on the view: for a plane or a sphere the points
+//! whose projected hull holds it, for a cylinder its edge and wedge (the facing part of the
+//! wedge depends on the view). kind == none: the sheet is not clipped.
+struct SheetShape {
+    enum class Kind { none, hull, wedge } kind = Kind::none;
+    std::vector<glm::dvec3> points; // hull
+    glm::dvec3 a{0}, b{0}, u{0}, w{0}; // wedge: edge ends; directions from the edge at angles 0 and pi/2
+    double alpha = 0;                  // wedge angle
+};
+
+//! Once per cloud: the shape of every sheet's extent; all unclipped without a mesh.
+inline std::vector<SheetShape> sheet_shapes(const SheetIds& ids, const Mesh* mesh, const MeshTopology* topo, double d,
+                                            double widen)
 {
-    std::vector<Extent> ext(ids.sheet.size());
-    if (!mesh || !topo || f.disc.empty()) return ext;
-    auto px = [&](const glm::dvec3& p) {
-        return std::array<double, 2>{glm::dot(p, view.e1) - f.a_mid, glm::dot(p, view.e2) - f.b_mid};
-    };
+    std::vector<SheetShape> shape(ids.sheet.size());
+    if (!mesh || !topo) return shape;
     const std::vector<uint8_t> convex = convex_edges(*mesh, *topo, face_normals(*mesh));
     auto normal_of = [&](uint32_t face) {
         const auto& t = mesh->triangles[face];
@@ -307,42 +318,23 @@ inline std::vector<Extent> sheet_extents(const SheetIds& ids, const Mesh* mesh, 
     };
     for (size_t s = 0; s < ids.sheet.size(); ++s) {
         const SheetRef sh = ids.sheet[s];
+        SheetShape& out = shape[s];
         if (sh.kind == SheetKind::plane) {
             const glm::dvec3 n = normal_of(sh.entity);
             if (glm::dot(n, n) == 0) continue;
-            std::vector<std::array<double, 2>> pts;
-            for (uint32_t v : mesh->triangles[sh.entity]) pts.push_back(px(mesh->positions[v] + d * n));
-            ext[s] = extent_of_points(pts, growth);
+            for (uint32_t v : mesh->triangles[sh.entity]) out.points.push_back(mesh->positions[v] + d * n);
+            out.kind = SheetShape::Kind::hull;
         } else if (sh.kind == SheetKind::cylinder) {
             const auto& ed = topo->edges[sh.entity];
             if (ed.face_count != 2) continue;
             const glm::dvec3 u = normal_of(ed.faces[0]), n1 = normal_of(ed.faces[1]);
             const glm::dvec3 w0 = n1 - glm::dot(n1, u) * u;
             if (glm::dot(u, u) == 0 || glm::length(w0) < 1e-12) continue;
-            const glm::dvec3 w = glm::normalize(w0);
-            const double alpha = std::atan2(glm::dot(n1, w), glm::dot(n1, u));
-            if (!(alpha > 0) || alpha >= 3.1) continue;
-            // q leaves the solid there, so its normal faces the camera: only the facing part of
-            // the wedge, [lo, hi], can hold it (the back part would project over the
-            // neighbouring face's sheet from some views).
-            const double facing = std::atan2(glm::dot(w, view.dir), glm::dot(u, view.dir));
-            double lo = 1, hi = 0;
-            for (int k = -1; k <= 1; ++k) {
-                const double c = facing + k * 2 * 3.14159265358979;
-                const double l = std::max(0.0, c - 1.5707963267949), h = std::min(alpha, c + 1.5707963267949);
-                if (l <= h) lo = l, hi = h;
-            }
-            if (lo > hi) continue; // not facing: it has no discs in this view
-            // The arc of each half lies in the triangle of its ends and their tangents' meeting point.
-            auto dir = [&](double phi) { return std::cos(phi) * u + std::sin(phi) * w; };
-            const double mid = 0.5 * (lo + hi);
-            const glm::dvec3 r0 = dir(lo), r1 = dir(mid), r2 = dir(hi);
-            const double lift = 1 + std::cos(0.5 * (hi - lo));
-            const glm::dvec3 dirs[5] = {r0, r1, r2, (r0 + r1) / lift, (r1 + r2) / lift};
-            std::vector<std::array<double, 2>> pts;
-            for (uint32_t v : ed.v)
-                for (const glm::dvec3& r : dirs) pts.push_back(px(mesh->positions[v] + d * r));
-            ext[s] = extent_of_points(pts, growth);
+            out.w = glm::normalize(w0);
+            out.alpha = std::atan2(glm::dot(n1, out.w), glm::dot(n1, u));
+            if (!(out.alpha > 0) || out.alpha >= 3.1) continue;
+            out.u = u, out.a = mesh->positions[ed.v[0]], out.b = mesh->positions[ed.v[1]];
+            out.kind = SheetShape::Kind::wedge;
         } else if (sh.kind == SheetKind::sphere) {
             const uint32_t v = sh.entity;
             glm::dvec3 axis(0);
@@ -366,13 +358,56 @@ inline std::vector<Extent> sheet_extents(const SheetIds& ids, const Mesh* mesh, 
                                                                          : glm::cross(axis, glm::dvec3(0, 1, 0)));
             const glm::dvec3 e2 = glm::cross(axis, e1);
             const double rim = std::sin(angle) / std::cos(3.14159265358979 / 8), z = std::cos(angle);
-            std::vector<std::array<double, 2>> pts{px(mesh->positions[v] + d / z * axis)};
+            out.points.push_back(mesh->positions[v] + d / z * axis);
             for (int k = 0; k < 8; ++k) {
                 const double a = k * 3.14159265358979 / 4;
-                pts.push_back(px(mesh->positions[v] + d * (z * axis + rim * (std::cos(a) * e1 + std::sin(a) * e2))));
+                out.points.push_back(mesh->positions[v] + d * (z * axis + rim * (std::cos(a) * e1 + std::sin(a) * e2)));
             }
-            ext[s] = extent_of_points(pts, growth);
+            out.kind = SheetShape::Kind::hull;
         }
+    }
+    return shape;
+}
+
+//! The extent of every sheet in one view.
+inline std::vector<Extent> sheet_extents(const std::vector<SheetShape>& shapes, double d, double growth, const View& view,
+                                         const ViewDiscs& f)
+{
+    std::vector<Extent> ext(shapes.size());
+    if (f.disc.empty()) return ext;
+    auto px = [&](const glm::dvec3& p) {
+        return std::array<double, 2>{glm::dot(p, view.e1) - f.a_mid, glm::dot(p, view.e2) - f.b_mid};
+    };
+    std::vector<std::array<double, 2>> pts;
+    for (size_t s = 0; s < shapes.size(); ++s) {
+        const SheetShape& sh = shapes[s];
+        pts.clear();
+        if (sh.kind == SheetShape::Kind::hull) {
+            for (const glm::dvec3& p : sh.points) pts.push_back(px(p));
+        } else if (sh.kind == SheetShape::Kind::wedge) {
+            // q leaves the solid there, so its normal faces the camera: only the facing part of
+            // the wedge, [lo, hi], can hold it (the back part would project over the
+            // neighbouring face's sheet from some views).
+            const double facing = std::atan2(glm::dot(sh.w, view.dir), glm::dot(sh.u, view.dir));
+            double lo = 1, hi = 0;
+            for (int k = -1; k <= 1; ++k) {
+                const double c = facing + k * 2 * 3.14159265358979;
+                const double l = std::max(0.0, c - 1.5707963267949), h = std::min(sh.alpha, c + 1.5707963267949);
+                if (l <= h) lo = l, hi = h;
+            }
+            if (lo > hi) continue; // not facing: it has no discs in this view
+            // The arc of each half lies in the triangle of its ends and their tangents' meeting point.
+            auto dir = [&](double phi) { return std::cos(phi) * sh.u + std::sin(phi) * sh.w; };
+            const double mid = 0.5 * (lo + hi);
+            const glm::dvec3 r0 = dir(lo), r1 = dir(mid), r2 = dir(hi);
+            const double lift = 1 + std::cos(0.5 * (hi - lo));
+            const glm::dvec3 dirs[5] = {r0, r1, r2, (r0 + r1) / lift, (r1 + r2) / lift};
+            for (const glm::dvec3& end : {sh.a, sh.b})
+                for (const glm::dvec3& r : dirs) pts.push_back(px(end + d * r));
+        } else {
+            continue;
+        }
+        ext[s] = extent_of_points(pts, growth);
     }
     return ext;
 }

@@ -171,7 +171,7 @@ size_t VulkanSplatter::splat_view(const ViewDiscs& v, const SheetIds& ids,
     for (size_t k = 0; k < n; ++k) {
         const Disc& d = v.disc[k];
         const float g0[4] = {float(d.a), float(d.b), float(d.s0), float(d.ga)};
-        const float g1[4] = {float(d.gb), float(d.top), float(d.depth), d.steep ? 1.f : 0.f};
+        const float g1[4] = {float(d.gb), float(d.top), float(d.depth), 0.f};
         std::memcpy(&geo0[4 * k], g0, sizeof g0);
         std::memcpy(&geo1[4 * k], g1, sizeof g1);
         meta[2 * k] = ids.id[v.facing[k]], meta[2 * k + 1] = d.tested;

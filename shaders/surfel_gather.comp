@@ -6,7 +6,7 @@
 layout(local_size_x = 64) in;
 
 layout(std430, set = 0, binding = 0) readonly buffer Geometry0 { vec4 geo0[]; }; // a, b, s0, ga
-layout(std430, set = 0, binding = 1) readonly buffer Geometry1 { vec4 geo1[]; }; // gb, top, depth, steep
+layout(std430, set = 0, binding = 1) readonly buffer Geometry1 { vec4 geo1[]; }; // gb, top, depth, unused
 layout(std430, set = 0, binding = 2) readonly buffer Meta { uvec2 meta[]; };     // sheet, tested
 layout(std430, set = 0, binding = 3) readonly buffer Start { uint start[]; };
 layout(std430, set = 0, binding = 4) readonly buffer Items { uint items[]; };
