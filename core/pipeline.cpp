@@ -95,6 +95,16 @@ SheetCloud make_sheet_cloud(const Mesh& mesh, const OffsetOptions& o)
 
 CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Hooks& hooks)
 {
+    if (o.distance < 0) {
+        // As in offset_mesh(): the complement's outward cloud, its normals turned to face out of
+        // the inward offset solid.
+        OffsetOptions outward = o;
+        outward.distance = -o.distance;
+        CloudResult r = make_offset_cloud(reversed(mesh), outward, hooks, false);
+        for (auto& n : r.cloud.normal) n = -n;
+        r.stats.distance = o.distance;
+        return r;
+    }
     return make_offset_cloud(mesh, o, hooks, false);
 }
 

@@ -69,11 +69,13 @@ struct Hooks {
     Progress* progress = nullptr; // may be null
 };
 
-//! Stages up to the uniform oriented cloud (sampling .. Poisson-disk decimation).
+//! Stages up to the uniform oriented cloud (sampling .. Poisson-disk decimation); a negative
+//! distance gives the inward offset's cloud, normals facing out of it.
 //! \pre mesh is closed, 2-manifold, outward oriented   \throw InputError for bad options
 CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& options, const Hooks& hooks = {});
 
-//! make_offset_cloud(), or with \p sheets_only the stages up to the offset sheets.
+//! make_offset_cloud() for a positive distance, or with \p sheets_only the stages up to the
+//! offset sheets.
 CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& options, const Hooks& hooks, bool sheets_only);
 
 //! The whole offset: cloud, interior ball pivoting, hole patching, checks.

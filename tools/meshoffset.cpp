@@ -271,12 +271,7 @@ int run_cloud(const Args& a)
     const auto limit = thread_limit(a.threads);
     TerminalProgress progress;
     const Hooks hooks = terminal_hooks(a, progress);
-    const bool inward = p.options.distance < 0;
-    OffsetOptions o = p.options;
-    o.distance = std::abs(o.distance);
-    CloudResult r = make_offset_cloud(inward ? reversed(p.in.mesh) : p.in.mesh, o, hooks);
-    if (inward)
-        for (auto& n : r.cloud.normal) n = -n;
+    const CloudResult r = make_offset_cloud(p.in.mesh, p.options, hooks);
     if (!a.stats.empty()) write_text_atomic(a.stats, r.stats.json());
     write_text_atomic(a.output, cloud_ply(r.cloud));
     return 0;
