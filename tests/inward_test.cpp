@@ -153,3 +153,27 @@ TEST(Thicken, BentSheetThroughTheCli)
 }
 
 } // namespace
+
+namespace {
+
+TEST(Thicken, TwoSidedSurfaceIsClosedAndManifoldWhereFacesHaveSeveralChords)
+{
+    // A 3 x 3 grid sheet without its centre cell: next to the hole, faces have two or three
+    // edges between boundary vertices, each split once, from both faces.
+    Mesh sheet = grid_sheet(3, false);
+    std::vector<std::array<uint32_t, 3>> kept;
+    for (size_t f = 0; f < sheet.triangles.size(); ++f)
+        if (f / 2 != 4) kept.push_back(sheet.triangles[f]); // cell (1, 1) is faces 8 and 9
+    sheet.triangles = kept;
+    const MeshReport in = validate_mesh(sheet);
+    ASSERT_GT(in.boundary_edges, 0u);
+    const MeshReport r = validate_mesh(make_two_sided(sheet));
+    EXPECT_EQ(r.boundary_edges, 0u);
+    EXPECT_EQ(r.nonmanifold_edges, 0u);
+    EXPECT_EQ(r.nonmanifold_vertices, 0u);
+    EXPECT_EQ(r.inconsistent_edges, 0u);
+    EXPECT_EQ(r.degenerate_faces, 0u);
+    EXPECT_NEAR(r.signed_volume, 0, 1e-12);
+}
+
+} // namespace
