@@ -328,7 +328,6 @@ int run(const Options& o)
         return a;
     };
     std::vector<Running> running;
-    std::vector<double> seconds(all.size(), 0);
     auto start = [&](size_t i, Stage stage, std::chrono::steady_clock::time_point t0) {
         const Files f = files_of(all[i], o);
         pid_t pid;
@@ -385,7 +384,7 @@ int run(const Options& o)
         js << ", \"seconds\": " << s;
         if (!eval.empty()) js << ", \"eval\": " << eval;
         js << "}";
-        summary[i] = js.str(), ok[i] = good, seconds[i] = s;
+        summary[i] = js.str(), ok[i] = good;
         write_text_atomic(f.summary, summary[i] + "\n");
         if (!o.quiet) std::printf("%s\n", summary[i].c_str()), std::fflush(stdout);
     };
