@@ -157,14 +157,21 @@ private:
                glm::dot(n, n_[c]) > kMinNormalDot;
     }
 
+    //! No point inside the ball but those of another sheet facing back at this one across the
+    //! outside: the ball's cap stands rc^2 / (2 rho) out beyond the triangle, more than the gap
+    //! of a slit narrower than that, whose far wall would otherwise block every triangle of it.
     bool empty_ball(const glm::dvec3& z, uint32_t a, uint32_t b, uint32_t c) const
     {
         bool empty = true;
         const double lim = rho_ * rho_ * (1 - kInside);
+        glm::dvec3 n = glm::cross(p_[b] - p_[a], p_[c] - p_[a]);
+        if (glm::dot(n, z - p_[a]) < 0) n = -n; // towards the ball's centre: the inner side
         grid_.within(z, rho_, [&](uint32_t i) {
             if (i == a || i == b || i == c) return;
             const glm::dvec3 v = p_[i] - z;
-            if (glm::dot(v, v) < lim) empty = false;
+            if (glm::dot(v, v) >= lim) return;
+            if (glm::dot(n_[i], n) <= kMinNormalDot && glm::dot(p_[i] - p_[a], n) < 0) return;
+            empty = false;
         });
         return empty;
     }

@@ -108,6 +108,37 @@ size_t crossings(const Mesh& m, const std::vector<std::array<uint32_t, 3>>& patc
     return hits;
 }
 
+double segment_distance2(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b)
+{
+    const glm::dvec3 ab = b - a;
+    const double len2 = glm::dot(ab, ab);
+    const double s = len2 > 0 ? std::clamp(glm::dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
+    const glm::dvec3 v = p - (a + s * ab);
+    return glm::dot(v, v);
+}
+
+//! Whether every point of the patch lies within \p limit of the loop's edges, checked on a
+//! barycentric grid of each patch triangle fine enough that a triangle narrower than the limit
+//! everywhere passes and a wide one (a real hole's) has a grid point far from the loop.
+bool within_loop(const Mesh& m, const std::vector<uint32_t>& loop, const std::vector<std::array<uint32_t, 3>>& patch,
+                 double limit)
+{
+    constexpr int kGrid = 4;
+    const size_t n = loop.size();
+    for (const auto& t : patch) {
+        const glm::dvec3 a = m.positions[t[0]], b = m.positions[t[1]], c = m.positions[t[2]];
+        for (int i = 0; i <= kGrid; ++i)
+            for (int j = 0; i + j <= kGrid; ++j) {
+                const glm::dvec3 p = a + (double(i) / kGrid) * (b - a) + (double(j) / kGrid) * (c - a);
+                double best = 1e300;
+                for (size_t k = 0; k < n && best > limit * limit; ++k)
+                    best = std::min(best, segment_distance2(p, m.positions[loop[k]], m.positions[loop[(k + 1) % n]]));
+                if (best > limit * limit) return false;
+            }
+    }
+    return true;
+}
+
 } // namespace
 
 size_t split_pinched_vertices(Mesh& mesh)
@@ -181,6 +212,9 @@ PatchResult patch_holes(const Mesh& mesh, const PatchOptions& o)
         }
     // Fills a loop, keeping `edges` up to date; false when it cannot be filled.
     auto fill = [&](const std::vector<uint32_t>& loop) {
+        if (loop.size() < 3) return false;
+        const bool thin_only = loop.size() > o.max_edges;
+        if (thin_only && !(o.thin > 0 && loop.size() <= kMaxThinEdges)) return false;
         // The patch faces away from the loop's own (Newell) normal: the loop runs along the
         // rim's half-edges, which circle the hole clockwise seen from outside.
         glm::dvec3 facing(0);
@@ -208,6 +242,7 @@ PatchResult patch_holes(const Mesh& mesh, const PatchOptions& o)
         if (best != 2) res.mesh.positions.pop_back(); // the centre is used by the fan only
         if (best == candidates.size()) return false;
         const auto tris = candidates[best];
+        if (thin_only && (best_hits > 0 || !within_loop(res.mesh, loop, tris, o.thin))) return false;
         for (const auto& t : tris) {
             res.mesh.triangles.push_back(t);
             for (int i = 0; i < 3; ++i) edges.insert(undirected(t[i], t[(i + 1) % 3]));
@@ -244,14 +279,14 @@ PatchResult patch_holes(const Mesh& mesh, const PatchOptions& o)
             if (seen != loop.end()) {
                 std::vector<uint32_t> inner(seen, loop.end());
                 loop.erase(seen + 1, loop.end());
-                if (inner.size() < 3 || inner.size() > o.max_edges || !fill(inner)) ++res.holes_left;
+                if (!fill(inner)) ++res.holes_left;
                 cur = nx;
                 continue;
             }
             loop.push_back(nx);
             cur = nx;
         }
-        if (!closed || loop.size() < 3 || loop.size() > o.max_edges || !fill(loop)) ++res.holes_left;
+        if (!closed || !fill(loop)) ++res.holes_left;
     }
     res.vertices_split = split_pinched_vertices(res.mesh);
     return res;

@@ -1,14 +1,20 @@
 #pragma once
 // Last resort for small leftover holes (paper §4.4): boundary loops of at most max_edges edges
-// are closed by a minimal-area triangulation of the loop.
+// are closed by a minimal-area triangulation of the loop; longer ones (up to kMaxThinEdges)
+// only where that patch lies within `thin` of the loop, i.e. the hole is a strip narrower than
+// the tolerance (two crease lines closer together than any ball triangle can span).
 
 #include "types/mesh.h"
 
 namespace meshoffset {
 
 struct PatchOptions {
-    size_t max_edges = 64; // loops longer than this stay open and are reported
+    size_t max_edges = 64; // loops longer than this stay open and are reported, unless thin
+    double thin = 0;       // world units; 0 = no long loop is closed
 };
+
+//! The longest loop tried as a thin strip (the fill is cubic in the loop's length).
+constexpr size_t kMaxThinEdges = 512;
 
 struct PatchResult {
     Mesh mesh;

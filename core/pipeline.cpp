@@ -27,6 +27,8 @@ constexpr double kCreasePrecisionOfTolerance = 1e-3;
 // A crease point lies within the bisection precision of the boundary, so the other sheet is
 // within d + precision of it; a little more than that gathers every sheet meeting there.
 constexpr double kGatherOfPrecision = 4;
+// Hole patching closes a long loop when its patch stays within this fraction of t of it.
+constexpr double kThinHoleOfTolerance = 0.5;
 // The last ball-pivoting pass uses this multiple of the first radius.
 constexpr double kLastBallOfFirst = 2;
 
@@ -233,7 +235,10 @@ OffsetResult offset_mesh(const Mesh& mesh, const OffsetOptions& o, const Hooks& 
                                             std::to_string(bpa.failed_edges) + " failed edges");
 
     timer.begin("hole patching");
-    PatchResult closed = patch_holes(bpa.mesh);
+    // A loop longer than the limit is still closed where its patch stays within t/2 of it: a
+    // strip of the offset narrower than that between two crease lines (a slot a hair wider
+    // than 2d), which no ball of radius rho can span with its slivers.
+    PatchResult closed = patch_holes(bpa.mesh, {.thin = kThinHoleOfTolerance * st.tolerance});
     st.holes_patched = closed.holes_patched, st.largest_hole = closed.largest_patched;
     st.vertices_split = closed.vertices_split;
     weld_unreferenced(closed.mesh);

@@ -125,6 +125,23 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
 
 namespace {
 
+//! The sheets meeting at \p x: those within d + gather, and where only one is, a sheet facing it
+//! within d + 2 gather. That is a fold, where the opposed rule ended both sheets (cylinders
+//! tangent over a slot of exactly 2d): the bisection stops where the facing sheet is at
+//! d + gather, so it falls just outside the first radius. A coplanar neighbour reached by the
+//! larger radius is a few degrees off the first direction, never facing it.
+std::vector<glm::dvec3> meeting_at(const TriangleGrid& grid, const glm::dvec3& x, double d, double gather)
+{
+    auto dirs = meeting_normals(grid, x, d + gather);
+    if (dirs.size() != 1) return dirs;
+    for (const auto& u : meeting_normals(grid, x, d + 2 * gather))
+        if (glm::dot(u, dirs[0]) < 0) {
+            dirs.push_back(u);
+            break;
+        }
+    return dirs;
+}
+
 void record_meet(const std::vector<glm::dvec3>& dirs, glm::dvec3& sum, uint8_t& count)
 {
     sum = glm::dvec3(0);
@@ -151,7 +168,7 @@ TrimPoints find_corner_points(const TriangleGrid& grid, TrimPoints& creases, con
     parallel_for(creases.size(), [&](size_t b, size_t e) {
         for (size_t i = b; i < e; ++i) {
             const glm::dvec3 x = creases.position[i];
-            const auto dirs = meeting_normals(grid, x, o.distance + gather);
+            const auto dirs = meeting_at(grid, x, o.distance, gather);
             record_meet(dirs, creases.meet_sum[i], creases.meet_count[i]);
             if (dirs.size() != 2) continue;
             const glm::dvec3 c = glm::cross(dirs[0], dirs[1]);
@@ -162,7 +179,7 @@ TrimPoints find_corner_points(const TriangleGrid& grid, TrimPoints& creases, con
                 // sheets meet there; a curved crease leaves its tangent and fails this).
                 const glm::dvec3 half = x + sgn * fill * t;
                 if (valid_at(half)) {
-                    const auto at_half = meeting_normals(grid, half, o.distance + gather);
+                    const auto at_half = meeting_at(grid, half, o.distance, gather);
                     if (at_half.size() == 2) {
                         Found& f = found[i];
                         record_meet(at_half, f.sum[f.n], f.count[f.n]);
@@ -179,7 +196,7 @@ TrimPoints find_corner_points(const TriangleGrid& grid, TrimPoints& creases, con
                 // Only a corner if three sheets meet there; else the line just left the crease
                 // (a curved crease, or the end of a sheet).
                 const glm::dvec3 q = x + sgn * lo * t;
-                const auto at_q = meeting_normals(grid, q, o.distance + gather);
+                const auto at_q = meeting_at(grid, q, o.distance, gather);
                 if (at_q.size() >= 3) {
                     Found& f = found[i];
                     record_meet(at_q, f.sum[f.n], f.count[f.n]);

@@ -8,6 +8,7 @@ add_executable(meshoffset_tests
     cloud_test.cpp
     pipeline_test.cpp
     patch_holes_test.cpp
+    ball_pivot_test.cpp
     batch_test.cpp
     inward_test.cpp
 )

@@ -1,3 +1,4 @@
+#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
 #include "patch_holes.h"
@@ -50,4 +51,71 @@ TEST(PatchHoles, SplitsAPinchVertexIntoOnePerFan)
     EXPECT_EQ(r.nonmanifold_vertices, 0u);
     EXPECT_EQ(r.boundary_edges, 0u);
     EXPECT_EQ(r.components, 2u);
+}
+
+namespace {
+
+//! A flat sheet (z = 0): two bands of quads along x, y in [-1, 0] and [w, 1 + w], joined by
+//! one quad at each end (x in [-1, 0] and [n, n + 1]), so that a strip hole of width w and
+//! length n lies inside the sheet; its loop has 2 n + 2 edges.
+Mesh sheet_with_strip_hole(int n, double w)
+{
+    Mesh m;
+    const double ys[4] = {-1, 0, w, 1 + w};
+    for (double y : ys)
+        for (int c = 0; c <= n + 2; ++c) m.positions.push_back({double(c - 1), y, 0});
+    auto at = [&](int row, int c) { return uint32_t(row * (n + 3) + c); };
+    auto quad = [&](int row, int c) {
+        m.triangles.push_back({at(row, c), at(row, c + 1), at(row + 1, c + 1)});
+        m.triangles.push_back({at(row, c), at(row + 1, c + 1), at(row + 1, c)});
+    };
+    for (int c = 0; c <= n + 1; ++c) quad(0, c), quad(2, c);
+    quad(1, 0), quad(1, n + 1);
+    return m;
+}
+
+} // namespace
+
+TEST(PatchHoles, ClosesALongStripThinnerThanTheLimitOnly)
+{
+    // A 152-edge loop, far over max_edges: closed only as a thin strip, and only when its patch
+    // stays within `thin` of the loop (the strip is 1e-3 wide, 75 long).
+    const Mesh m = sheet_with_strip_hole(75, 1e-3);
+    const size_t open = validate_mesh(m).boundary_edges;
+    ASSERT_EQ(open, 4u * 75 + 12); // the sheet's own rim and the loop
+    const PatchResult none = patch_holes(m);
+    EXPECT_EQ(none.holes_patched, 0u);
+    const PatchResult too_thin = patch_holes(m, {.thin = 1e-4});
+    EXPECT_EQ(too_thin.holes_patched, 0u);
+    const PatchResult strip = patch_holes(m, {.thin = 1e-2});
+    EXPECT_EQ(strip.holes_patched, 1u);
+    EXPECT_EQ(strip.largest_patched, 152u);
+    const MeshReport rep = validate_mesh(strip.mesh);
+    EXPECT_EQ(rep.nonmanifold_edges, 0u);
+    EXPECT_EQ(rep.inconsistent_edges, 0u);
+    EXPECT_EQ(rep.boundary_edges, open - 152);
+    // The patch is flat with the sheet and covers exactly the strip: area 75 * 1e-3.
+    double area = 0;
+    for (size_t i = m.triangles.size(); i < strip.mesh.triangles.size(); ++i) {
+        const auto& t = strip.mesh.triangles[i];
+        const glm::dvec3 nrm = glm::cross(strip.mesh.positions[t[1]] - strip.mesh.positions[t[0]],
+                                          strip.mesh.positions[t[2]] - strip.mesh.positions[t[0]]);
+        EXPECT_GT(nrm.z, 0);
+        area += 0.5 * glm::length(nrm);
+    }
+    EXPECT_NEAR(area, 75 * 1e-3, 1e-9);
+}
+
+TEST(PatchHoles, LeavesAWideLongLoopOpenWhateverTheThinLimit)
+{
+    // A 100-edge cap hole of radius 0.5: its patch is far from the loop in the middle.
+    Mesh m = shapes::cylinder(100, 0.5, 1.0);
+    std::vector<std::array<uint32_t, 3>> kept;
+    for (size_t i = 0; i < m.triangles.size(); ++i)
+        if (i % 4 != 3) kept.push_back(m.triangles[i]);
+    m.triangles = kept;
+    ASSERT_EQ(validate_mesh(m).boundary_edges, 100u);
+    const PatchResult r = patch_holes(m, {.thin = 0.05});
+    EXPECT_EQ(r.holes_patched, 0u);
+    EXPECT_EQ(validate_mesh(r.mesh).boundary_edges, 100u);
 }

@@ -140,6 +140,13 @@ TEST(Pipeline, SlotOfExactlyTwoDIsFilledWithoutGap)
     EXPECT_EQ(e.components, 1u);
     EXPECT_EQ(e.genus, 0);
     EXPECT_LE(e.crease_error, t) << e.json();
+    // The rim cylinders touch along x = 0.5, z = 0.8 (and the end faces' edge cylinders along
+    // x = 0.5, y = 0 and 1): a fold whose two sheets must share one row of crease points. Two
+    // rows a hair apart, as when the fold's crease points took one sheet's normal each, needed
+    // a sliver between every pair of them (68 of them along the top line) and left the cusps
+    // out by 1.3 t.
+    EXPECT_LE(e.hausdorff(), t) << e.json();
+    EXPECT_LE(e.slivers, 10u) << e.json();
     // The slot is closed over: the output encloses the slot's mid-plane, so the segment from
     // deep in the slot straight up leaves the output solid exactly once (odd crossings).
     const glm::dvec3 from(0.5031, 0.5017, 0.55), dir(0, 0, 1); // off the mid-plane, where edges run
@@ -157,6 +164,25 @@ TEST(Pipeline, SlotOfExactlyTwoDIsFilledWithoutGap)
         crossings += (w0 >= 0 && w1 >= 0 && w2 >= 0) ? 1 : 0;
     }
     EXPECT_EQ(crossings % 2, 1);
+}
+
+TEST(Pipeline, SlotAHairWiderThanTwoDKeepsItsSlit)
+{
+    // d just below half the width leaves a slit of 2e-4 and of 2e-5 (t = 1.6e-3, spacing
+    // 0.012): its walls lie far inside the ball's cap, and its floor is a strip between two
+    // crease lines narrower than any ball triangle. Both closed, within t, no crossing.
+    const Mesh in = shapes::slot_block(0.2);
+    const double t = 1e-3 * bounding_box(in).diagonal();
+    for (const double d : {0.0999, 0.09999}) {
+        const OffsetResult r = offset_mesh(in, {.distance = d, .tolerance = t});
+        ASSERT_TRUE(r.ok()) << d << " " << r.stats.json();
+        const EvalResult e = evaluate_offset(in, r.mesh, {.distance = d, .tolerance = t});
+        EXPECT_EQ(e.self_intersections, 0u) << d;
+        EXPECT_EQ(e.components, 1u) << d;
+        EXPECT_EQ(e.genus, 0) << d;
+        EXPECT_LE(e.hausdorff(), t) << d << " " << e.json();
+        EXPECT_LE(e.crease_error, t) << d << " " << e.json();
+    }
 }
 
 TEST(Pipeline, NarrowerSlotMergesWithCreasePointsAlongTheMeetingLine)
