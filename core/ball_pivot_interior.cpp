@@ -23,6 +23,9 @@ namespace {
 constexpr double kInside = 1e-9;
 // Normal compatibility (paper §4.2): each vertex normal must agree with the triangle normal.
 constexpr double kMinNormalDot = 0.0;
+// A point inside the ball does not block it if it faces away from the triangle (facing_away)
+// and its normal is more than 60 degrees off each vertex's.
+constexpr double kFacingAwayDot = 0.5;
 // Slabs of about this many points are pivoted in parallel; fewer, larger slabs leave fewer seams.
 constexpr size_t kPointsPerSlab = 20000;
 constexpr size_t kMaxSlabs = 64;
@@ -157,9 +160,21 @@ private:
                glm::dot(n, n_[c]) > kMinNormalDot;
     }
 
-    //! No point inside the ball but those of another sheet facing back at this one across the
-    //! outside: the ball's cap stands rc^2 / (2 rho) out beyond the triangle, more than the gap
-    //! of a slit narrower than that, whose far wall would otherwise block every triangle of it.
+    //! Point i lies beyond the plane of triangle (a, b, c) (inner normal n: towards the ball's
+    //! centre) on another sheet that faces back at it across the outside: its normal is
+    //! incompatible with the triangle and far from each vertex's. The ball's cap stands
+    //! rc^2 / (2 rho) out beyond the triangle (~r / 3), past the far wall of any slit narrower than
+    //! that, which would otherwise block every triangle of the near wall. A crease or corner point
+    //! of the triangle's own surface stays a blocker: its normal is near a vertex's (homer: a
+    //! corner 34 degrees off one; ignoring it let a triangle cover it and cross its fan).
+    bool facing_away(uint32_t i, const glm::dvec3& n, uint32_t a, uint32_t b, uint32_t c) const
+    {
+        return glm::dot(n_[i], n) <= kMinNormalDot && glm::dot(p_[i] - p_[a], n) < 0 &&
+               glm::dot(n_[i], n_[a]) < kFacingAwayDot && glm::dot(n_[i], n_[b]) < kFacingAwayDot &&
+               glm::dot(n_[i], n_[c]) < kFacingAwayDot;
+    }
+
+    //! No point inside the ball but those of a sheet facing away (above).
     bool empty_ball(const glm::dvec3& z, uint32_t a, uint32_t b, uint32_t c) const
     {
         bool empty = true;
@@ -170,7 +185,7 @@ private:
             if (i == a || i == b || i == c) return;
             const glm::dvec3 v = p_[i] - z;
             if (glm::dot(v, v) >= lim) return;
-            if (glm::dot(n_[i], n) <= kMinNormalDot && glm::dot(p_[i] - p_[a], n) < 0) return;
+            if (facing_away(i, n, a, b, c)) return;
             empty = false;
         });
         return empty;

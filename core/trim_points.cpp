@@ -128,14 +128,14 @@ namespace {
 //! The sheets meeting at \p x: those within d + gather, and where only one is, a sheet facing it
 //! within d + 2 gather. That is a fold, where the opposed rule ended both sheets (cylinders
 //! tangent over a slot of exactly 2d): the bisection stops where the facing sheet is at
-//! d + gather, so it falls just outside the first radius. A coplanar neighbour reached by the
-//! larger radius is a few degrees off the first direction, never facing it.
+//! d + gather, so it falls just outside the first radius. Facing means what it means in that
+//! rule: within kMinCreaseAngle of opposite.
 std::vector<glm::dvec3> meeting_at(const TriangleGrid& grid, const glm::dvec3& x, double d, double gather)
 {
     auto dirs = meeting_normals(grid, x, d + gather);
     if (dirs.size() != 1) return dirs;
     for (const auto& u : meeting_normals(grid, x, d + 2 * gather))
-        if (glm::dot(u, dirs[0]) < 0) {
+        if (glm::dot(u, dirs[0]) < -std::cos(kMinCreaseAngle)) { // facing, as the opposed rule has it
             dirs.push_back(u);
             break;
         }
