@@ -191,6 +191,17 @@ private:
         return empty;
     }
 
+    //! Larger balls than the first can span a curved region (elephant: a 0.03 long triangle
+    //! between two corners cut 3e-3 into the solid, 2.2 t), so their triangles must stay on it.
+    bool close_enough(uint32_t a, uint32_t b, uint32_t c) const
+    {
+        if (rho_ <= o_.radius || !o_.deviation) return true;
+        const glm::dvec3 A = p_[a], B = p_[b], C = p_[c];
+        for (const glm::dvec3& q : {(A + B + C) / 3.0, 0.5 * (A + B), 0.5 * (B + C), 0.5 * (C + A)})
+            if (o_.deviation(q) > o_.max_deviation) return false;
+        return true;
+    }
+
     //! A vertex may take a new triangle unless it is already surrounded (interior).
     bool available(uint32_t v) const { return !used_[v] || boundary_count_[v] > 0; }
 
@@ -241,7 +252,7 @@ private:
                 if (glm::dot(glm::cross(p_[b] - p_[a], p_[c] - p_[a]), n_[a]) < 0) std::swap(b, c);
                 if (!compatible(a, b, c)) continue;
                 const auto z = ball_centre(p_[a], p_[b], p_[c], rho_);
-                if (!z || !empty_ball(*z, a, b, c)) continue;
+                if (!z || !empty_ball(*z, a, b, c) || !close_enough(a, b, c)) continue;
                 add_triangle(a, b, c);
                 return true;
             }
@@ -287,7 +298,7 @@ private:
             front_.pop_back();
             if (!is_boundary(e.a, e.b)) continue;
             const auto k = pivot(e);
-            if (k && available(*k) && can_add(e.b, e.a, *k)) {
+            if (k && available(*k) && can_add(e.b, e.a, *k) && close_enough(e.b, e.a, *k)) {
                 add_triangle(e.b, e.a, *k);
             } else {
                 failed_.push_back(e);

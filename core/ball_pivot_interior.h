@@ -4,6 +4,7 @@
 // of the offset is convex. Passes with a growing radius retry the edges that failed.
 
 #include <cstdint>
+#include <functional>
 
 #include "types/clouds.h"
 #include "types/mesh.h"
@@ -14,6 +15,11 @@ struct BallPivotOptions {
     double radius = 0;      // rho, world units; spacing r < rho < d
     double max_radius = 0;  // last pass radius, world units (< d); 0 = radius only
     int passes = 3;         // radii grow geometrically from radius to max_radius
+    //! Optional: how far a point is off the surface being meshed (world units). A triangle of a
+    //! later, larger ball is taken only if its centroid and edge midpoints are within
+    //! max_deviation of it; the first radius is small enough by construction (the spacing).
+    std::function<double(const glm::dvec3&)> deviation;
+    double max_deviation = 0;
 };
 
 struct BallPivotResult {

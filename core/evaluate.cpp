@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unordered_map>
 #include <numbers>
 #include <sstream>
 
@@ -14,6 +15,7 @@
 #include "parallel.h"
 #include "random.h"
 #include "sample_surface.h"
+#include "spacing.h"
 #include "trim_exact.h"
 #include "trim_points.h"
 #include "types/topology.h"
@@ -30,6 +32,59 @@ constexpr double kReferencePrecision = 1e-4;
 constexpr double kGatherOfTolerance = 4e-3;
 // A reference point is on the offset when its distance to M is d within this fraction of d.
 constexpr double kReferenceSlack = 1e-9;
+// Every point of the true offset lies within this many reference spacings of a reference
+// sample: measured at most 1.77 (1.25-1.77 over part, rotor, spool, spot, homer, cheburashka,
+// double torus: the largest distance from a good output's samples to the reference).
+constexpr double kReferenceCover = 2.5;
+
+//! Points binned in cubic cells, for nearest-point queries within a bounded reach.
+class PointBins {
+public:
+    PointBins(const std::vector<glm::dvec3>& pts, double cell) : pts_(pts), cell_(cell)
+    {
+        for (uint32_t i = 0; i < pts.size(); ++i) cells_[key(cell_of(pts[i]))].push_back(i);
+    }
+    //! Distance to the nearest point, or \p reach when none is within it. Balls of doubling
+    //! radius: a point found within one is the nearest, as every nearer one lies in it too.
+    double nearest_within(const glm::dvec3& q, double reach) const
+    {
+        for (double r = cell_;; r = std::min(2 * r, reach)) {
+            const double found = nearest_in_ball(q, r);
+            if (found < r || r >= reach) return found;
+        }
+    }
+
+private:
+    double nearest_in_ball(const glm::dvec3& q, double reach) const
+    {
+        const glm::ivec3 lo = cell_of(q - glm::dvec3(reach)), hi = cell_of(q + glm::dvec3(reach));
+        double best2 = reach * reach;
+        for (int z = lo.z; z <= hi.z; ++z)
+            for (int y = lo.y; y <= hi.y; ++y)
+                for (int x = lo.x; x <= hi.x; ++x) {
+                    const auto it = cells_.find(key({x, y, z}));
+                    if (it == cells_.end()) continue;
+                    for (uint32_t i : it->second) {
+                        const glm::dvec3 v = pts_[i] - q;
+                        best2 = std::min(best2, glm::dot(v, v));
+                    }
+                }
+        return std::sqrt(best2);
+    }
+
+    static uint64_t key(const glm::ivec3& c)
+    {
+        return (uint64_t(uint32_t(c.x) & 0x1fffff) << 42) | (uint64_t(uint32_t(c.y) & 0x1fffff) << 21) |
+               uint64_t(uint32_t(c.z) & 0x1fffff);
+    }
+    glm::ivec3 cell_of(const glm::dvec3& p) const
+    {
+        return {int(std::floor(p.x / cell_)), int(std::floor(p.y / cell_)), int(std::floor(p.z / cell_))};
+    }
+    const std::vector<glm::dvec3>& pts_;
+    double cell_;
+    std::unordered_map<uint64_t, std::vector<uint32_t>> cells_;
+};
 
 } // namespace
 
@@ -174,6 +229,30 @@ EvalResult evaluate_offset(const Mesh& input, const Mesh& offset, const EvalOpti
         if (where) *where = pts[size_t(it - dist.begin())];
         return *it;
     };
+    // Output -> true, second bound: |dist(p, M) - d| is only a lower bound of p's distance to
+    // the offset surface; a triangle bridging through the solid between two sheets (a hole
+    // patch across a tunnel of the offset) is far from every reference sample while its
+    // |dist - d| stays small. Every point of the true offset lies within kReferenceCover * s of
+    // a reference sample, so dist(p, reference) - kReferenceCover * s is a lower bound too.
+    // The reference for this bound takes the pipeline's trim slack (t/100): with the strict one,
+    // fans of nearly coplanar faces (the double torus's non-planar polygons) leave whole regions
+    // without a sample, each point a hair (7e-8) inside a neighbour's sheet.
+    {
+        const TrimResult loose = trim_exact(in_grid, sheets, {}, {.distance = d, .slack = kTrimSlackOfTolerance * t, .search = 2 * s, .gather = gather});
+        std::vector<glm::dvec3> all = crease_ref;
+        for (size_t i = 0; i < sheets.size(); ++i)
+            if (loose.valid[i]) all.push_back(sheets.position[i]);
+        const PointBins bins(all, kReferenceCover * s);
+        const double reach = std::min(2 * d, 16 * s);
+        std::vector<double> far(out_samples.size());
+        parallel_for(out_samples.size(), [&](size_t b, size_t e) {
+            for (size_t i = b; i < e; ++i)
+                far[i] = bins.nearest_within(out_samples.position[i], reach) - kReferenceCover * s;
+        });
+        for (size_t i = 0; i < far.size(); ++i) {
+            if (far[i] > r.out_to_true) r.out_to_true = far[i], r.worst_output = out_samples.position[i];
+        }
+    }
     r.true_to_out = dist_to_output(ref, &r.worst_reference);
     glm::dvec3 crease_where;
     r.crease_error = dist_to_output(crease_ref, &crease_where);

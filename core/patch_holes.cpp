@@ -139,6 +139,21 @@ bool within_loop(const Mesh& m, const std::vector<uint32_t>& loop, const std::ve
     return true;
 }
 
+//! The largest deviation over a barycentric grid of the patch's triangles.
+double max_deviation(const Mesh& m, const std::vector<std::array<uint32_t, 3>>& patch,
+                     const std::function<double(const glm::dvec3&)>& deviation)
+{
+    constexpr int kGrid = 4;
+    double worst = 0;
+    for (const auto& t : patch) {
+        const glm::dvec3 a = m.positions[t[0]], b = m.positions[t[1]], c = m.positions[t[2]];
+        for (int i = 0; i <= kGrid; ++i)
+            for (int j = 0; i + j <= kGrid; ++j)
+                worst = std::max(worst, deviation(a + (double(i) / kGrid) * (b - a) + (double(j) / kGrid) * (c - a)));
+    }
+    return worst;
+}
+
 } // namespace
 
 size_t split_pinched_vertices(Mesh& mesh)
@@ -234,10 +249,13 @@ PatchResult patch_holes(const Mesh& mesh, const PatchOptions& o)
         candidates.push_back(fan);
         res.mesh.positions.push_back(centre);
         size_t best = candidates.size(), best_hits = ~size_t(0);
+        double best_dev = 1e300;
         for (size_t c = 0; c < candidates.size(); ++c) {
             if (candidates[c].empty()) continue;
             const size_t hits = crossings(res.mesh, candidates[c]);
-            if (hits < best_hits) best = c, best_hits = hits;
+            if (hits > best_hits) continue;
+            const double dev = o.deviation ? max_deviation(res.mesh, candidates[c], o.deviation) : 0.0;
+            if (hits < best_hits || dev < best_dev) best = c, best_hits = hits, best_dev = dev;
         }
         if (best != 2) res.mesh.positions.pop_back(); // the centre is used by the fan only
         if (best == candidates.size()) return false;

@@ -4,6 +4,8 @@
 // only where that patch lies within `thin` of the loop, i.e. the hole is a strip narrower than
 // the tolerance (two crease lines closer together than any ball triangle can span).
 
+#include <functional>
+
 #include "types/mesh.h"
 
 namespace meshoffset {
@@ -11,6 +13,10 @@ namespace meshoffset {
 struct PatchOptions {
     size_t max_edges = 64; // loops longer than this stay open and are reported, unless thin
     double thin = 0;       // world units; 0 = no long loop is closed
+    //! Optional: how far a point is off the surface the patch stands in for (world units).
+    //! Of the candidate fills that cross their surroundings least, the one whose samples
+    //! stray least is kept.
+    std::function<double(const glm::dvec3&)> deviation;
 };
 
 //! The longest loop tried as a thin strip (the fill is cubic in the loop's length).

@@ -2,6 +2,7 @@
 #include "pipeline.h"
 
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -225,11 +226,19 @@ OffsetResult offset_mesh(const Mesh& mesh, const OffsetOptions& o, const Hooks& 
     StageTimer timer(st, hooks.progress);
 
     timer.begin("interior ball pivoting");
+    // How far a point is off the offset, |dist(p, M) - d|: ball pivoting's larger balls and
+    // hole patching's choice of fill are checked against it.
+    const TriangleGrid grid(mesh, st.distance);
+    auto off_offset = [&](const glm::dvec3& p) {
+        const double d2 = grid.distance2_within(p, 2 * st.distance);
+        return std::isfinite(d2) ? std::abs(std::sqrt(d2) - st.distance) : st.distance;
+    };
     // Later passes grow the ball to twice its radius, not to 0.75 d: the large balls made big,
     // badly placed triangles and left twisted holes (double torus: 1 crossing pair and a 20-edge
     // hole before, none and 8 edges after); what they miss, hole patching closes better.
     const BallPivotResult bpa = ball_pivot_interior(
-        cloud.cloud, {.radius = st.ball_radius, .max_radius = std::min(kMaxBallOfDistance * st.distance, kLastBallOfFirst * st.ball_radius), .passes = 3});
+        cloud.cloud, {.radius = st.ball_radius, .max_radius = std::min(kMaxBallOfDistance * st.distance, kLastBallOfFirst * st.ball_radius), .passes = 3,
+                      .deviation = off_offset, .max_deviation = st.tolerance});
     st.failed_edges = bpa.failed_edges;
     timer.end(bpa.mesh.num_triangles(), std::to_string(bpa.mesh.num_triangles()) + " triangles, " +
                                             std::to_string(bpa.failed_edges) + " failed edges");
@@ -238,7 +247,7 @@ OffsetResult offset_mesh(const Mesh& mesh, const OffsetOptions& o, const Hooks& 
     // A loop longer than the limit is still closed where its patch stays within t/2 of it: a
     // strip of the offset narrower than that between two crease lines (a slot a hair wider
     // than 2d), which no ball of radius rho can span with its slivers.
-    PatchResult closed = patch_holes(bpa.mesh, {.thin = kThinHoleOfTolerance * st.tolerance});
+    PatchResult closed = patch_holes(bpa.mesh, {.thin = kThinHoleOfTolerance * st.tolerance, .deviation = off_offset});
     st.holes_patched = closed.holes_patched, st.largest_hole = closed.largest_patched;
     st.vertices_split = closed.vertices_split;
     weld_unreferenced(closed.mesh);

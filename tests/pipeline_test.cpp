@@ -206,3 +206,27 @@ TEST(Pipeline, NarrowerSlotMergesWithCreasePointsAlongTheMeetingLine)
 }
 
 } // namespace
+
+TEST(Evaluate, FindsASurfaceInsideTheSolidWhereItsDistanceToMIsNearD)
+{
+    // Two cubes 0.15 apart at d = 0.075 + 2e-4: the offsets overlap by 4e-4 and the gap is
+    // filled. A membrane in the middle of the gap is only 2e-4 closer to M than d, so
+    // |dist(p, M) - d| calls it accurate, yet it lies deep inside the offset solid, about 0.3
+    // from the true surface: the reference samples must catch it. (An output hole patch
+    // bridging a tunnel of elephant's offset was such a surface.)
+    const Mesh in = shapes::two_cubes(0.15);
+    const double d = 0.075 + 2e-4;
+    Mesh membrane;
+    const double x0 = 1.075 - 1e-4, x1 = 1.075 + 1e-4;
+    for (double x : {x0, x1})
+        for (double y : {0.25, 0.75})
+            for (double z : {0.25, 0.75}) membrane.positions.push_back({x, y, z});
+    // A thin closed box: vertex index = 4 ix + 2 iy + iz.
+    membrane.triangles = {{0, 1, 3}, {0, 3, 2}, {4, 6, 7}, {4, 7, 5}, {0, 4, 5}, {0, 5, 1},
+                          {2, 3, 7}, {2, 7, 6}, {0, 2, 6}, {0, 6, 4}, {1, 5, 7}, {1, 7, 3}};
+    ASSERT_EQ(validate_mesh(membrane).boundary_edges, 0u);
+    const EvalResult e = evaluate_offset(in, membrane, {.distance = d});
+    EXPECT_GT(e.out_to_true, 0.05) << e.json();
+    EXPECT_GT(e.worst_output.y, 0.25 - 1e-9);
+    EXPECT_LT(e.worst_output.y, 0.75 + 1e-9);
+}
