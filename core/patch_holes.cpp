@@ -154,6 +154,67 @@ double max_deviation(const Mesh& m, const std::vector<std::array<uint32_t, 3>>& 
     return worst;
 }
 
+//! Splits the longest edge of every triangle from `first` on whose samples stray more than the
+//! limit, at the projected midpoint, until none does; returns the number of edges split.
+size_t refine_patches(Mesh& m, size_t first, const PatchOptions& o)
+{
+    auto key = [](uint32_t a, uint32_t b) { return (uint64_t(a) << 32) | b; };
+    // Only patch triangles and their halves are refined; a neighbour split along a shared
+    // edge keeps its place in the mesh, which the earlier stages made accurate.
+    std::vector<uint32_t> todo;
+    std::vector<uint8_t> patch(m.triangles.size(), 0);
+    for (size_t i = first; i < m.triangles.size(); ++i) todo.push_back(uint32_t(i)), patch[i] = 1;
+    size_t splits = 0;
+    for (int round = 0; round < kMaxRefineRounds && !todo.empty(); ++round) {
+        std::vector<std::pair<uint32_t, uint32_t>> edges; // longest edge of each straying triangle
+        for (uint32_t t : todo) {
+            if (max_deviation(m, {m.triangles[t]}, o.deviation) <= o.max_deviation) continue;
+            const auto& tri = m.triangles[t];
+            int longest = 0;
+            double best = -1;
+            for (int k = 0; k < 3; ++k) {
+                const double len = glm::length(m.positions[tri[(k + 1) % 3]] - m.positions[tri[k]]);
+                if (len > best) best = len, longest = k;
+            }
+            edges.push_back({tri[longest], tri[(longest + 1) % 3]});
+        }
+        if (edges.empty()) break;
+        std::unordered_map<uint64_t, uint32_t> face_of; // directed edge -> triangle
+        for (uint32_t t = 0; t < m.triangles.size(); ++t)
+            for (int k = 0; k < 3; ++k) face_of[key(m.triangles[t][k], m.triangles[t][(k + 1) % 3])] = t;
+        std::unordered_set<uint32_t> touched;
+        todo.clear();
+        for (const auto& [u, v] : edges) {
+            const auto f1 = face_of.find(key(u, v)), f2 = face_of.find(key(v, u));
+            if (f1 == face_of.end() || f2 == face_of.end()) continue;
+            const uint32_t t1 = f1->second, t2 = f2->second;
+            if (touched.count(t1) || touched.count(t2)) continue; // this round's splits stay apart
+            auto third = [&](uint32_t t) {
+                for (uint32_t x : m.triangles[t])
+                    if (x != u && x != v) return x;
+                return kNone;
+            };
+            const uint32_t a = third(t1), b = third(t2);
+            if (a == kNone || b == kNone) continue;
+            const auto mid = uint32_t(m.positions.size());
+            m.positions.push_back(o.project(0.5 * (m.positions[u] + m.positions[v])));
+            // (u, v, a) -> (u, mid, a) + (mid, v, a); (v, u, b) -> (v, mid, b) + (mid, u, b).
+            m.triangles[t1] = {u, mid, a};
+            m.triangles[t2] = {v, mid, b};
+            m.triangles.push_back({mid, v, a});
+            m.triangles.push_back({mid, u, b});
+            patch.push_back(patch[t1]);
+            patch.push_back(patch[t2]);
+            for (uint32_t t : {t1, t2, uint32_t(m.triangles.size() - 2), uint32_t(m.triangles.size() - 1)}) {
+                touched.insert(t);
+                if (patch[t]) todo.push_back(t);
+            }
+            ++splits;
+        }
+    }
+    return splits;
+}
+
 } // namespace
 
 size_t split_pinched_vertices(Mesh& mesh)
@@ -306,6 +367,7 @@ PatchResult patch_holes(const Mesh& mesh, const PatchOptions& o)
         }
         if (!closed || !fill(loop)) ++res.holes_left;
     }
+    if (o.deviation && o.project && o.max_deviation > 0) res.refined = refine_patches(res.mesh, mesh.triangles.size(), o);
     res.vertices_split = split_pinched_vertices(res.mesh);
     return res;
 }

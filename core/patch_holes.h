@@ -17,7 +17,14 @@ struct PatchOptions {
     //! Of the candidate fills that cross their surroundings least, the one whose samples
     //! stray least is kept.
     std::function<double(const glm::dvec3&)> deviation;
+    //! Optional, with deviation: a patch triangle that strays more than max_deviation has its
+    //! longest edge split at the point `project` puts on the surface (both triangles of that
+    //! edge split in two), for up to kMaxRefineRounds rounds.
+    std::function<glm::dvec3(const glm::dvec3&)> project;
+    double max_deviation = 0;
 };
+
+inline constexpr int kMaxRefineRounds = 6;
 
 //! The longest loop tried as a thin strip (the fill is cubic in the loop's length).
 constexpr size_t kMaxThinEdges = 512;
@@ -28,6 +35,7 @@ struct PatchResult {
     size_t largest_patched = 0; // edges of the largest loop closed
     size_t holes_left = 0;
     size_t vertices_split = 0;  // pinch vertices (two fans meeting at a point) given one copy per fan
+    size_t refined = 0;         // edges split to bring straying patch triangles onto the surface
 };
 
 //! Closes small holes, then splits any vertex whose faces form more than one fan (ball

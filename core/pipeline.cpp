@@ -81,7 +81,7 @@ std::string OffsetStats::json() const
       << ",\n  \"cloud_points\": " << cloud_points << ",\n  \"prefilter\": \"" << prefilter
       << "\",\n  \"prefilter_valid\": " << prefilter_valid << ",\n  \"triangles\": " << triangles
       << ",\n  \"failed_edges\": " << failed_edges << ",\n  \"holes_patched\": " << holes_patched
-      << ",\n  \"largest_hole\": " << largest_hole << ",\n  \"vertices_split\": " << vertices_split << ",\n  \"boundary_edges\": " << boundary_edges
+      << ",\n  \"largest_hole\": " << largest_hole << ",\n  \"patch_splits\": " << patch_splits << ",\n  \"vertices_split\": " << vertices_split << ",\n  \"boundary_edges\": " << boundary_edges
       << ",\n  \"components\": " << components << ",\n  \"nonmanifold_edges\": " << nonmanifold_edges << ",\n  \"nonmanifold_vertices\": " << nonmanifold_vertices
       << ",\n  \"seconds\": " << seconds << ",\n  \"stages\": [";
     for (size_t i = 0; i < stages.size(); ++i)
@@ -247,9 +247,21 @@ OffsetResult offset_mesh(const Mesh& mesh, const OffsetOptions& o, const Hooks& 
     // A loop longer than the limit is still closed where its patch stays within t/2 of it: a
     // strip of the offset narrower than that between two crease lines (a slot a hair wider
     // than 2d), which no ball of radius rho can span with its slivers.
-    PatchResult closed = patch_holes(bpa.mesh, {.thin = kThinHoleOfTolerance * st.tolerance, .deviation = off_offset});
+    // A fill that still strays more than t (a loop with long edges over a curved part of the
+    // offset) is refined onto it: a point moved along its closest-point direction to distance
+    // d from M lies on the offset.
+    auto onto_offset = [&](const glm::dvec3& p) {
+        glm::dvec3 best = p;
+        double best2 = 1e300;
+        grid.for_each_within(p, 2 * st.distance, [&](uint32_t, const ClosestPoint& cp) {
+            if (cp.distance2 < best2) best2 = cp.distance2, best = cp.point;
+        });
+        return best2 > 0 && best2 < 1e300 ? best + st.distance * (p - best) / std::sqrt(best2) : p;
+    };
+    PatchResult closed = patch_holes(bpa.mesh, {.thin = kThinHoleOfTolerance * st.tolerance, .deviation = off_offset,
+                                                .project = onto_offset, .max_deviation = st.tolerance});
     st.holes_patched = closed.holes_patched, st.largest_hole = closed.largest_patched;
-    st.vertices_split = closed.vertices_split;
+    st.vertices_split = closed.vertices_split, st.patch_splits = closed.refined;
     weld_unreferenced(closed.mesh);
     const MeshReport rep = validate_mesh(closed.mesh);
     st.triangles = closed.mesh.num_triangles();

@@ -35,7 +35,7 @@ struct OffsetStats {
     size_t dense_points = 0, valid_points = 0, near_points = 0, crease_points = 0, cloud_points = 0;
     size_t dropped_opposed = 0, prefilter_valid = 0;
     std::string prefilter; // what ran, or why none did
-    size_t triangles = 0, failed_edges = 0, holes_patched = 0, largest_hole = 0, vertices_split = 0, components = 0;
+    size_t triangles = 0, failed_edges = 0, holes_patched = 0, largest_hole = 0, patch_splits = 0, vertices_split = 0, components = 0;
     size_t boundary_edges = 0, nonmanifold_edges = 0, nonmanifold_vertices = 0;
     double seconds = 0;
 

@@ -119,3 +119,47 @@ TEST(PatchHoles, LeavesAWideLongLoopOpenWhateverTheThinLimit)
     EXPECT_EQ(r.holes_patched, 0u);
     EXPECT_EQ(validate_mesh(r.mesh).boundary_edges, 100u);
 }
+
+TEST(PatchHoles, RefinesAStrayingFillOntoTheSurface)
+{
+    // A hole of an icosphere (radius 0.5, edges ~0.07): one vertex's fan, a pentagon whose flat
+    // fill lies up to ~5e-3 inside the sphere. With a projection onto the sphere the fill is
+    // split until its samples are within 2e-3 of it (the sphere's own faces stray 1.2e-3), and
+    // the mesh stays closed and manifold.
+    Mesh m = shapes::icosphere(3, 0.5);
+    const glm::dvec3 pole = m.positions[0];
+    std::vector<std::array<uint32_t, 3>> kept;
+    for (const auto& t : m.triangles) {
+        bool near = false;
+        for (uint32_t v : t) near |= glm::length(m.positions[v] - pole) < 0.01;
+        if (!near) kept.push_back(t);
+    }
+    ASSERT_LT(kept.size(), m.triangles.size());
+    m.triangles = kept;
+    const size_t loop = validate_mesh(m).boundary_edges;
+    ASSERT_EQ(loop, 5u);
+    auto off = [](const glm::dvec3& p) { return std::abs(glm::length(p) - 0.5); };
+    auto onto = [](const glm::dvec3& p) { return 0.5 * glm::normalize(p); };
+    const PatchResult flat = patch_holes(m, {.deviation = off});
+    const PatchResult fine = patch_holes(m, {.deviation = off, .project = onto, .max_deviation = 2e-3});
+    ASSERT_EQ(flat.holes_patched, 1u);
+    ASSERT_EQ(fine.holes_patched, 1u);
+    EXPECT_EQ(flat.refined, 0u);
+    EXPECT_GT(fine.refined, 0u);
+    for (const PatchResult* r : {&flat, &fine}) {
+        const MeshReport rep = validate_mesh(r->mesh);
+        EXPECT_EQ(rep.boundary_edges, 0u);
+        EXPECT_EQ(rep.nonmanifold_edges, 0u);
+        EXPECT_EQ(rep.inconsistent_edges, 0u);
+    }
+    auto worst = [&](const Mesh& mesh) {
+        double w = 0;
+        for (size_t i = m.triangles.size(); i < mesh.triangles.size(); ++i) {
+            const auto& t = mesh.triangles[i];
+            w = std::max(w, off((mesh.positions[t[0]] + mesh.positions[t[1]] + mesh.positions[t[2]]) / 3.0));
+        }
+        return w;
+    };
+    EXPECT_GT(worst(flat.mesh), 2.5e-3);
+    EXPECT_LT(worst(fine.mesh), 2e-3);
+}
