@@ -13,6 +13,7 @@
 #include <glm/geometric.hpp>
 
 #include "error.h"
+#include "index/point_grid.h"
 #include "parallel.h"
 
 namespace meshoffset {
@@ -31,41 +32,6 @@ constexpr size_t kPointsPerSlab = 20000;
 constexpr size_t kMaxSlabs = 64;
 // Half-width of the unused strip between slabs, in ball radii (a pivot reaches 2 rho).
 constexpr double kSeamGap = 1.0;
-
-struct PointGrid {
-    double cell;
-    std::unordered_map<uint64_t, std::vector<uint32_t>> cells;
-    const std::vector<glm::dvec3>* pts;
-
-    static uint64_t key(const glm::ivec3& c)
-    {
-        return (uint64_t(uint32_t(c.x) & 0x1fffff) << 42) | (uint64_t(uint32_t(c.y) & 0x1fffff) << 21) |
-               uint64_t(uint32_t(c.z) & 0x1fffff);
-    }
-    glm::ivec3 cell_of(const glm::dvec3& p) const
-    {
-        return {int(std::floor(p.x / cell)), int(std::floor(p.y / cell)), int(std::floor(p.z / cell))};
-    }
-    PointGrid(const std::vector<glm::dvec3>& p, double c) : cell(c), pts(&p)
-    {
-        for (uint32_t i = 0; i < p.size(); ++i) cells[key(cell_of(p[i]))].push_back(i);
-    }
-    template <class F> void within(const glm::dvec3& q, double radius, F&& f) const
-    {
-        const glm::ivec3 lo = cell_of(q - glm::dvec3(radius)), hi = cell_of(q + glm::dvec3(radius));
-        const double r2 = radius * radius;
-        for (int z = lo.z; z <= hi.z; ++z)
-            for (int y = lo.y; y <= hi.y; ++y)
-                for (int x = lo.x; x <= hi.x; ++x) {
-                    auto it = cells.find(key({x, y, z}));
-                    if (it == cells.end()) continue;
-                    for (uint32_t i : it->second) {
-                        const glm::dvec3 v = (*pts)[i] - q;
-                        if (glm::dot(v, v) <= r2) f(i);
-                    }
-                }
-    }
-};
 
 //! Centre of the ball of radius rho through a, b, c on the side of the normal (b-a)x(c-a).
 std::optional<glm::dvec3> ball_centre(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c, double rho)

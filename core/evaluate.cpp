@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
 #include <numbers>
 #include <sstream>
 
@@ -10,6 +9,7 @@
 
 #include "assign_normals.h"
 #include "geom/intersect.h"
+#include "index/point_grid.h"
 #include "index/triangle_grid.h"
 #include "offset_sheets.h"
 #include "parallel.h"
@@ -36,55 +36,6 @@ constexpr double kReferenceSlack = 1e-9;
 // sample: measured at most 1.77 (1.25-1.77 over part, rotor, spool, spot, homer, cheburashka,
 // double torus: the largest distance from a good output's samples to the reference).
 constexpr double kReferenceCover = 2.5;
-
-//! Points binned in cubic cells, for nearest-point queries within a bounded reach.
-class PointBins {
-public:
-    PointBins(const std::vector<glm::dvec3>& pts, double cell) : pts_(pts), cell_(cell)
-    {
-        for (uint32_t i = 0; i < pts.size(); ++i) cells_[key(cell_of(pts[i]))].push_back(i);
-    }
-    //! Distance to the nearest point, or \p reach when none is within it. Balls of doubling
-    //! radius: a point found within one is the nearest, as every nearer one lies in it too.
-    double nearest_within(const glm::dvec3& q, double reach) const
-    {
-        for (double r = cell_;; r = std::min(2 * r, reach)) {
-            const double found = nearest_in_ball(q, r);
-            if (found < r || r >= reach) return found;
-        }
-    }
-
-private:
-    double nearest_in_ball(const glm::dvec3& q, double reach) const
-    {
-        const glm::ivec3 lo = cell_of(q - glm::dvec3(reach)), hi = cell_of(q + glm::dvec3(reach));
-        double best2 = reach * reach;
-        for (int z = lo.z; z <= hi.z; ++z)
-            for (int y = lo.y; y <= hi.y; ++y)
-                for (int x = lo.x; x <= hi.x; ++x) {
-                    const auto it = cells_.find(key({x, y, z}));
-                    if (it == cells_.end()) continue;
-                    for (uint32_t i : it->second) {
-                        const glm::dvec3 v = pts_[i] - q;
-                        best2 = std::min(best2, glm::dot(v, v));
-                    }
-                }
-        return std::sqrt(best2);
-    }
-
-    static uint64_t key(const glm::ivec3& c)
-    {
-        return (uint64_t(uint32_t(c.x) & 0x1fffff) << 42) | (uint64_t(uint32_t(c.y) & 0x1fffff) << 21) |
-               uint64_t(uint32_t(c.z) & 0x1fffff);
-    }
-    glm::ivec3 cell_of(const glm::dvec3& p) const
-    {
-        return {int(std::floor(p.x / cell_)), int(std::floor(p.y / cell_)), int(std::floor(p.z / cell_))};
-    }
-    const std::vector<glm::dvec3>& pts_;
-    double cell_;
-    std::unordered_map<uint64_t, std::vector<uint32_t>> cells_;
-};
 
 } // namespace
 
@@ -242,7 +193,7 @@ EvalResult evaluate_offset(const Mesh& input, const Mesh& offset, const EvalOpti
         std::vector<glm::dvec3> all = crease_ref;
         for (size_t i = 0; i < sheets.size(); ++i)
             if (loose.valid[i]) all.push_back(sheets.position[i]);
-        const PointBins bins(all, kReferenceCover * s);
+        const PointGrid bins(all, kReferenceCover * s);
         const double reach = std::min(2 * d, 16 * s);
         std::vector<double> far(out_samples.size());
         parallel_for(out_samples.size(), [&](size_t b, size_t e) {
