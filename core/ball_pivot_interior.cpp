@@ -24,6 +24,12 @@ namespace {
 constexpr double kInside = 1e-9;
 // Normal compatibility (paper §4.2): each vertex normal must agree with the triangle normal.
 constexpr double kMinNormalDot = 0.0;
+// A sheet point's normal is the surface's, so a triangle through it must be within 75 degrees
+// of it (on a radius-d sheet a triangle under a ball of radius rho <= 0.75 d tilts at most
+// asin(0.75) = 49 degrees). "> 0" alone let triangles bridge a groove 2e-3 wide between two
+// cylinders at 87 degrees to their vertices (slot at d = 0.099: 1.21 t, now 0.73 t). Crease and
+// corner points carry a mean of several sheets' normals and keep the paper's test.
+constexpr double kMinSheetNormalDot = 0.26;
 // A point inside the ball does not block it if it faces away from the triangle (facing_away)
 // and its normal is more than 60 degrees off each vertex's.
 constexpr double kFacingAwayDot = 0.5;
@@ -52,7 +58,7 @@ public:
     //!        the edge is left to the seam pass.
     Pivoter(const OrientedCloud& cloud, const std::vector<glm::dvec3>& inner_normals, const PointGrid& grid,
             const BallPivotOptions& o, const std::vector<uint32_t>* only)
-        : p_(cloud.position), n_(inner_normals), o_(o), grid_(grid)
+        : p_(cloud.position), n_(inner_normals), crease_(cloud.is_crease), o_(o), grid_(grid)
     {
         used_.assign(cloud.size(), 0);
         boundary_count_.assign(cloud.size(), 0);
@@ -122,8 +128,12 @@ private:
     bool compatible(uint32_t a, uint32_t b, uint32_t c) const
     {
         const glm::dvec3 n = glm::cross(p_[b] - p_[a], p_[c] - p_[a]);
-        return glm::dot(n, n_[a]) > kMinNormalDot && glm::dot(n, n_[b]) > kMinNormalDot &&
-               glm::dot(n, n_[c]) > kMinNormalDot;
+        const double len = glm::length(n);
+        auto ok = [&](uint32_t v) {
+            const double dn = glm::dot(n, n_[v]);
+            return dn > kMinNormalDot && (crease_[v] || dn > kMinSheetNormalDot * len);
+        };
+        return ok(a) && ok(b) && ok(c);
     }
 
     //! Point i lies beyond the plane of triangle (a, b, c) (inner normal n: towards the ball's
@@ -274,6 +284,7 @@ private:
 
     const std::vector<glm::dvec3>& p_;
     const std::vector<glm::dvec3>& n_;
+    const std::vector<uint8_t>& crease_;
     BallPivotOptions o_;
     const PointGrid& grid_;
     std::vector<uint8_t> allowed_;

@@ -168,12 +168,14 @@ TEST(Pipeline, SlotOfExactlyTwoDIsFilledWithoutGap)
 
 TEST(Pipeline, SlotAHairWiderThanTwoDKeepsItsSlit)
 {
-    // d just below half the width leaves a slit of 2e-4 and of 2e-5 (t = 1.6e-3, spacing
-    // 0.012): its walls lie far inside the ball's cap, and its floor is a strip between two
-    // crease lines narrower than any ball triangle. Both closed, within t, no crossing.
+    // d just below half the width leaves a slit of 2e-3, 2e-4 and 2e-5 (t = 1.6e-3, spacing
+    // 0.012): its walls lie far inside the ball's cap, its floor is a strip between two crease
+    // lines narrower than any ball triangle, and at its mouth the end faces' edge cylinders
+    // leave a groove that triangles at 87 degrees to their vertices once bridged. All closed,
+    // within t, no crossing.
     const Mesh in = shapes::slot_block(0.2);
     const double t = 1e-3 * bounding_box(in).diagonal();
-    for (const double d : {0.0999, 0.09999}) {
+    for (const double d : {0.099, 0.0999, 0.09999}) {
         const OffsetResult r = offset_mesh(in, {.distance = d, .tolerance = t});
         ASSERT_TRUE(r.ok()) << d << " " << r.stats.json();
         const EvalResult e = evaluate_offset(in, r.mesh, {.distance = d, .tolerance = t});
