@@ -117,40 +117,52 @@ double segment_distance2(const glm::dvec3& p, const glm::dvec3& a, const glm::dv
     return glm::dot(v, v);
 }
 
-//! Whether every point of the patch lies within \p limit of the loop's edges, checked on a
-//! barycentric grid of each patch triangle fine enough that a triangle narrower than the limit
-//! everywhere passes and a wide one (a real hole's) has a grid point far from the loop.
-bool within_loop(const Mesh& m, const std::vector<uint32_t>& loop, const std::vector<std::array<uint32_t, 3>>& patch,
-                 double limit)
+//! Calls f(p) for the points of a barycentric grid over triangle t (corners included) until
+//! f returns false; returns whether it never did.
+template <class F> bool on_grid(const Mesh& m, const std::array<uint32_t, 3>& t, F&& f)
 {
     constexpr int kGrid = 4;
-    const size_t n = loop.size();
-    for (const auto& t : patch) {
-        const glm::dvec3 a = m.positions[t[0]], b = m.positions[t[1]], c = m.positions[t[2]];
-        for (int i = 0; i <= kGrid; ++i)
-            for (int j = 0; i + j <= kGrid; ++j) {
-                const glm::dvec3 p = a + (double(i) / kGrid) * (b - a) + (double(j) / kGrid) * (c - a);
-                double best = 1e300;
-                for (size_t k = 0; k < n && best > limit * limit; ++k)
-                    best = std::min(best, segment_distance2(p, m.positions[loop[k]], m.positions[loop[(k + 1) % n]]));
-                if (best > limit * limit) return false;
-            }
-    }
+    const glm::dvec3 a = m.positions[t[0]], b = m.positions[t[1]], c = m.positions[t[2]];
+    for (int i = 0; i <= kGrid; ++i)
+        for (int j = 0; i + j <= kGrid; ++j)
+            if (!f(a + (double(i) / kGrid) * (b - a) + (double(j) / kGrid) * (c - a))) return false;
     return true;
 }
 
-//! The largest deviation over a barycentric grid of the patch's triangles.
+//! Whether every point of the patch lies within \p limit of the loop's edges, checked on a
+//! grid of each patch triangle fine enough that a triangle narrower than the limit everywhere
+//! passes and a wide one (a real hole's) has a grid point far from the loop.
+bool within_loop(const Mesh& m, const std::vector<uint32_t>& loop, const std::vector<std::array<uint32_t, 3>>& patch,
+                 double limit)
+{
+    const size_t n = loop.size();
+    auto near_loop = [&](const glm::dvec3& p) {
+        for (size_t k = 0; k < n; ++k)
+            if (segment_distance2(p, m.positions[loop[k]], m.positions[loop[(k + 1) % n]]) <= limit * limit) return true;
+        return false;
+    };
+    for (const auto& t : patch)
+        if (!on_grid(m, t, near_loop)) return false;
+    return true;
+}
+
+//! The largest deviation over the grid points of a triangle.
+double max_deviation(const Mesh& m, const std::array<uint32_t, 3>& t,
+                     const std::function<double(const glm::dvec3&)>& deviation)
+{
+    double worst = 0;
+    on_grid(m, t, [&](const glm::dvec3& p) {
+        worst = std::max(worst, deviation(p));
+        return true;
+    });
+    return worst;
+}
+
 double max_deviation(const Mesh& m, const std::vector<std::array<uint32_t, 3>>& patch,
                      const std::function<double(const glm::dvec3&)>& deviation)
 {
-    constexpr int kGrid = 4;
     double worst = 0;
-    for (const auto& t : patch) {
-        const glm::dvec3 a = m.positions[t[0]], b = m.positions[t[1]], c = m.positions[t[2]];
-        for (int i = 0; i <= kGrid; ++i)
-            for (int j = 0; i + j <= kGrid; ++j)
-                worst = std::max(worst, deviation(a + (double(i) / kGrid) * (b - a) + (double(j) / kGrid) * (c - a)));
-    }
+    for (const auto& t : patch) worst = std::max(worst, max_deviation(m, t, deviation));
     return worst;
 }
 
@@ -168,7 +180,7 @@ size_t refine_patches(Mesh& m, size_t first, const PatchOptions& o)
     for (int round = 0; round < kMaxRefineRounds && !todo.empty(); ++round) {
         std::vector<std::pair<uint32_t, uint32_t>> edges; // longest edge of each straying triangle
         for (uint32_t t : todo) {
-            if (max_deviation(m, {m.triangles[t]}, o.deviation) <= o.max_deviation) continue;
+            if (max_deviation(m, m.triangles[t], o.deviation) <= o.max_deviation) continue;
             const auto& tri = m.triangles[t];
             int longest = 0;
             double best = -1;
