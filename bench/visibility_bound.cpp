@@ -3,7 +3,8 @@
 // valid because a view sees it can find no more. Measured on the finished offset mesh, sampled
 // by area (the dense cloud's valid points are spread by area too), against per-view z-buffers
 // of the same mesh; generous on purpose (a sample counts as seen if it is within two pixels in
-// depth of the nearest surface over its 3x3 pixels), so that it stays an upper bound.
+// depth of the nearest surface over its 3x3 pixels, and its face must face the view), so that it
+// stays an upper bound.
 //
 // Usage: visibility_bound OFFSET_MESH [PIXEL]   (PIXEL: world units, default 1/2000 of the diagonal)
 // Prints one JSON line: samples, seen (fraction seen from any view), per_view (six fractions).
@@ -25,6 +26,8 @@
 using namespace meshoffset;
 
 namespace {
+
+constexpr double kTestable = 0.2; // render/surfel_rule.h kMinFacing: what the prefilter judges from a view
 
 struct DepthMap {
     int axis, sign, u, v, w, h;
@@ -73,6 +76,7 @@ struct DepthMap {
             }
         return !std::isfinite(nearest) || key(p) + 2 * px >= nearest;
     }
+    double facing(const glm::dvec3& n) const { return sign * n[axis]; }
 };
 
 } // namespace
@@ -93,15 +97,23 @@ int main(int argc, char** argv)
         for (const auto& t : m.triangles) view.splat(m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]);
     const Samples s = sample_surface(m, build_topology(m), {.spacing = 4 * pixel, .seed = 1});
     std::array<size_t, 6> per{};
-    size_t seen = 0;
-    for (const auto& p : s.position) {
-        bool any = false;
-        for (int k = 0; k < 6; ++k)
-            if (views[k].sees(p)) ++per[k], any = true;
-        seen += any;
+    size_t seen = 0, counted = 0, testable = 0;
+    for (size_t i = 0; i < s.size(); ++i) {
+        // Face samples only, so that each has one normal; a view sees only what faces it (an
+        // edge-on wall leaves its pixels empty, and an empty pixel must not count as a view).
+        if (s.feature[i].kind != FeatureKind::face) continue;
+        const auto& t = m.triangles[s.feature[i].entity];
+        const glm::dvec3 nrm = glm::cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]]);
+        ++counted;
+        bool any = false, tested = false;
+        for (int k = 0; k < 6; ++k) {
+            const double f = views[k].facing(nrm) / glm::length(nrm);
+            if (f > 0 && views[k].sees(s.position[i])) ++per[k], any = true, tested |= f >= kTestable;
+        }
+        seen += any, testable += tested;
     }
-    const double n = double(std::max<size_t>(1, s.size()));
-    std::printf("{\"samples\": %zu, \"seen\": %.4f, \"per_view\": [", s.size(), seen / n);
+    const double n = double(std::max<size_t>(1, counted));
+    std::printf("{\"samples\": %zu, \"seen\": %.4f, \"seen_facing_0.2\": %.4f, \"per_view\": [", counted, seen / n, testable / n);
     for (int k = 0; k < 6; ++k) std::printf("%s%.4f", k ? ", " : "", per[k] / n);
     std::printf("]}\n");
     return 0;

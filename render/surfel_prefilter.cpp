@@ -1,30 +1,31 @@
 // Paper §3.3 (surfel prefilter) with a visibility rule that cannot accept an invalid point:
 //
-//  * Every front-facing point is a disc of radius kSurfelRadius x spacing in its tangent
-//    plane. A plane sheet's disc lies on the sheet; a cylinder's or sphere's lies outside it (a
-//    tangent plane of a convex surface). So wherever a sheet's discs cover an image position,
-//    the highest of them there is at or in front of the sheet.
-//  * A tested point p is compared with the discs of sheets other than its own that lie over
-//    its own image position, each clipped to its sheet's exact extent (surfel_rule.h). Its own
-//    sheet can never be in front of it (a ray leaving a plane, or a convex cylinder or sphere,
-//    never meets it again).
-//  * An invalid point lies more than `slack` inside the offset solid (dist is 1-Lipschitz), so
-//    the ray towards the camera leaves the solid through O at a point q more than `slack` in
-//    front of it. q lies on some sheet within that sheet's extent, and that sheet's discs cover
-//    q's image position (= p's), at least as high as q. Accepting p only when no such disc is
-//    higher than depth(p) + eps_depth, eps_depth = kDepthEpsOfSlack * slack < slack, rejects it.
-//  The premise is coverage: discs of radius 2.5 x the dense spacing close every gap between a
-//  sheet's samples. A valid patch smaller than the spacing that got no sample is not covered;
-//  the profile command measures false positives against exact trimming on every run.
-//  Departure from rasterising surfels into an ID + depth image: the test looks the discs up at
-//  the point's exact image position (a grid of cells one disc radius wide holds them), so no
-//  pixel-sized bound is needed; a per-pixel depth bound of a tilted disc, or of one clipped at
-//  pixel granularity, stood above the neighbouring sheet along every junction and cost ~1/3 of
-//  the recall on tessellated parts.
+//  * An invalid point p lies more than `slack` inside the offset solid (dist is 1-Lipschitz), so
+//    the ray p + t dir towards the camera leaves the solid through O at a point q with
+//    t > slack. q's nearest point on M lies on a face, edge or vertex whose sheet holds q
+//    inside that sheet's extent (surfel_rule.h), and q is where the ray leaves that plane,
+//    cylinder or sphere (its normal faces the camera): the exit root of the line.
+//  * Coverage: every point of a sheet's extent is within R = kSurfelRadius x spacing of one of
+//    the sheet's samples, and that sample's normal is within R / d of q's, so it is listed in
+//    the view's grid within R of q's image position, which is p's.
+//  * So p is rejected when any sheet other than its own, with a listed point within R of p's
+//    image position, meets the line inside its extent at t > eps_depth, eps_depth =
+//    kDepthEpsOfSlack x slack < slack. Its own sheet cannot hold q: p is the line's exit
+//    root of its own plane, cylinder or sphere (p faces the camera), so there is no later one.
+//  The premise is coverage: a valid patch smaller than the spacing that got no sample is not
+//  covered; the profile command measures false positives against exact trimming on every run.
+//  A valid point is accepted when the line from it meets no sheet in front of it within the
+//  sheets' extents, which is visibility against the sheets themselves; the extents are
+//  supersets (a sheet's part inside the solid is in them), but a ray from a point that is
+//  seen never meets those parts. So recall is what the views see of the surface, less the
+//  points more oblique to every view than kMinFacing and those within eps_depth of a sheet
+//  in front of them (a valid point can lie up to `slack` inside a neighbouring sheet).
+//  Departure from the paper's surfel rasterisation: no image, no per-pixel depth. A surfel
+//  rasterised into pixels stands above its neighbours wherever its sheet curves or ends; at
+//  sheet junctions on tessellated parts that lost most of the recall (bench/results).
 #include "surfel_prefilter.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -38,42 +39,48 @@
 namespace meshoffset::render {
 namespace {
 
-//! One view: marks accepted points in `accept` (only ever sets to 1).
-size_t splat_view(const ViewDiscs& v, const SheetIds& ids, const std::vector<std::array<uint32_t, kAlsoOn>>& also,
-                  const std::vector<Extent>& extent, double eps, ValidMask& accept, size_t& tested)
+//! The rule for one listed entry: is its point judged and seen? (Both backends.)
+bool accepts(const OffsetCloud& cloud, const View& view, const ViewGrid& v, const SheetGeometries& geo, double d,
+             double eps, size_t k)
+{
+    if (!v.tested[k]) return false;
+    const uint32_t own = v.sheet[k];
+    const glm::dvec3 p = cloud.position[v.point[k]];
+    constexpr int kSeen = 16; // sheets already asked, so that each is asked once (when fewer)
+    uint32_t seen[kSeen];
+    int nseen = 0;
+    int cx, cy;
+    v.cell_xy(v.a[k], v.b[k], cx, cy);
+    const double rr = v.radius * v.radius;
+    for (int y = std::max(0, cy - 1); y <= std::min(v.H - 1, cy + 1); ++y)
+        for (int x = std::max(0, cx - 1); x <= std::min(v.W - 1, cx + 1); ++x) {
+            const size_t c = size_t(y) * v.W + x;
+            for (uint32_t j = v.start[c]; j < v.start[c + 1]; ++j) {
+                const uint32_t sheet = v.sheet[j];
+                if (sheet == own) continue;
+                const double da = v.a[j] - v.a[k], db = v.b[j] - v.b[k];
+                if (da * da + db * db > rr) continue;
+                if (std::find(seen, seen + nseen, sheet) != seen + nseen) continue;
+                if (nseen < kSeen) seen[nseen++] = sheet;
+                if (sheet_in_front(geo, geo.sheet[sheet], p, view.dir, d, eps)) return false;
+            }
+        }
+    return true;
+}
+
+//! One view on the CPU: marks accepted points in `accept` (only ever sets to 1).
+size_t splat_view(const OffsetCloud& cloud, const View& view, const ViewGrid& v, const SheetGeometries& geo, double d,
+                  double eps, ValidMask& accept, size_t& tested)
 {
     tested = 0;
-    for (const Disc& d : v.disc) tested += d.tested;
-    auto accepts = [&](size_t k) {
-        const Disc& p = v.disc[k];
-        if (!p.tested) return false;
-        const uint32_t own = ids.id[v.facing[k]];
-        const auto& skip = also[v.facing[k]];
-        int cx, cy;
-        v.cell_xy(p.a, p.b, cx, cy);
-        for (int y = std::max(0, cy - 1); y <= std::min(v.H - 1, cy + 1); ++y)
-            for (int x = std::max(0, cx - 1); x <= std::min(v.W - 1, cx + 1); ++x) {
-                const size_t c = size_t(y) * v.W + x;
-                for (uint32_t t = v.start[c]; t < v.start[c + 1]; ++t) {
-                    const uint32_t j = v.items[t];
-                    const uint32_t sheet = ids.id[v.facing[j]];
-                    double bound;
-                    if (sheet == own || !disc_over(v.disc[j], v.radius, p.a, p.b, bound) || bound <= p.depth + eps) continue;
-                    if (std::find(skip.begin(), skip.end(), sheet) != skip.end()) continue;
-                    if (extent[sheet].contains(p.a, p.b)) return false;
-                }
-            }
-        const uint32_t i = v.facing[k];
-        if (accept[i]) return false;
-        accept[i] = 1; // one k per point: facing lists each point once
-        return true;
-    };
-    std::atomic<size_t> accepted{0};
-    parallel_for(v.disc.size(), [&](size_t b, size_t e) {
-        size_t n = 0;
-        for (size_t k = b; k < e; ++k) n += accepts(k);
-        accepted += n;
+    for (uint8_t t : v.tested) tested += t;
+    std::vector<uint8_t> yes(v.size(), 0);
+    parallel_for(v.size(), [&](size_t b, size_t e) {
+        for (size_t k = b; k < e; ++k) yes[k] = accepts(cloud, view, v, geo, d, eps, k);
     });
+    size_t accepted = 0;
+    for (size_t k = 0; k < v.size(); ++k)
+        if (yes[k] && !accept[v.point[k]]) accept[v.point[k]] = 1, ++accepted;
     return accepted;
 }
 
@@ -99,15 +106,12 @@ SurfelResult run_surfel_prefilter(const OffsetCloud& cloud, const PrefilterReque
     const std::vector<View> views = make_views(options.views);
     res.outcome.surely_valid.assign(cloud.size(), 0);
     const SheetIds ids = dense_sheet_ids(cloud);
-    const auto also = sheets_also_on(cloud, ids, request.mesh, request.topology);
-    const std::vector<SheetShape> shapes =
-        sheet_shapes(ids, request.mesh, request.topology, request.distance, request.spacing / request.distance);
-    auto extents = [&](const View& v, const ViewDiscs& discs) {
-        return sheet_extents(shapes, request.distance, extent_growth(discs), v, discs);
-    };
+    const SheetGeometries geo = sheet_geometries(ids, request.mesh, request.topology);
+    const double d = request.distance;
 
-    // auto: Vulkan where the device is a real GPU; on lavapipe the CPU splatter, which
-    // bench/results/prefilter.md measured faster there.
+    // auto: Vulkan where the device is a real GPU with 64-bit floats in shaders (the rule's
+    // roots and extents are computed in double, like the CPU's); elsewhere the CPU splatter,
+    // which bench/results/prefilter.md measured faster on lavapipe.
     std::unique_ptr<Context> ctx;
     if (options.backend != "cpu") {
         try {
@@ -119,20 +123,24 @@ SurfelResult run_surfel_prefilter(const OffsetCloud& cloud, const PrefilterReque
                 return res;
             }
         }
-        if (ctx && options.backend == "auto" && !ctx->info().is_gpu) ctx.reset();
+        if (ctx && options.backend == "auto" && !(ctx->info().is_gpu && ctx->info().float64)) ctx.reset();
+        if (ctx && !ctx->info().float64) {
+            res.outcome.error = "Vulkan: " + ctx->info().name + " has no 64-bit floats in shaders (shaderFloat64)";
+            res.outcome.surely_valid.clear();
+            return res;
+        }
     }
     if (ctx) {
         res.outcome.backend = "vulkan: " + ctx->info().name;
         try {
-            VulkanSplatter splatter(*ctx, cloud.size(), ids.sheet.size());
+            VulkanSplatter splatter(*ctx, cloud, geo);
             for (const View& v : views) {
                 const auto tv = std::chrono::steady_clock::now();
                 ViewStats vs;
                 vs.direction = v.name;
                 VulkanSplatter::Times times;
-                const ViewDiscs discs = view_discs(cloud, v, request.spacing);
-                vs.accepted = splatter.splat_view(discs, ids, also, extents(v, discs), eps, res.outcome.surely_valid,
-                                                  vs.tested, times);
+                const ViewGrid grid = view_grid(cloud, ids, v, request.spacing, d);
+                vs.accepted = splatter.splat_view(v, grid, d, eps, res.outcome.surely_valid, vs.tested, times);
                 vs.readback_seconds = times.readback_s;
                 vs.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tv).count();
                 res.readback_seconds += vs.readback_seconds;
@@ -149,8 +157,8 @@ SurfelResult run_surfel_prefilter(const OffsetCloud& cloud, const PrefilterReque
             const auto tv = std::chrono::steady_clock::now();
             ViewStats vs;
             vs.direction = v.name;
-            const ViewDiscs discs = view_discs(cloud, v, request.spacing);
-            vs.accepted = splat_view(discs, ids, also, extents(v, discs), eps, res.outcome.surely_valid, vs.tested);
+            const ViewGrid grid = view_grid(cloud, ids, v, request.spacing, d);
+            vs.accepted = splat_view(cloud, v, grid, geo, d, eps, res.outcome.surely_valid, vs.tested);
             vs.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tv).count();
             res.views.push_back(vs);
         }

@@ -1,19 +1,13 @@
-// The surfel rule on a Vulkan device (shaders/surfel_gather.comp). The shader works in float, so
-// the numbers are kept small and the float error is taken out of the tests' slack:
-//  * positions and depths are relative to the middle of the view's discs (surfel_rule.h), so
-//    |a|, |b| <= A and |depth| <= S;
-//  * steep discs are flat bounds, so |ga|, |gb| <= 10 and a bound's terms are at most
-//    M = S + 20 R (R the disc radius);
-// A bound is three float operations on inputs rounded once, each off by at most half an ulp
-// of M, and a point's depth by half an ulp of S: 8 FLT_EPSILON M covers both with room, and the
-// shader compares with eps_depth less that margin. Extents are grown by 16 FLT_EPSILON (A + R)
-// (extent_growth, for both backends) and the disc radius by a relative 1e-5, so rounding can
-// only make a disc count in more places. Every point the shader accepts, the exact-arithmetic rule accepts too. When the
-// margin would eat half of eps_depth (huge part, tiny tolerance) the backend refuses and the
-// caller falls back.
+// The surfel rule on a Vulkan device (shaders/surfel_gather.comp). The shader computes in
+// double with the CPU's expressions (sheet_in_front), so the argument at the top of
+// surfel_prefilter.cpp holds for it as written: roots and extents in double carry rounding of
+// ~1e-16 relative, far inside the margins (extents grown by 1e-9, eps_depth a tenth of the
+// slack below it). Image positions are double too, so the candidate radius needs no margin,
+// and each entry's cell comes from the CPU's binning (a device's division may round otherwise,
+// and a point near a cell's edge would then look at the wrong 3 x 3 cells).
+// The two backends may differ only where a compiler contracts a multiply-add differently.
 #include "surfel_vulkan.h"
 
-#include <cfloat>
 #include <chrono>
 #include <cstring>
 
@@ -24,14 +18,14 @@ namespace meshoffset::render {
 namespace {
 
 constexpr uint32_t kGroup = 64; // local_size_x of the shader
-constexpr double kMarginOfEpsMax = 0.5;
-constexpr uint32_t kBindings = 8;
-static_assert(kAlsoOn == 4, "the shader reads one uvec4 per point");
+constexpr uint32_t kBindings = 7;
+constexpr uint32_t kTested = 0x80000000u;
 
 struct Push {
+    double dir[4];
+    double d, eps, radius;
     uint32_t count;
     int32_t W, H;
-    float radius, amin, bmin, cell, eps;
 };
 
 constexpr VkBufferUsageFlags kStorage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
@@ -46,8 +40,8 @@ double seconds_since(std::chrono::steady_clock::time_point t)
 
 struct VulkanSplatter::Impl {
     Context& ctx;
-    size_t capacity, sheets;
-    Buffer geo0, geo1, meta, start, items, clip, accept, skip;
+    size_t capacity;
+    Buffer position, geo, nb, ab, meta, start, accept;
     size_t start_capacity = 0;
     VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
     VkPipelineLayout layout = VK_NULL_HANDLE;
@@ -55,21 +49,41 @@ struct VulkanSplatter::Impl {
     VkDescriptorPool pool = VK_NULL_HANDLE;
     VkDescriptorSet set = VK_NULL_HANDLE;
 
-    Impl(Context& c, size_t n, size_t sheet_count) : ctx(c), capacity(std::max<size_t>(n, 1)), sheets(std::max<size_t>(sheet_count, 1))
+    Impl(Context& c, const OffsetCloud& cloud, const SheetGeometries& sheets) : ctx(c), capacity(std::max<size_t>(cloud.size(), 1))
     {
         const VkDeviceSize limit = ctx.limits().maxStorageBufferRange;
-        if (capacity * 16 > limit || sheets * kClipEdges * 16 > limit)
-            throw RenderError("cloud of " + std::to_string(n) + " points exceeds the device's storage buffer range (" +
+        const size_t sheet_bytes = std::max<size_t>(sheets.sheet.size(), 1) * 4 * 32, nb_bytes = std::max<size_t>(sheets.nb.size(), 1) * 32;
+        if (capacity * 32 > limit || sheet_bytes > limit || nb_bytes > limit)
+            throw RenderError("cloud of " + std::to_string(cloud.size()) + " points exceeds the device's storage buffer range (" +
                               std::to_string(limit >> 20) + " MiB)");
-        geo0 = Buffer(ctx, capacity * 16, kStorage, kHost);
-        geo1 = Buffer(ctx, capacity * 16, kStorage, kHost);
-        meta = Buffer(ctx, capacity * 8, kStorage, kHost);
-        items = Buffer(ctx, capacity * 4, kStorage, kHost);
+        position = Buffer(ctx, capacity * 32, kStorage, kHost);
+        geo = Buffer(ctx, sheet_bytes, kStorage, kHost);
+        nb = Buffer(ctx, nb_bytes, kStorage, kHost);
+        ab = Buffer(ctx, capacity * 16, kStorage, kHost);
+        meta = Buffer(ctx, capacity * 16, kStorage, kHost);
         accept = Buffer(ctx, capacity * 4, kStorage, kHost);
-        skip = Buffer(ctx, capacity * 16, kStorage, kHost);
-        clip = Buffer(ctx, sheets * kClipEdges * 16, kStorage, kHost);
-        const VkDevice d = ctx.device();
 
+        std::vector<double> pos(4 * cloud.size());
+        for (size_t i = 0; i < cloud.size(); ++i)
+            for (int k = 0; k < 3; ++k) pos[4 * i + k] = cloud.position[i][k];
+        position.upload(pos.data(), pos.size() * sizeof(double));
+        std::vector<double> g(16 * sheets.sheet.size(), 0.0);
+        for (size_t s = 0; s < sheets.sheet.size(); ++s) {
+            const SheetGeometry& sh = sheets.sheet[s];
+            const glm::dvec3 rows[4] = {sh.o, sh.e1, sh.e2, sh.n};
+            const double w[4] = {double(int(sh.kind)), double(sh.nb_begin), double(sh.nb_end), sh.known ? 1.0 : 0.0};
+            for (int r = 0; r < 4; ++r) {
+                for (int k = 0; k < 3; ++k) g[16 * s + 4 * r + k] = rows[r][k];
+                g[16 * s + 4 * r + 3] = w[r];
+            }
+        }
+        geo.upload(g.data(), g.size() * sizeof(double));
+        std::vector<double> n(4 * sheets.nb.size(), 0.0);
+        for (size_t i = 0; i < sheets.nb.size(); ++i)
+            for (int k = 0; k < 3; ++k) n[4 * i + k] = sheets.nb[i][k];
+        nb.upload(n.data(), n.size() * sizeof(double));
+
+        const VkDevice d = ctx.device();
         VkDescriptorSetLayoutBinding bindings[kBindings];
         for (uint32_t b = 0; b < kBindings; ++b)
             bindings[b] = {b, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
@@ -117,7 +131,7 @@ struct VulkanSplatter::Impl {
             if (cells * 4 > ctx.limits().maxStorageBufferRange) throw RenderError("view grid too large for a storage buffer");
             start = Buffer(ctx, cells * 4, kStorage, kHost);
             start_capacity = cells;
-            const Buffer* buffers[kBindings] = {&geo0, &geo1, &meta, &start, &items, &clip, &accept, &skip};
+            const Buffer* buffers[kBindings] = {&position, &geo, &nb, &ab, &meta, &start, &accept};
             VkDescriptorBufferInfo infos[kBindings];
             VkWriteDescriptorSet writes[kBindings];
             for (uint32_t b = 0; b < kBindings; ++b) {
@@ -144,60 +158,39 @@ struct VulkanSplatter::Impl {
     }
 };
 
-VulkanSplatter::VulkanSplatter(Context& ctx, size_t max_points, size_t sheets)
-    : impl_(std::make_unique<Impl>(ctx, max_points, sheets))
+VulkanSplatter::VulkanSplatter(Context& ctx, const OffsetCloud& cloud, const SheetGeometries& geo)
+    : impl_(std::make_unique<Impl>(ctx, cloud, geo))
 {
 }
 VulkanSplatter::~VulkanSplatter() = default;
 
-size_t VulkanSplatter::splat_view(const ViewDiscs& v, const SheetIds& ids,
-                                  const std::vector<std::array<uint32_t, kAlsoOn>>& also, const std::vector<Extent>& extent,
-                                  double eps,
-                                  ValidMask& accept, size_t& tested, Times& times)
+size_t VulkanSplatter::splat_view(const View& view, const ViewGrid& v, double d, double eps, ValidMask& accept,
+                                  size_t& tested, Times& times)
 {
     Impl& im = *impl_;
     tested = 0;
-    const size_t n = v.disc.size();
+    const size_t n = v.size();
     if (n == 0) return 0;
-    MO_ASSERT(n <= im.capacity && extent.size() <= im.sheets);
+    MO_ASSERT(n <= im.capacity);
     const auto t_render = std::chrono::steady_clock::now();
-    const double margin = 8 * double(FLT_EPSILON) * (v.extent_depth + 20 * v.radius);
-    if (margin > kMarginOfEpsMax * eps)
-        throw RenderError("float depth precision (" + std::to_string(margin) + ") too coarse for eps_depth " +
-                          std::to_string(eps) + " at this size and tolerance");
-
-    std::vector<float> geo0(4 * n), geo1(4 * n);
-    std::vector<uint32_t> meta(2 * n), skip(4 * n);
-    for (size_t k = 0; k < n; ++k) {
-        const Disc& d = v.disc[k];
-        const float g0[4] = {float(d.a), float(d.b), float(d.s0), float(d.ga)};
-        const float g1[4] = {float(d.gb), float(d.top), float(d.depth), 0.f};
-        std::memcpy(&geo0[4 * k], g0, sizeof g0);
-        std::memcpy(&geo1[4 * k], g1, sizeof g1);
-        meta[2 * k] = ids.id[v.facing[k]], meta[2 * k + 1] = d.tested;
-        std::memcpy(&skip[4 * k], also[v.facing[k]].data(), 16);
-        tested += d.tested;
-    }
-    std::vector<float> clip(extent.size() * kClipEdges * 4, 0.f);
-    for (size_t sh = 0; sh < extent.size(); ++sh)
-        for (int k = 0; k < kClipEdges; ++k) {
-            float* e = &clip[(sh * kClipEdges + k) * 4];
-            if (k < extent[sh].edges)
-                e[0] = float(extent[sh].edge[k][0]), e[1] = float(extent[sh].edge[k][1]), e[2] = float(extent[sh].edge[k][2]);
-            else
-                e[2] = 1.f; // always inside
+    std::vector<double> ab(2 * n);
+    std::vector<uint32_t> meta(4 * n);
+    for (int cy = 0; cy < v.H; ++cy)
+        for (int cx = 0; cx < v.W; ++cx) {
+            const size_t c = size_t(cy) * v.W + cx;
+            for (uint32_t k = v.start[c]; k < v.start[c + 1]; ++k) {
+                ab[2 * k] = v.a[k], ab[2 * k + 1] = v.b[k];
+                meta[4 * k] = v.sheet[k], meta[4 * k + 1] = v.point[k] | (v.tested[k] ? kTested : 0u);
+                meta[4 * k + 2] = uint32_t(cx), meta[4 * k + 3] = uint32_t(cy);
+                tested += v.tested[k];
+            }
         }
     im.bind(v.start.size());
-    im.geo0.upload(geo0.data(), geo0.size() * sizeof(float));
-    im.geo1.upload(geo1.data(), geo1.size() * sizeof(float));
+    im.ab.upload(ab.data(), ab.size() * sizeof(double));
     im.meta.upload(meta.data(), meta.size() * sizeof(uint32_t));
     im.start.upload(v.start.data(), v.start.size() * sizeof(uint32_t));
-    im.items.upload(v.items.data(), v.items.size() * sizeof(uint32_t));
-    im.clip.upload(clip.data(), clip.size() * sizeof(float));
-    im.skip.upload(skip.data(), skip.size() * sizeof(uint32_t));
 
-    const Push push{uint32_t(n),         v.W,           v.H,           float(v.radius * (1 + 1e-5)), float(v.amin),
-                    float(v.bmin),       float(v.cell), float(eps - margin)};
+    const Push push{{view.dir.x, view.dir.y, view.dir.z, 0}, d, eps, v.radius, uint32_t(n), v.W, v.H};
     im.ctx.submit([&](VkCommandBuffer cb) {
         vkCmdFillBuffer(cb, im.accept.buffer, 0, VK_WHOLE_SIZE, 0);
         VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
@@ -217,7 +210,7 @@ size_t VulkanSplatter::splat_view(const ViewDiscs& v, const SheetIds& ids,
     im.accept.download(seen.data(), n * 4);
     size_t accepted = 0;
     for (size_t k = 0; k < n; ++k)
-        if (seen[k] && !accept[v.facing[k]]) accept[v.facing[k]] = 1, ++accepted;
+        if (seen[k] && !accept[v.point[k]]) accept[v.point[k]] = 1, ++accepted;
     times.readback_s = seconds_since(t_read);
     return accepted;
 }

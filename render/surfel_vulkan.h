@@ -1,6 +1,7 @@
 #pragma once
 // Internal to render/: the Vulkan backend of the surfel prefilter. A compute pipeline applies
-// the rule of surfel_rule.h, one invocation per disc; errors throw RenderError.
+// the rule of surfel_rule.h in double, one invocation per listed point; errors throw
+// RenderError. The device must have shaderFloat64.
 
 #include <memory>
 #include <vector>
@@ -12,8 +13,8 @@ namespace meshoffset::render {
 
 class VulkanSplatter {
 public:
-    //! Buffers are sized for \p max_points discs and \p sheets extents, reused by every view.
-    VulkanSplatter(Context& ctx, size_t max_points, size_t sheets);
+    //! Uploads the cloud's positions and the sheets once; per-view buffers are reused.
+    VulkanSplatter(Context& ctx, const OffsetCloud& cloud, const SheetGeometries& geo);
     ~VulkanSplatter();
     VulkanSplatter(const VulkanSplatter&) = delete;
     VulkanSplatter& operator=(const VulkanSplatter&) = delete;
@@ -22,9 +23,8 @@ public:
         double render_s = 0, readback_s = 0;
     };
     //! One view, like the CPU backend's.
-    size_t splat_view(const ViewDiscs& discs, const SheetIds& ids, const std::vector<std::array<uint32_t, kAlsoOn>>& also,
-                      const std::vector<Extent>& extent, double eps,
-                      ValidMask& accept, size_t& tested, Times& times);
+    size_t splat_view(const View& view, const ViewGrid& grid, double d, double eps, ValidMask& accept, size_t& tested,
+                      Times& times);
 
 private:
     struct Impl;

@@ -85,7 +85,11 @@ Context::Context()
     qci.queueFamilyIndex = queue_family_;
     qci.queueCount = 1;
     qci.pQueuePriorities = &priority;
-    VkPhysicalDeviceFeatures wanted{}; // core Vulkan 1.1 only: the prefilter needs nothing optional
+    VkPhysicalDeviceFeatures supported{};
+    vkGetPhysicalDeviceFeatures(physical_, &supported);
+    info_.float64 = supported.shaderFloat64 == VK_TRUE;
+    VkPhysicalDeviceFeatures wanted{}; // core Vulkan 1.1, and doubles in shaders where there are any
+    wanted.shaderFloat64 = supported.shaderFloat64;
     VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
     dci.queueCreateInfoCount = 1;
     dci.pQueueCreateInfos = &qci;

@@ -12,6 +12,7 @@ struct DeviceInfo {
     std::string type;        // "discrete", "integrated", "cpu", "virtual", "other"
     std::string api_version; // e.g. "1.3.230"
     bool is_gpu = false;
+    bool float64 = false; // shaderFloat64: the prefilter's shader computes in double
 };
 
 struct ProbeOutcome {
