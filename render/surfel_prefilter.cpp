@@ -68,7 +68,8 @@ bool accepts(const OffsetCloud& cloud, const View& view, const ViewGrid& v, cons
     return true;
 }
 
-//! One view on the CPU: marks accepted points in `accept` (only ever sets to 1).
+//! One view on the CPU: marks accepted points in `accept` (only ever sets to 1); points an
+//! earlier view accepted are not judged again.
 size_t splat_view(const OffsetCloud& cloud, const View& view, const ViewGrid& v, const SheetGeometries& geo, double d,
                   double eps, ValidMask& accept, size_t& tested)
 {
@@ -76,7 +77,7 @@ size_t splat_view(const OffsetCloud& cloud, const View& view, const ViewGrid& v,
     for (uint8_t t : v.tested) tested += t;
     std::vector<uint8_t> yes(v.size(), 0);
     parallel_for(v.size(), [&](size_t b, size_t e) {
-        for (size_t k = b; k < e; ++k) yes[k] = accepts(cloud, view, v, geo, d, eps, k);
+        for (size_t k = b; k < e; ++k) yes[k] = !accept[v.point[k]] && accepts(cloud, view, v, geo, d, eps, k);
     });
     size_t accepted = 0;
     for (size_t k = 0; k < v.size(); ++k)

@@ -180,7 +180,8 @@ size_t VulkanSplatter::splat_view(const View& view, const ViewGrid& v, double d,
             const size_t c = size_t(cy) * v.W + cx;
             for (uint32_t k = v.start[c]; k < v.start[c + 1]; ++k) {
                 ab[2 * k] = v.a[k], ab[2 * k + 1] = v.b[k];
-                meta[4 * k] = v.sheet[k], meta[4 * k + 1] = v.point[k] | (v.tested[k] ? kTested : 0u);
+                // A point an earlier view accepted is not judged again.
+                meta[4 * k] = v.sheet[k], meta[4 * k + 1] = v.point[k] | (v.tested[k] && !accept[v.point[k]] ? kTested : 0u);
                 meta[4 * k + 2] = uint32_t(cx), meta[4 * k + 3] = uint32_t(cy);
                 tested += v.tested[k];
             }

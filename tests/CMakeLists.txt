@@ -21,7 +21,7 @@ add_dependencies(meshoffset_tests meshoffset)
 meshoffset_warnings(meshoffset_tests)
 gtest_discover_tests(meshoffset_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(meshoffset_render_tests vk_context_test.cpp render_test.cpp surfel_prefilter_test.cpp support/test_util.cpp)
+add_executable(meshoffset_render_tests vk_context_test.cpp render_test.cpp surfel_prefilter_test.cpp surfel_rule_test.cpp support/test_util.cpp)
 target_include_directories(meshoffset_render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(meshoffset_render_tests PRIVATE MESHOFFSET_CLI="$<TARGET_FILE:meshoffset>"
     MESHOFFSET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -74,22 +74,30 @@ TEST(Prefilter, BundledPartHasNoFalsePositivesWith14Views)
 
 TEST(Prefilter, RecallFloor)
 {
-    // Regression floor: measured 0.87-0.99 on these, 0.89 on the sample part (6 views, d = 5 % and 2 %).
-    for (const char* backend : {"cpu", "vulkan"})
-        for (const char* name : {"cube", "l-block", "staircase", "slot"})
-            EXPECT_GE(profile(shapes::by_name(name), 0.05, 6, backend).recall(), 0.85) << name << " " << backend;
+    // Regression floor (6 views, d = 5 %): measured 0.9998-0.99994 on the blocks, 0.89 on the
+    // slot (its floor is hidden from every axis), 0.954 on the sample part at 2 %. The
+    // tangent-disc rule this replaced had 0.87-0.99 and 0.89: a loss at sheet junctions fails it.
+    for (const char* backend : {"cpu", "vulkan"}) {
+        for (const char* name : {"cube", "l-block", "staircase"})
+            EXPECT_GE(profile(shapes::by_name(name), 0.05, 6, backend).recall(), 0.995) << name << " " << backend;
+        EXPECT_GE(profile(shapes::by_name("slot"), 0.05, 6, backend).recall(), 0.85) << backend;
+    }
     const LoadResult part = load_mesh(std::string(MESHOFFSET_SOURCE_DIR) + "/samples/part.off");
-    EXPECT_GE(profile(part.mesh, 0.02, 6, "cpu").recall(), 0.85);
+    EXPECT_GE(profile(part.mesh, 0.02, 6, "cpu").recall(), 0.93);
 }
 
 TEST(Prefilter, VulkanFindsWhatTheCpuSplatterFinds)
 {
-    // Same rule; the shader gives up only the float margin taken out of eps_depth.
-    const Mesh m = shapes::by_name("staircase");
-    const Profile cpu = profile(m, 0.05, 6, "cpu"), gpu = profile(m, 0.05, 6, "vulkan");
-    EXPECT_GT(cpu.found, 0u);
-    EXPECT_GE(double(gpu.found), 0.98 * double(cpu.found));
-    EXPECT_LE(gpu.found, cpu.found + cpu.found / 100);
+    // Same rule in double on both; they may differ only where a multiply-add is contracted
+    // differently. The sample part is where a miscompiled loop once cost lavapipe candidates.
+    const LoadResult part = load_mesh(std::string(MESHOFFSET_SOURCE_DIR) + "/samples/part.off");
+    for (const Mesh& m : {shapes::by_name("staircase"), part.mesh}) {
+        const Profile cpu = profile(m, 0.02, 6, "cpu"), gpu = profile(m, 0.02, 6, "vulkan");
+        EXPECT_GT(cpu.found, 0u);
+        EXPECT_EQ(gpu.false_positives, 0u);
+        EXPECT_GE(gpu.found + cpu.found / 1000, cpu.found);
+        EXPECT_LE(gpu.found, cpu.found + cpu.found / 1000);
+    }
 }
 
 TEST(Prefilter, OffsetIsTheSameWithAndWithoutIt)
