@@ -27,7 +27,7 @@ using namespace meshoffset;
 
 namespace {
 
-constexpr double kTestable = 0.2; // render/surfel_rule.h kMinFacing: what the prefilter judges from a view
+constexpr double kTestable = 0.05; // render/surfel_rule.h kMinFacing: what the prefilter judges from a view
 
 struct DepthMap {
     int axis, sign, u, v, w, h;
@@ -113,7 +113,7 @@ int main(int argc, char** argv)
         seen += any, testable += tested;
     }
     const double n = double(std::max<size_t>(1, counted));
-    std::printf("{\"samples\": %zu, \"seen\": %.4f, \"seen_facing_0.2\": %.4f, \"per_view\": [", counted, seen / n, testable / n);
+    std::printf("{\"samples\": %zu, \"seen\": %.4f, \"seen_judged\": %.4f, \"per_view\": [", counted, seen / n, testable / n);
     for (int k = 0; k < 6; ++k) std::printf("%s%.4f", k ? ", " : "", per[k] / n);
     std::printf("]}\n");
     return 0;

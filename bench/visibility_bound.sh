@@ -13,12 +13,14 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 echo "# Six-view visibility bound of the surfel prefilter's recall (d = 2 % of the diagonal)"
 echo
-echo "Machine: $(nproc) cores, $(date -u +%Y-%m-%d). \"seen\": share of the offset mesh's area within two pixels"
-echo "(diagonal / 2000) in depth of the nearest surface over 3x3 pixels in at least one axis view: no"
-echo "rule that marks only what a view sees can find more. \"recall\": bench/results/prefilter.md."
+echo "Machine: $(nproc) cores, $(date -u +%Y-%m-%d). \"seen\": share of the offset mesh's area (face samples)"
+echo "facing an axis view and within two pixels (diagonal / 2000) in depth of the nearest surface over"
+echo "3x3 pixels in at least one: no rule that marks only what a view sees can find more. \"judged\":"
+echo "the same, counting only views the surface faces by at least kMinFacing (0.05), the prefilter's"
+echo "limit. \"recall\": bench/results/prefilter.md (points, not area: the two differ by sampling density)."
 echo
-echo "| model | seen (bound) | recall, 6 views | +X | -X | +Y | -Y | +Z | -Z |"
-echo "|---|---|---|---|---|---|---|---|---|"
+echo "| model | seen (bound) | judged (bound) | recall, 6 views | +X | -X | +Y | -Y | +Z | -Z |"
+echo "|---|---|---|---|---|---|---|---|---|---|"
 for f in "$models"/*.off "$models"/*.obj; do
     name=$(basename "$f")
     "$bin" info --json "$f" > "$tmp/info.json"
@@ -34,6 +36,6 @@ for line in open(page):
     if len(cells) > 6 and cells[1] == name and cells[2] == "cpu" and cells[3] == "6":
         recall = cells[6]
 views = " | ".join(f"{x:.3f}" for x in vb["per_view"])
-print(f"| {name} | {vb['seen']:.3f} | {recall} | {views} |")
+print(f"| {name} | {vb['seen']:.3f} | {vb['seen_judged']:.3f} | {recall} | {views} |")
 PY
 done

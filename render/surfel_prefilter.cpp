@@ -134,14 +134,14 @@ SurfelResult run_surfel_prefilter(const OffsetCloud& cloud, const PrefilterReque
     if (ctx) {
         res.outcome.backend = "vulkan: " + ctx->info().name;
         try {
-            VulkanSplatter splatter(*ctx, cloud, geo);
+            VulkanSplatter splatter(*ctx, geo, options.max_buffer_bytes);
             for (const View& v : views) {
                 const auto tv = std::chrono::steady_clock::now();
                 ViewStats vs;
                 vs.direction = v.name;
                 VulkanSplatter::Times times;
                 const ViewGrid grid = view_grid(cloud, ids, v, request.spacing, d);
-                vs.accepted = splatter.splat_view(v, grid, d, eps, res.outcome.surely_valid, vs.tested, times);
+                vs.accepted = splatter.splat_view(cloud, v, grid, d, eps, res.outcome.surely_valid, vs.tested, times);
                 vs.readback_seconds = times.readback_s;
                 vs.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tv).count();
                 res.readback_seconds += vs.readback_seconds;

@@ -1,7 +1,7 @@
 #pragma once
-// The surfel prefilter (paper §3.3): the offset cloud drawn as normal-oriented discs from
-// several axis directions; a point that nothing of another sheet covers in front of it is
-// valid and skips exact trimming. Backends share one visibility rule (surfel_prefilter.cpp).
+// The surfel prefilter (paper §3.3): the offset cloud seen from several axis directions; a
+// point that no other sheet lies in front of is valid and skips exact trimming. Backends
+// share one visibility rule (surfel_prefilter.cpp).
 
 #include <string>
 #include <vector>
@@ -14,11 +14,12 @@ namespace meshoffset::render {
 struct SurfelOptions {
     std::string backend = "auto"; // "vulkan" (compute shader), "cpu" (TBB splatter), "auto": vulkan on a GPU, else cpu
     int views = 6;               // 6 (+-x +-y +-z), 14 (+ the 8 cube diagonals), 26 (+ 12 edge diagonals)
+    size_t max_buffer_bytes = 0; // Vulkan: below the device's storage buffer range, to test the bands
 };
 
 struct ViewStats {
     std::string direction;
-    size_t tested = 0, accepted = 0; // front-facing points, and those marked valid by this view
+    size_t tested = 0, accepted = 0; // points facing the view by kMinFacing, and those it newly marked valid
     double seconds = 0, readback_seconds = 0; // readback: Vulkan only, part of seconds
 };
 

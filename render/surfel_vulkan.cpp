@@ -5,6 +5,9 @@
 // slack below it). Image positions are double too, so the candidate radius needs no margin,
 // and each entry's cell comes from the CPU's binning (a device's division may round otherwise,
 // and a point near a cell's edge would then look at the wrong 3 x 3 cells).
+// A view whose buffers would exceed the device's storage buffer range is done in bands of
+// cell rows: entries are in cell order, so a band's queries and the rows around them are
+// contiguous ranges.
 // The two backends may differ only where a compiler contracts a multiply-add differently.
 #include "surfel_vulkan.h"
 
@@ -24,8 +27,8 @@ constexpr uint32_t kTested = 0x80000000u;
 struct Push {
     double dir[4];
     double d, eps, radius;
-    uint32_t count;
-    int32_t W, H;
+    uint32_t first, count; // the band's queries: entries first .. first + count
+    int32_t W, H;          // cells of the band's rows
 };
 
 constexpr VkBufferUsageFlags kStorage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
@@ -40,33 +43,24 @@ double seconds_since(std::chrono::steady_clock::time_point t)
 
 struct VulkanSplatter::Impl {
     Context& ctx;
-    size_t capacity;
-    Buffer position, geo, nb, ab, meta, start, accept;
-    size_t start_capacity = 0;
+    Buffer geo, nb;                          // the sheets, once
+    Buffer position, ab, meta, start, accept; // one band of one view, grown on demand
+    bool bound = false;
     VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
     VkPipelineLayout layout = VK_NULL_HANDLE;
     VkPipeline pipeline = VK_NULL_HANDLE;
     VkDescriptorPool pool = VK_NULL_HANDLE;
     VkDescriptorSet set = VK_NULL_HANDLE;
 
-    Impl(Context& c, const OffsetCloud& cloud, const SheetGeometries& sheets) : ctx(c), capacity(std::max<size_t>(cloud.size(), 1))
+    Impl(Context& c, const SheetGeometries& sheets) : ctx(c)
     {
         const VkDeviceSize limit = ctx.limits().maxStorageBufferRange;
         const size_t sheet_bytes = std::max<size_t>(sheets.sheet.size(), 1) * 4 * 32, nb_bytes = std::max<size_t>(sheets.nb.size(), 1) * 32;
-        if (capacity * 32 > limit || sheet_bytes > limit || nb_bytes > limit)
-            throw RenderError("cloud of " + std::to_string(cloud.size()) + " points exceeds the device's storage buffer range (" +
+        if (sheet_bytes > limit || nb_bytes > limit)
+            throw RenderError(std::to_string(sheets.sheet.size()) + " sheets exceed the device's storage buffer range (" +
                               std::to_string(limit >> 20) + " MiB)");
-        position = Buffer(ctx, capacity * 32, kStorage, kHost);
         geo = Buffer(ctx, sheet_bytes, kStorage, kHost);
         nb = Buffer(ctx, nb_bytes, kStorage, kHost);
-        ab = Buffer(ctx, capacity * 16, kStorage, kHost);
-        meta = Buffer(ctx, capacity * 16, kStorage, kHost);
-        accept = Buffer(ctx, capacity * 4, kStorage, kHost);
-
-        std::vector<double> pos(4 * cloud.size());
-        for (size_t i = 0; i < cloud.size(); ++i)
-            for (int k = 0; k < 3; ++k) pos[4 * i + k] = cloud.position[i][k];
-        position.upload(pos.data(), pos.size() * sizeof(double));
         std::vector<double> g(16 * sheets.sheet.size(), 0.0);
         for (size_t s = 0; s < sheets.sheet.size(); ++s) {
             const SheetGeometry& sh = sheets.sheet[s];
@@ -124,27 +118,32 @@ struct VulkanSplatter::Impl {
         VK_CHECK(vkAllocateDescriptorSets(d, &ai, &set));
     }
 
-    //! The cell table's size changes per view: (re)bind everything when it grows.
-    void bind(size_t cells)
+    //! Grow the band buffers to hold these sizes; (re)bind everything when one is replaced.
+    void reserve(size_t queries, size_t entries, size_t cells)
     {
-        if (cells > start_capacity) {
-            if (cells * 4 > ctx.limits().maxStorageBufferRange) throw RenderError("view grid too large for a storage buffer");
-            start = Buffer(ctx, cells * 4, kStorage, kHost);
-            start_capacity = cells;
-            const Buffer* buffers[kBindings] = {&position, &geo, &nb, &ab, &meta, &start, &accept};
-            VkDescriptorBufferInfo infos[kBindings];
-            VkWriteDescriptorSet writes[kBindings];
-            for (uint32_t b = 0; b < kBindings; ++b) {
-                infos[b] = {buffers[b]->buffer, 0, VK_WHOLE_SIZE};
-                writes[b] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-                writes[b].dstSet = set;
-                writes[b].dstBinding = b;
-                writes[b].descriptorCount = 1;
-                writes[b].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-                writes[b].pBufferInfo = &infos[b];
-            }
-            vkUpdateDescriptorSets(ctx.device(), kBindings, writes, 0, nullptr);
+        bool grown = !bound;
+        auto grow = [&](Buffer& b, size_t bytes) {
+            if (b.size >= bytes) return;
+            b = Buffer(ctx, std::max<size_t>(bytes, 16), kStorage, kHost);
+            grown = true;
+        };
+        grow(position, queries * 32), grow(accept, queries * 4), grow(ab, entries * 16), grow(meta, entries * 16);
+        grow(start, cells * 4);
+        if (!grown) return;
+        const Buffer* buffers[kBindings] = {&position, &geo, &nb, &ab, &meta, &start, &accept};
+        VkDescriptorBufferInfo infos[kBindings];
+        VkWriteDescriptorSet writes[kBindings];
+        for (uint32_t b = 0; b < kBindings; ++b) {
+            infos[b] = {buffers[b]->buffer, 0, VK_WHOLE_SIZE};
+            writes[b] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+            writes[b].dstSet = set;
+            writes[b].dstBinding = b;
+            writes[b].descriptorCount = 1;
+            writes[b].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+            writes[b].pBufferInfo = &infos[b];
         }
+        vkUpdateDescriptorSets(ctx.device(), kBindings, writes, 0, nullptr);
+        bound = true;
     }
 
     ~Impl()
@@ -158,61 +157,89 @@ struct VulkanSplatter::Impl {
     }
 };
 
-VulkanSplatter::VulkanSplatter(Context& ctx, const OffsetCloud& cloud, const SheetGeometries& geo)
-    : impl_(std::make_unique<Impl>(ctx, cloud, geo))
+VulkanSplatter::VulkanSplatter(Context& ctx, const SheetGeometries& geo, size_t max_buffer_bytes)
+    : impl_(std::make_unique<Impl>(ctx, geo)), limit_(ctx.limits().maxStorageBufferRange)
 {
+    if (max_buffer_bytes) limit_ = std::min(limit_, max_buffer_bytes);
 }
 VulkanSplatter::~VulkanSplatter() = default;
 
-size_t VulkanSplatter::splat_view(const View& view, const ViewGrid& v, double d, double eps, ValidMask& accept,
-                                  size_t& tested, Times& times)
+size_t VulkanSplatter::splat_view(const OffsetCloud& cloud, const View& view, const ViewGrid& v, double d, double eps,
+                                  ValidMask& accept, size_t& tested, Times& times)
 {
     Impl& im = *impl_;
     tested = 0;
-    const size_t n = v.size();
-    if (n == 0) return 0;
-    MO_ASSERT(n <= im.capacity);
+    for (uint8_t t : v.tested) tested += t;
+    if (v.size() == 0) return 0;
     const auto t_render = std::chrono::steady_clock::now();
-    std::vector<double> ab(2 * n);
-    std::vector<uint32_t> meta(4 * n);
-    for (int cy = 0; cy < v.H; ++cy)
-        for (int cx = 0; cx < v.W; ++cx) {
-            const size_t c = size_t(cy) * v.W + cx;
-            for (uint32_t k = v.start[c]; k < v.start[c + 1]; ++k) {
-                ab[2 * k] = v.a[k], ab[2 * k + 1] = v.b[k];
-                // A point an earlier view accepted is not judged again.
-                meta[4 * k] = v.sheet[k], meta[4 * k + 1] = v.point[k] | (v.tested[k] && !accept[v.point[k]] ? kTested : 0u);
-                meta[4 * k + 2] = uint32_t(cx), meta[4 * k + 3] = uint32_t(cy);
-                tested += v.tested[k];
-            }
-        }
-    im.bind(v.start.size());
-    im.ab.upload(ab.data(), ab.size() * sizeof(double));
-    im.meta.upload(meta.data(), meta.size() * sizeof(uint32_t));
-    im.start.upload(v.start.data(), v.start.size() * sizeof(uint32_t));
-
-    const Push push{{view.dir.x, view.dir.y, view.dir.z, 0}, d, eps, v.radius, uint32_t(n), v.W, v.H};
-    im.ctx.submit([&](VkCommandBuffer cb) {
-        vkCmdFillBuffer(cb, im.accept.buffer, 0, VK_WHOLE_SIZE, 0);
-        VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
-        mb.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
-        mb.dstAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
-        vkCmdPipelineBarrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1, &mb, 0, nullptr, 0,
-                             nullptr);
-        vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_COMPUTE, im.pipeline);
-        vkCmdBindDescriptorSets(cb, VK_PIPELINE_BIND_POINT_COMPUTE, im.layout, 0, 1, &im.set, 0, nullptr);
-        vkCmdPushConstants(cb, im.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(Push), &push);
-        vkCmdDispatch(cb, uint32_t((n + kGroup - 1) / kGroup), 1, 1);
-    });
-    times.render_s = seconds_since(t_render);
-
-    const auto t_read = std::chrono::steady_clock::now();
-    std::vector<uint32_t> seen(n);
-    im.accept.download(seen.data(), n * 4);
+    double readback_s = 0;
+    const size_t limit = limit_, W = size_t(v.W);
+    auto row = [&](int y) { return v.start[size_t(y) * W]; }; // first entry of row y (y = H: the end)
+    // Rows [y0, y1) are queried; rows [lo, hi) = one more on each side are read.
+    auto sizes = [&](int y0, int y1, size_t& queries, size_t& entries, size_t& cells) {
+        const int lo = std::max(0, y0 - 1), hi = std::min(v.H, y1 + 1);
+        queries = row(y1) - row(y0), entries = row(hi) - row(lo), cells = size_t(hi - lo) * W + 1;
+    };
+    auto fits = [&](int y0, int y1) {
+        size_t q, e, c;
+        sizes(y0, y1, q, e, c);
+        return q * 32 <= limit && e * 16 <= limit && c * 4 <= limit;
+    };
     size_t accepted = 0;
-    for (size_t k = 0; k < n; ++k)
-        if (seen[k] && !accept[v.point[k]]) accept[v.point[k]] = 1, ++accepted;
-    times.readback_s = seconds_since(t_read);
+    std::vector<double> ab, pos;
+    std::vector<uint32_t> meta, start;
+    for (int y0 = 0; y0 < v.H;) {
+        int y1 = y0 + 1;
+        if (!fits(y0, y1)) throw RenderError("one row of the view's cell grid exceeds the device's storage buffer range");
+        while (y1 < v.H && fits(y0, y1 + 1)) ++y1;
+        const int lo = std::max(0, y0 - 1), hi = std::min(v.H, y1 + 1);
+        size_t nq, ne, nc;
+        sizes(y0, y1, nq, ne, nc);
+        const uint32_t e0 = row(lo), q0 = row(y0);
+        ab.assign(2 * ne, 0), meta.assign(4 * ne, 0), pos.assign(4 * nq, 0), start.resize(nc);
+        for (size_t c = 0; c < nc; ++c) start[c] = v.start[size_t(lo) * W + c] - e0;
+        for (int cy = lo; cy < hi; ++cy)
+            for (int cx = 0; cx < v.W; ++cx)
+                for (uint32_t k = v.start[size_t(cy) * W + cx]; k < v.start[size_t(cy) * W + cx + 1]; ++k) {
+                    const size_t e = k - e0;
+                    ab[2 * e] = v.a[k], ab[2 * e + 1] = v.b[k];
+                    // A point an earlier view accepted is not judged again.
+                    const bool judge = v.tested[k] && !accept[v.point[k]] && cy >= y0 && cy < y1;
+                    meta[4 * e] = v.sheet[k], meta[4 * e + 1] = judge ? kTested : 0u;
+                    meta[4 * e + 2] = uint32_t(cx), meta[4 * e + 3] = uint32_t(cy - lo);
+                    if (judge)
+                        for (int i = 0; i < 3; ++i) pos[4 * (k - q0) + i] = cloud.position[v.point[k]][i];
+                }
+        im.reserve(nq, ne, nc);
+        im.ab.upload(ab.data(), ab.size() * sizeof(double));
+        im.meta.upload(meta.data(), meta.size() * sizeof(uint32_t));
+        im.start.upload(start.data(), start.size() * sizeof(uint32_t));
+        im.position.upload(pos.data(), pos.size() * sizeof(double));
+        const Push push{{view.dir.x, view.dir.y, view.dir.z, 0}, d, eps, v.radius, q0 - e0, uint32_t(nq), v.W, hi - lo};
+        im.ctx.submit([&](VkCommandBuffer cb) {
+            vkCmdFillBuffer(cb, im.accept.buffer, 0, VK_WHOLE_SIZE, 0);
+            VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+            mb.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+            mb.dstAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
+            vkCmdPipelineBarrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1, &mb, 0,
+                                 nullptr, 0, nullptr);
+            vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_COMPUTE, im.pipeline);
+            vkCmdBindDescriptorSets(cb, VK_PIPELINE_BIND_POINT_COMPUTE, im.layout, 0, 1, &im.set, 0, nullptr);
+            vkCmdPushConstants(cb, im.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(Push), &push);
+            vkCmdDispatch(cb, uint32_t((nq + kGroup - 1) / kGroup), 1, 1);
+        });
+        const auto t_read = std::chrono::steady_clock::now();
+        std::vector<uint32_t> seen(nq);
+        im.accept.download(seen.data(), nq * 4);
+        for (size_t q = 0; q < nq; ++q) {
+            const uint32_t i = v.point[q0 + q];
+            if (seen[q] && !accept[i]) accept[i] = 1, ++accepted;
+        }
+        readback_s += seconds_since(t_read);
+        y0 = y1;
+    }
+    times.readback_s = readback_s;
+    times.render_s = seconds_since(t_render) - readback_s;
     return accepted;
 }
 

@@ -13,8 +13,9 @@ namespace meshoffset::render {
 
 class VulkanSplatter {
 public:
-    //! Uploads the cloud's positions and the sheets once; per-view buffers are reused.
-    VulkanSplatter(Context& ctx, const OffsetCloud& cloud, const SheetGeometries& geo);
+    //! Uploads the sheets once; per-view buffers are reused. \p max_buffer_bytes: a buffer
+    //! limit below the device's (0: the device's), so that tests can make views need bands.
+    VulkanSplatter(Context& ctx, const SheetGeometries& geo, size_t max_buffer_bytes = 0);
     ~VulkanSplatter();
     VulkanSplatter(const VulkanSplatter&) = delete;
     VulkanSplatter& operator=(const VulkanSplatter&) = delete;
@@ -23,12 +24,13 @@ public:
         double render_s = 0, readback_s = 0;
     };
     //! One view, like the CPU backend's.
-    size_t splat_view(const View& view, const ViewGrid& grid, double d, double eps, ValidMask& accept, size_t& tested,
-                      Times& times);
+    size_t splat_view(const OffsetCloud& cloud, const View& view, const ViewGrid& grid, double d, double eps,
+                      ValidMask& accept, size_t& tested, Times& times);
 
 private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
+    size_t limit_;
 };
 
 } // namespace meshoffset::render

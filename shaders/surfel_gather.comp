@@ -6,19 +6,21 @@
 // argument's margins (kGrow, eps below the slack) hold as they do on the CPU.
 layout(local_size_x = 64) in;
 
-layout(std430, set = 0, binding = 0) readonly buffer Position { dvec4 position[]; }; // cloud point
+// One band of cell rows of one view (render/surfel_vulkan.cpp): its queries' points, and the
+// entries of its rows and the rows around them.
+layout(std430, set = 0, binding = 0) readonly buffer Position { dvec4 position[]; }; // per query
 // Four per sheet: (o, kind), (e1, nb_begin), (e2, nb_end), (n, known): surfel_rule.h SheetGeometry.
 layout(std430, set = 0, binding = 1) readonly buffer Sheets { dvec4 geo[]; };
 layout(std430, set = 0, binding = 2) readonly buffer Neighbours { dvec4 nb[]; };
 layout(std430, set = 0, binding = 3) readonly buffer Image { dvec2 ab[]; };       // entries in cell order
-layout(std430, set = 0, binding = 4) readonly buffer Meta { uvec4 meta[]; };      // sheet, point | tested << 31, cell x, y
+layout(std430, set = 0, binding = 4) readonly buffer Meta { uvec4 meta[]; };      // sheet, judged << 31, cell x, y
 layout(std430, set = 0, binding = 5) readonly buffer Start { uint start[]; };
-layout(std430, set = 0, binding = 6) writeonly buffer Accept { uint accept[]; };
+layout(std430, set = 0, binding = 6) writeonly buffer Accept { uint accept[]; };   // per query
 
 layout(push_constant) uniform Push {
     dvec4 dir;
     double d, eps, radius;
-    uint count;
+    uint first, count; // queries: entries first .. first + count
     int W, H;
 } pc;
 
@@ -79,26 +81,26 @@ bool in_front(uint s, dvec3 p)
 
 void main()
 {
-    uint k = gl_GlobalInvocationID.x;
-    if (k >= pc.count) return;
+    uint query = gl_GlobalInvocationID.x;
+    if (query >= pc.count) return;
+    uint k = pc.first + query;
     uvec4 mk = meta[k];
     if ((mk.y & kTested) == 0u) return;
     dvec2 q = ab[k];
-    dvec3 p = position[mk.y & ~kTested].xyz;
+    dvec3 p = position[query].xyz;
     int cx = int(mk.z), cy = int(mk.w);
     double rr = pc.radius * pc.radius;
-    // Sheets already asked. Unused slots hold ~0 and every slot is compared: a loop bounded by
-    // the fill count let lavapipe skip candidates (2 false positives on the sample part).
+    // Sheets already asked. Unused slots hold ~0 and every slot is compared: with a loop bounded
+    // by the fill count, an earlier form of this shader skipped candidates on lavapipe (2 false
+    // positives on the sample part); not reproduced since, cause not found.
     uint seen[16];
     for (uint s = 0u; s < 16u; ++s) seen[s] = 0xffffffffu;
     uint nseen = 0u;
-    uint calls = 0u, scanned = 0u;
     for (int y = max(0, cy - 1); y <= min(pc.H - 1, cy + 1); ++y)
         for (int x = max(0, cx - 1); x <= min(pc.W - 1, cx + 1); ++x) {
             uint c = uint(y * pc.W + x);
             for (uint j = start[c]; j < start[c + 1u]; ++j) {
                 uint sheet = meta[j].x;
-                ++scanned;
                 if (sheet == mk.x) continue;
                 dvec2 dq = ab[j] - q;
                 if (dot(dq, dq) > rr) continue;
@@ -109,9 +111,8 @@ void main()
                     seen[nseen] = sheet;
                     ++nseen;
                 }
-                ++calls;
                 if (in_front(sheet, p)) return;
             }
         }
-    accept[k] = 1u + (calls << 1) + (scanned << 12);
+    accept[query] = 1u;
 }

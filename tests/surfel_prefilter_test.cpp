@@ -1,5 +1,7 @@
 // The surfel prefilter must never accept a point that exact trimming rejects.
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "index/triangle_grid.h"
@@ -98,6 +100,24 @@ TEST(Prefilter, VulkanFindsWhatTheCpuSplatterFinds)
         EXPECT_GE(gpu.found + cpu.found / 1000, cpu.found);
         EXPECT_LE(gpu.found, cpu.found + cpu.found / 1000);
     }
+}
+
+TEST(Prefilter, VulkanBandsGiveTheSameAnswer)
+{
+    // A 2 MiB buffer limit splits each view of the sample part into bands of cell rows (a view
+    // lists ~2e5 points, 16 bytes each); the marks must be those of one band per view.
+    const LoadResult part = load_mesh(std::string(MESHOFFSET_SOURCE_DIR) + "/samples/part.off");
+    const double diag = bounding_box(part.mesh).diagonal();
+    const SheetCloud sc = make_sheet_cloud(part.mesh, {.distance = 0.02 * diag, .tolerance = 1e-3 * diag});
+    const MeshTopology topo = build_topology(part.mesh);
+    const PrefilterRequest request{.distance = sc.distance, .spacing = sc.dense_spacing, .slack = sc.trim_slack,
+                                   .mesh = &part.mesh, .topology = &topo};
+    const auto whole = render::run_surfel_prefilter(sc.cloud, request, {.backend = "vulkan"});
+    const auto banded = render::run_surfel_prefilter(sc.cloud, request, {.backend = "vulkan", .max_buffer_bytes = 2 << 20});
+    ASSERT_TRUE(whole.outcome.error.empty()) << whole.outcome.error;
+    ASSERT_TRUE(banded.outcome.error.empty()) << banded.outcome.error;
+    EXPECT_GT(std::count(whole.outcome.surely_valid.begin(), whole.outcome.surely_valid.end(), 1), 100000);
+    EXPECT_TRUE(whole.outcome.surely_valid == banded.outcome.surely_valid);
 }
 
 TEST(Prefilter, OffsetIsTheSameWithAndWithoutIt)

@@ -140,7 +140,7 @@ Prepared prepare_offset(const Args& a, const std::string& out_ext, bool sheet = 
 }
 
 //! Progress lines on a terminal unless --quiet, and the prefilter --prefilter asks for. auto
-//! runs it only on a real GPU: on lavapipe and the CPU splatter it costs more than exact
+//! runs it only on a real GPU with doubles in shaders: on lavapipe and the CPU splatter it costs more than exact
 //! trimming saves (bench/results/prefilter.md), so there exact trimming alone is the faster way
 //! to the same output.
 Hooks terminal_hooks(const Args& a, TerminalProgress& progress)
@@ -152,11 +152,12 @@ Hooks terminal_hooks(const Args& a, TerminalProgress& progress)
         throw InputError(ExitCode::usage, "--prefilter must be auto, vulkan or cpu");
     if (a.prefilter == "auto") {
         const auto probe = render::probe_vulkan();
-        if (!probe.ok || !probe.device.is_gpu) {
+        if (!probe.ok || !probe.device.is_gpu || !probe.device.float64) {
+            const std::string why = !probe.ok             ? "no Vulkan device: " + probe.error
+                                    : !probe.device.is_gpu ? "no GPU; " + probe.device.name + " is slower than exact trimming"
+                                                           : probe.device.name + " has no 64-bit floats in shaders";
             if (hooks.progress) // a note for the terminal, like the progress lines (the stats say it too)
-                std::fprintf(stderr, "meshoffset: prefilter off, exact trimming only (%s)\n",
-                             probe.ok ? ("no GPU; " + probe.device.name + " is slower than exact trimming").c_str()
-                                      : ("no Vulkan device: " + probe.error).c_str());
+                std::fprintf(stderr, "meshoffset: prefilter off, exact trimming only (%s)\n", why.c_str());
             return hooks;
         }
     }
@@ -414,11 +415,12 @@ int run_device(const Args& a)
     const auto probe = render::probe_vulkan();
     if (!probe.ok) throw InputError(ExitCode::internal, "Vulkan: " + probe.error);
     if (a.json)
-        std::printf("{\"name\": \"%s\", \"type\": \"%s\", \"api\": \"%s\", \"gpu\": %s}\n", probe.device.name.c_str(),
-                    probe.device.type.c_str(), probe.device.api_version.c_str(), probe.device.is_gpu ? "true" : "false");
+        std::printf("{\"name\": \"%s\", \"type\": \"%s\", \"api\": \"%s\", \"gpu\": %s, \"float64\": %s}\n",
+                    probe.device.name.c_str(), probe.device.type.c_str(), probe.device.api_version.c_str(),
+                    probe.device.is_gpu ? "true" : "false", probe.device.float64 ? "true" : "false");
     else
-        std::printf("%s (%s, Vulkan %s)\n", probe.device.name.c_str(), probe.device.type.c_str(),
-                    probe.device.api_version.c_str());
+        std::printf("%s (%s, Vulkan %s%s)\n", probe.device.name.c_str(), probe.device.type.c_str(),
+                    probe.device.api_version.c_str(), probe.device.float64 ? "" : ", no shaderFloat64");
     return 0;
 }
 
