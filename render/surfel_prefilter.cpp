@@ -52,19 +52,20 @@ bool accepts(const OffsetCloud& cloud, const View& view, const ViewGrid& v, cons
     int cx, cy;
     v.cell_xy(v.a[k], v.b[k], cx, cy);
     const double rr = v.radius * v.radius;
-    for (int y = std::max(0, cy - 1); y <= std::min(v.H - 1, cy + 1); ++y)
-        for (int x = std::max(0, cx - 1); x <= std::min(v.W - 1, cx + 1); ++x) {
-            const size_t c = size_t(y) * v.W + x;
-            for (uint32_t j = v.start[c]; j < v.start[c + 1]; ++j) {
-                const uint32_t sheet = v.sheet[j];
-                if (sheet == own) continue;
-                const double da = v.a[j] - v.a[k], db = v.b[j] - v.b[k];
-                if (da * da + db * db > rr) continue;
-                if (std::find(seen, seen + nseen, sheet) != seen + nseen) continue;
-                if (nseen < kSeen) seen[nseen++] = sheet;
-                if (sheet_in_front(geo, geo.sheet[sheet], p, view.dir, d, eps)) return false;
-            }
+    const int x0 = std::max(0, cx - 1), x1 = std::min(v.W - 1, cx + 1);
+    for (int y = std::max(0, cy - 1); y <= std::min(v.H - 1, cy + 1); ++y) {
+        // Cells x0 .. x1 of a row are one run of entries (cell order).
+        const size_t row = size_t(y) * v.W;
+        for (uint32_t j = v.start[row + x0]; j < v.start[row + x1 + 1]; ++j) {
+            const uint32_t sheet = v.sheet[j];
+            if (sheet == own) continue;
+            const double da = v.a[j] - v.a[k], db = v.b[j] - v.b[k];
+            if (da * da + db * db > rr) continue;
+            if (std::find(seen, seen + nseen, sheet) != seen + nseen) continue;
+            if (nseen < kSeen) seen[nseen++] = sheet;
+            if (sheet_in_front(geo, geo.sheet[sheet], p, view.dir, d, eps)) return false;
         }
+    }
     return true;
 }
 

@@ -16,7 +16,6 @@
 
 #include "types/clouds.h"
 #include "types/mesh.h"
-#include "offset_sheets.h"
 #include "types/topology.h"
 
 namespace meshoffset::render {
@@ -152,8 +151,9 @@ inline ViewGrid view_grid(const OffsetCloud& cloud, const SheetIds& ids, const V
 //! foot on the edge and its direction m (perpendicular to the edge) away from both faces
 //! (m . (c - foot) <= 0 for each face's third corner c); a sphere's point has its direction away
 //! from every neighbour (m . (w - v) <= 0). Where the foot x is the nearest point of M to
-//! q = x + d m, M near x is not closer, which is exactly these conditions (for a face, its
-//! interior; at a convex edge or vertex, they give the whole normal cone).
+//! q = x + d m, M near x is not closer, which gives these conditions; at a convex edge or
+//! vertex they are its whole normal cone, elsewhere a superset of it (a superset only costs
+//! recall).
 struct SheetGeometry {
     SheetKind kind = SheetKind::plane;
     bool known = false;
@@ -212,6 +212,19 @@ inline SheetGeometries sheet_geometries(const SheetIds& ids, const Mesh* mesh, c
     return out;
 }
 
+//! The larger root of a t^2 + 2 b t + c (the line's exit from a cylinder or ball, whose normal
+//! faces the line), -inf where it misses. A line within a hair of tangent (disc > -1e-9 a r^2,
+//! r the radius) counts as touching: at a grazing exit the sign of a rounded discriminant
+//! would otherwise decide, and two backends that round differently would disagree. The
+//! larger root is formed without cancellation (c / a over the smaller one where b > 0).
+inline double exit_root(double a, double b, double c, double ar2)
+{
+    const double disc = b * b - a * c;
+    if (disc < -1e-9 * ar2) return -HUGE_VAL;
+    const double q = std::sqrt(std::max(disc, 0.0));
+    return b <= 0 ? (q - b) / a : c / (-b - q);
+}
+
 //! Does the line p + t dir meet sheet \p g inside its extent at some t > eps? Unknown sheets
 //! and lines lying in a sheet answer yes (the caller rejects the point).
 inline bool sheet_in_front(const SheetGeometries& all, const SheetGeometry& g, const glm::dvec3& p, const glm::dvec3& dir,
@@ -247,16 +260,12 @@ inline bool sheet_in_front(const SheetGeometries& all, const SheetGeometry& g, c
             const double t0 = -glm::dot(r0, dir), t1 = glm::dot(g.e1 - r0, dir);
             return std::max(t0, t1) > eps && inside(std::max(t0, t1));
         }
-        const double disc = b * b - a * c;
-        if (disc < 0) return false;
-        const double t = (-b + std::sqrt(disc)) / a; // the exit root: its m faces the ray
+        const double t = exit_root(a, b, c, a * d * d);
         return t > eps && inside(t);
     }
     // sphere
     const glm::dvec3 r0 = p - g.o;
-    const double b = glm::dot(r0, dir), c = glm::dot(r0, r0) - d * d, disc = b * b - c;
-    if (disc < 0) return false;
-    const double t = -b + std::sqrt(disc);
+    const double t = exit_root(1, glm::dot(r0, dir), glm::dot(r0, r0) - d * d, d * d);
     if (!(t > eps)) return false;
     const glm::dvec3 m = r0 + t * dir;
     for (uint32_t k = g.nb_begin; k < g.nb_end; ++k)

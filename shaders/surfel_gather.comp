@@ -27,6 +27,15 @@ layout(push_constant) uniform Push {
 const double kGrow = 1e-9;
 const uint kTested = 0x80000000u;
 
+// surfel_rule.h exit_root(): the larger root of a t^2 + 2 b t + c, near-tangent lines touching.
+double exit_root(double a, double b, double c, double ar2)
+{
+    double disc = b * b - a * c;
+    if (disc < -1e-9 * ar2) return -1e300;
+    double q = sqrt(max(disc, 0.0));
+    return b <= 0.0 ? (q - b) / a : c / (-b - q);
+}
+
 bool in_front(uint s, dvec3 p)
 {
     dvec4 g0 = geo[4u * s], g1 = geo[4u * s + 1u], g2 = geo[4u * s + 2u], g3 = geo[4u * s + 3u];
@@ -54,9 +63,7 @@ bool in_front(uint s, dvec3 p)
             if (abs(sqrt(max(0.0, c + d * d)) - d) > kGrow * d) return false;
             t = max(-dot(r0, dir), dot(e1 - r0, dir));
         } else {
-            double disc = b * b - a * c;
-            if (disc < 0.0) return false;
-            t = (-b + sqrt(disc)) / a;
+            t = exit_root(a, b, c, a * d * d);
         }
         if (!(t > pc.eps)) return false;
         dvec3 r = r0 + t * dir;
@@ -67,9 +74,7 @@ bool in_front(uint s, dvec3 p)
     }
     // sphere
     dvec3 r0 = p - o;
-    double b = dot(r0, dir), c = dot(r0, r0) - d * d, disc = b * b - c;
-    if (disc < 0.0) return false;
-    double t = -b + sqrt(disc);
+    double t = exit_root(1.0, dot(r0, dir), dot(r0, r0) - d * d, d * d);
     if (!(t > pc.eps)) return false;
     dvec3 m = r0 + t * dir;
     for (uint k = uint(g1.w); k < uint(g2.w); ++k) {
@@ -78,6 +83,9 @@ bool in_front(uint s, dvec3 p)
     }
     return true;
 }
+
+//! Entries of cells x0 .. x1 of row y (contiguous: entries are in cell order).
+uint span(int y, int x0, int x1) { return start[uint(y * pc.W + x1 + 1)] - start[uint(y * pc.W + x0)]; }
 
 void main()
 {
@@ -89,30 +97,39 @@ void main()
     dvec2 q = ab[k];
     dvec3 p = position[query].xyz;
     int cx = int(mk.z), cy = int(mk.w);
+    int x0 = max(0, cx - 1), x1 = min(pc.W - 1, cx + 1);
     double rr = pc.radius * pc.radius;
-    // Sheets already asked. Unused slots hold ~0 and every slot is compared: with a loop bounded
-    // by the fill count, an earlier form of this shader skipped candidates on lavapipe (2 false
-    // positives on the sample part); not reproduced since, cause not found.
-    uint seen[16];
-    for (uint s = 0u; s < 16u; ++s) seen[s] = 0xffffffffu;
-    uint nseen = 0u;
-    for (int y = max(0, cy - 1); y <= min(pc.H - 1, cy + 1); ++y)
-        for (int x = max(0, cx - 1); x <= min(pc.W - 1, cx + 1); ++x) {
-            uint c = uint(y * pc.W + x);
-            for (uint j = start[c]; j < start[c + 1u]; ++j) {
-                uint sheet = meta[j].x;
-                if (sheet == mk.x) continue;
-                dvec2 dq = ab[j] - q;
-                if (dot(dq, dq) > rr) continue;
-                bool asked = false;
-                for (uint s = 0u; s < 16u; ++s) asked = asked || seen[s] == sheet;
-                if (asked) continue;
-                if (nseen < 16u) {
-                    seen[nseen] = sheet;
-                    ++nseen;
+    // lavapipe ends a shader's loops after 65535 iterations in all (LP_MAX_TGSI_LOOP_ITERATIONS,
+    // shared by every loop) and runs on after them: a scan cut short would accept a point it
+    // never finished judging. So the entries looked at are counted, and a point is accepted only
+    // when that is all of them; the loops are kept few (one per row of cells, sheets already
+    // asked compared as four vectors).
+    uvec4 seen[4] = uvec4[4](uvec4(0xffffffffu), uvec4(0xffffffffu), uvec4(0xffffffffu), uvec4(0xffffffffu));
+    int y0 = max(0, cy - 1), y1 = min(pc.H - 1, cy + 1);
+    uint expected = span(y0, x0, x1); // counted without a loop, which the limit could cut too
+    if (y0 + 1 <= y1) expected += span(y0 + 1, x0, x1);
+    if (y0 + 2 <= y1) expected += span(y0 + 2, x0, x1);
+    uint nseen = 0u, looked = 0u;
+    for (int y = y0; y <= y1; ++y) {
+        uint j0 = start[uint(y * pc.W + x0)], j1 = start[uint(y * pc.W + x1 + 1)];
+        for (uint j = j0; j < j1; ++j) {
+            ++looked;
+            uint sheet = meta[j].x;
+            dvec2 dq = ab[j] - q;
+            if (sheet != mk.x && dot(dq, dq) <= rr) {
+                uvec4 s4 = uvec4(sheet);
+                bool asked = any(equal(seen[0], s4)) || any(equal(seen[1], s4)) || any(equal(seen[2], s4)) ||
+                             any(equal(seen[3], s4));
+                if (!asked) {
+                    if (nseen < 16u) {
+                        seen[nseen >> 2u][nseen & 3u] = sheet;
+                        ++nseen;
+                    }
+                    if (in_front(sheet, p)) return;
                 }
-                if (in_front(sheet, p)) return;
             }
         }
+    }
+    if (looked != expected) return;
     accept[query] = 1u;
 }

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <glm/geometric.hpp>
+
 #include "index/triangle_grid.h"
 #include "load_mesh.h"
 #include "pipeline.h"
@@ -118,6 +120,42 @@ TEST(Prefilter, VulkanBandsGiveTheSameAnswer)
     ASSERT_TRUE(banded.outcome.error.empty()) << banded.outcome.error;
     EXPECT_GT(std::count(whole.outcome.surely_valid.begin(), whole.outcome.surely_valid.end(), 1), 100000);
     EXPECT_TRUE(whole.outcome.surely_valid == banded.outcome.surely_valid);
+}
+
+TEST(Prefilter, LongScansAreFinishedOrRefused)
+{
+    // Two stacked triangles, d = 0.1, seen from +z. A point p on the lower one's sheet has the
+    // upper sheet 0.5 in front of it, but the entry that says so comes after 70000 entries of
+    // p's own sheet over the same cell (a column along z; their normals barely face +z, so +z
+    // lists them without judging them, and +x, which judges them, sees them spread out).
+    // lavapipe ends a shader's loops after 65535 iterations in all and runs on: a scan that did
+    // not check it had finished accepted such points (2 false positives on cheese).
+    Mesh m;
+    m.positions = {{0, 0, 1}, {1, 0, 1}, {0, 1, 1}, {0, 0, 0.5}, {1, 0, 0.5}, {0, 1, 0.5}};
+    m.triangles = {{0, 1, 2}, {3, 4, 5}};
+    const MeshTopology topo = build_topology(m);
+    const double d = 0.1;
+    const glm::dvec3 up(0, 0, 1), grazing = glm::normalize(glm::dvec3(1, 0, 0.01));
+    OffsetCloud cloud;
+    for (int i = 0; i < 70000; ++i) {
+        // At or before p's cell in +z's scan order (image a = y, b = -x), spread along z.
+        const glm::dvec3 q(0.25 + 1e-6 * (i % 7), 0.25 - 1e-6 * (i % 5), 0.6 - 0.003 * i);
+        cloud.base.push_back(q - d * up), cloud.normal.push_back(grazing), cloud.position.push_back(q);
+        cloud.sheet.push_back({SheetKind::plane, 1});
+    }
+    const size_t p = cloud.size();
+    cloud.push({0.25, 0.25, 0.5}, up, d, {SheetKind::plane, 1});
+    const size_t above = cloud.size();
+    cloud.push({0.25, 0.25, 1.0}, up, d, {SheetKind::plane, 0});
+    const PrefilterRequest request{.distance = d, .spacing = 0.01, .slack = 1e-4, .mesh = &m, .topology = &topo};
+    for (const char* backend : {"cpu", "vulkan"}) {
+        const auto pf = render::run_surfel_prefilter(cloud, request, {.backend = backend});
+        ASSERT_TRUE(pf.outcome.error.empty()) << pf.outcome.error;
+        EXPECT_EQ(pf.outcome.surely_valid[p], 0) << backend;
+        if (std::string(backend) == "cpu") {
+            EXPECT_EQ(pf.outcome.surely_valid[above], 1);
+        }
+    }
 }
 
 TEST(Prefilter, OffsetIsTheSameWithAndWithoutIt)
