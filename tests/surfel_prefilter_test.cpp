@@ -92,8 +92,9 @@ TEST(Prefilter, RecallFloor)
 
 TEST(Prefilter, VulkanFindsWhatTheCpuSplatterFinds)
 {
-    // Same rule in double on both; they may differ only where a multiply-add is contracted
-    // differently. The sample part is where a miscompiled loop once cost lavapipe candidates.
+    // Same rule in double on both; they may differ where a multiply-add is contracted
+    // differently or a device refuses a scan it could not finish (lavapipe's loop limit, which
+    // once cut a scan short on the sample part).
     const LoadResult part = load_mesh(std::string(MESHOFFSET_SOURCE_DIR) + "/samples/part.off");
     for (const Mesh& m : {shapes::by_name("staircase"), part.mesh}) {
         const Profile cpu = profile(m, 0.02, 6, "cpu"), gpu = profile(m, 0.02, 6, "vulkan");
