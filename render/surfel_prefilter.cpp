@@ -29,6 +29,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include <glm/geometric.hpp>
 
@@ -72,17 +73,15 @@ bool accepts(const OffsetCloud& cloud, const View& view, const ViewGrid& v, cons
 //! One view on the CPU: marks accepted points in `accept` (only ever sets to 1); points an
 //! earlier view accepted are not judged again.
 size_t splat_view(const OffsetCloud& cloud, const View& view, const ViewGrid& v, const SheetGeometries& geo, double d,
-                  double eps, ValidMask& accept, size_t& tested)
+                  double eps, ValidMask& accept)
 {
-    tested = 0;
-    for (uint8_t t : v.tested) tested += t;
     std::vector<uint8_t> yes(v.size(), 0);
     parallel_for(v.size(), [&](size_t b, size_t e) {
         for (size_t k = b; k < e; ++k) yes[k] = !accept[v.point[k]] && accepts(cloud, view, v, geo, d, eps, k);
     });
     size_t accepted = 0;
-    for (size_t k = 0; k < v.size(); ++k)
-        if (yes[k] && !accept[v.point[k]]) accept[v.point[k]] = 1, ++accepted;
+    for (size_t k = 0; k < v.size(); ++k) // a point is listed once per view
+        if (yes[k]) accept[v.point[k]] = 1, ++accepted;
     return accepted;
 }
 
@@ -132,38 +131,31 @@ SurfelResult run_surfel_prefilter(const OffsetCloud& cloud, const PrefilterReque
             return res;
         }
     }
-    if (ctx) {
-        res.outcome.backend = "vulkan: " + ctx->info().name;
-        try {
-            VulkanSplatter splatter(*ctx, geo, options.max_buffer_bytes);
-            for (const View& v : views) {
-                const auto tv = std::chrono::steady_clock::now();
-                ViewStats vs;
-                vs.direction = v.name;
-                VulkanSplatter::Times times;
-                const ViewGrid grid = view_grid(cloud, ids, v, request.spacing, d);
-                vs.accepted = splatter.splat_view(cloud, v, grid, d, eps, res.outcome.surely_valid, vs.tested, times);
-                vs.readback_seconds = times.readback_s;
-                vs.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tv).count();
-                res.readback_seconds += vs.readback_seconds;
-                res.views.push_back(vs);
-            }
-        } catch (const RenderError& e) {
-            res = SurfelResult{};
-            res.outcome.error = std::string("Vulkan: ") + e.what();
-            return res;
-        }
-    } else {
-        res.outcome.backend = "cpu splatter";
+    res.outcome.backend = ctx ? "vulkan: " + ctx->info().name : "cpu splatter";
+    try {
+        std::optional<VulkanSplatter> splatter;
+        if (ctx) splatter.emplace(*ctx, geo, options.max_buffer_bytes);
         for (const View& v : views) {
             const auto tv = std::chrono::steady_clock::now();
             ViewStats vs;
             vs.direction = v.name;
             const ViewGrid grid = view_grid(cloud, ids, v, request.spacing, d);
-            vs.accepted = splat_view(cloud, v, grid, geo, d, eps, res.outcome.surely_valid, vs.tested);
+            vs.tested = size_t(std::count(grid.tested.begin(), grid.tested.end(), 1));
+            if (splatter) {
+                VulkanSplatter::Times times;
+                vs.accepted = splatter->splat_view(cloud, v, grid, d, eps, res.outcome.surely_valid, times);
+                vs.readback_seconds = times.readback_s;
+                res.readback_seconds += vs.readback_seconds;
+            } else {
+                vs.accepted = splat_view(cloud, v, grid, geo, d, eps, res.outcome.surely_valid);
+            }
             vs.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tv).count();
             res.views.push_back(vs);
         }
+    } catch (const RenderError& e) {
+        res = SurfelResult{};
+        res.outcome.error = std::string("Vulkan: ") + e.what();
+        return res;
     }
     res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return res;

@@ -86,7 +86,6 @@ inline SheetIds dense_sheet_ids(const OffsetCloud& cloud)
 //! cells one surfel radius wide; entries are stored in cell order (cell c holds entries
 //! start[c] .. start[c + 1]).
 struct ViewGrid {
-    double a_mid = 0, b_mid = 0;
     double radius = 0, cell = 0, amin = 0, bmin = 0;
     int W = 0, H = 0;
     std::vector<uint32_t> start;
@@ -119,16 +118,16 @@ inline ViewGrid view_grid(const OffsetCloud& cloud, const SheetIds& ids, const V
         ab[k] = {glm::dot(p, view.e1), glm::dot(p, view.e2)};
         for (int c = 0; c < 2; ++c) lo[c] = std::min(lo[c], ab[k][c]), hi[c] = std::max(hi[c], ab[k][c]);
     }
-    v.a_mid = 0.5 * (lo[0] + hi[0]), v.b_mid = 0.5 * (lo[1] + hi[1]);
+    const double a_mid = 0.5 * (lo[0] + hi[0]), b_mid = 0.5 * (lo[1] + hi[1]);
     // A hair wider than the radius, so that rounding in the binning cannot put two entries
     // within the radius of each other two cells apart.
     v.cell = std::max({v.radius * (1 + 1e-9), (hi[0] - lo[0]) / kMaxCellsPerAxis, (hi[1] - lo[1]) / kMaxCellsPerAxis});
-    v.amin = lo[0] - v.a_mid - v.cell, v.bmin = lo[1] - v.b_mid - v.cell;
+    v.amin = lo[0] - a_mid - v.cell, v.bmin = lo[1] - b_mid - v.cell;
     v.W = int((hi[0] - lo[0]) / v.cell) + 3, v.H = int((hi[1] - lo[1]) / v.cell) + 3;
     std::vector<uint32_t> cell_of(listed.size());
     std::vector<uint32_t> count(size_t(v.W) * v.H + 1, 0);
     for (size_t k = 0; k < listed.size(); ++k) {
-        ab[k][0] -= v.a_mid, ab[k][1] -= v.b_mid;
+        ab[k][0] -= a_mid, ab[k][1] -= b_mid;
         int cx, cy;
         v.cell_xy(ab[k][0], ab[k][1], cx, cy);
         cell_of[k] = uint32_t(cy * v.W + cx);
@@ -200,9 +199,14 @@ inline SheetGeometries sheet_geometries(const SheetIds& ids, const Mesh* mesh, c
             const uint32_t v = sh.entity;
             g.o = P[v];
             g.nb_begin = uint32_t(out.nb.size());
+            // Each neighbour once (two faces share it), so the hot test asks it once.
+            std::vector<uint32_t> nb;
             for (uint32_t k = topo->vertex_offsets[v]; k < topo->vertex_offsets[v + 1]; ++k)
                 for (uint32_t w : mesh->triangles[topo->vertex_faces[k]])
-                    if (w != v) out.nb.push_back(P[w] - g.o);
+                    if (w != v) nb.push_back(w);
+            std::sort(nb.begin(), nb.end());
+            nb.erase(std::unique(nb.begin(), nb.end()), nb.end());
+            for (uint32_t w : nb) out.nb.push_back(P[w] - g.o);
             g.nb_end = uint32_t(out.nb.size());
         } else {
             continue;

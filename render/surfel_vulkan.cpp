@@ -165,25 +165,26 @@ VulkanSplatter::VulkanSplatter(Context& ctx, const SheetGeometries& geo, size_t 
 VulkanSplatter::~VulkanSplatter() = default;
 
 size_t VulkanSplatter::splat_view(const OffsetCloud& cloud, const View& view, const ViewGrid& v, double d, double eps,
-                                  ValidMask& accept, size_t& tested, Times& times)
+                                  ValidMask& accept, Times& times)
 {
     Impl& im = *impl_;
-    tested = 0;
-    for (uint8_t t : v.tested) tested += t;
     if (v.size() == 0) return 0;
     const auto t_render = std::chrono::steady_clock::now();
     double readback_s = 0;
     const size_t limit = limit_, W = size_t(v.W);
     auto row = [&](int y) { return v.start[size_t(y) * W]; }; // first entry of row y (y = H: the end)
     // Rows [y0, y1) are queried; rows [lo, hi) = one more on each side are read.
-    auto sizes = [&](int y0, int y1, size_t& queries, size_t& entries, size_t& cells) {
+    struct Band {
+        int lo, hi;
+        size_t queries, entries, cells;
+    };
+    auto band = [&](int y0, int y1) {
         const int lo = std::max(0, y0 - 1), hi = std::min(v.H, y1 + 1);
-        queries = row(y1) - row(y0), entries = row(hi) - row(lo), cells = size_t(hi - lo) * W + 1;
+        return Band{lo, hi, row(y1) - row(y0), row(hi) - row(lo), size_t(hi - lo) * W + 1};
     };
     auto fits = [&](int y0, int y1) {
-        size_t q, e, c;
-        sizes(y0, y1, q, e, c);
-        return q * 32 <= limit && e * 16 <= limit && c * 4 <= limit;
+        const Band b = band(y0, y1);
+        return b.queries * 32 <= limit && b.entries * 16 <= limit && b.cells * 4 <= limit;
     };
     size_t accepted = 0;
     std::vector<double> ab, pos;
@@ -192,9 +193,9 @@ size_t VulkanSplatter::splat_view(const OffsetCloud& cloud, const View& view, co
         int y1 = y0 + 1;
         if (!fits(y0, y1)) throw RenderError("one row of the view's cell grid exceeds the device's storage buffer range");
         while (y1 < v.H && fits(y0, y1 + 1)) ++y1;
-        const int lo = std::max(0, y0 - 1), hi = std::min(v.H, y1 + 1);
-        size_t nq, ne, nc;
-        sizes(y0, y1, nq, ne, nc);
+        const Band b = band(y0, y1);
+        const int lo = b.lo, hi = b.hi;
+        const size_t nq = b.queries, ne = b.entries, nc = b.cells;
         const uint32_t e0 = row(lo), q0 = row(y0);
         ab.assign(2 * ne, 0), meta.assign(4 * ne, 0), pos.assign(4 * nq, 0), start.resize(nc);
         for (size_t c = 0; c < nc; ++c) start[c] = v.start[size_t(lo) * W + c] - e0;

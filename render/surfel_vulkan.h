@@ -25,7 +25,7 @@ public:
     };
     //! One view, like the CPU backend's.
     size_t splat_view(const OffsetCloud& cloud, const View& view, const ViewGrid& grid, double d, double eps,
-                      ValidMask& accept, size_t& tested, Times& times);
+                      ValidMask& accept, Times& times);
 
 private:
     struct Impl;
