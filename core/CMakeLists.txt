@@ -23,6 +23,10 @@ add_library(meshoffset_core STATIC
     pipeline.cpp
     write_cloud.cpp
     evaluate.cpp
+    geom/predicates.cpp
+    geom/winding.cpp
+    check/crossing_pairs.cpp
+    check/check_offset.cpp
 )
 target_include_directories(meshoffset_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(meshoffset_core

@@ -7,6 +7,8 @@
 #include <sstream>
 
 #include "assign_normals.h"
+#include "check/check_offset.h"
+#include "index/point_grid.h"
 #include "ball_pivot_interior.h"
 #include "index/triangle_grid.h"
 #include "local_spacing.h"
@@ -32,6 +34,12 @@ constexpr double kGatherOfPrecision = 4;
 constexpr double kThinHoleOfTolerance = 0.5;
 // The last ball-pivoting pass uses this multiple of the first radius.
 constexpr double kLastBallOfFirst = 2;
+// Repair: rounds of refinement after a failed check, each halving the spacing of the input
+// faces whose sheets come within d + kRepairReachOfSpacing r of a failure.
+constexpr size_t kRepairRounds = 3;
+constexpr double kRepairShrink = 0.5;
+constexpr double kRepairReachOfSpacing = 2;
+constexpr double kUnlimited = 1e300;
 
 size_t peak_rss_kb()
 {
@@ -83,6 +91,13 @@ std::string OffsetStats::json() const
       << ",\n  \"failed_edges\": " << failed_edges << ",\n  \"holes_patched\": " << holes_patched
       << ",\n  \"largest_hole\": " << largest_hole << ",\n  \"patch_splits\": " << patch_splits << ",\n  \"vertices_split\": " << vertices_split << ",\n  \"boundary_edges\": " << boundary_edges
       << ",\n  \"components\": " << components << ",\n  \"nonmanifold_edges\": " << nonmanifold_edges << ",\n  \"nonmanifold_vertices\": " << nonmanifold_vertices
+      << ",\n  \"checked\": " << (checked ? "true" : "false") << ",\n  \"check_passed\": " << (check_passed ? "true" : "false")
+      << ",\n  \"check_deviation\": " << check_deviation << ",\n  \"check_deviation_of_tolerance\": "
+      << (tolerance > 0 ? check_deviation / tolerance : 0) << ",\n  \"check_output_deviation\": " << check_output_deviation
+      << ",\n  \"check_reference_deviation\": " << check_reference_deviation << ",\n  \"check_where\": [" << check_where[0]
+      << ", " << check_where[1] << ", " << check_where[2] << "],\n  \"crossing_pairs\": " << crossing_pairs
+      << ",\n  \"inside_shells_dropped\": " << inside_shells_dropped << ",\n  \"repair_rounds\": " << repair_rounds
+      << ",\n  \"reference_points\": " << reference_points
       << ",\n  \"seconds\": " << seconds << ",\n  \"stages\": [";
     for (size_t i = 0; i < stages.size(); ++i)
         s << (i ? "," : "") << "\n    {\"name\": \"" << stages[i].name << "\", \"seconds\": " << stages[i].seconds
@@ -111,7 +126,8 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
     return make_offset_cloud(mesh, o, hooks, false);
 }
 
-CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Hooks& hooks, bool sheets_only)
+CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Hooks& hooks, bool sheets_only,
+                              const Refinement& refine)
 {
     CloudResult res;
     OffsetStats& st = res.stats;
@@ -124,8 +140,15 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
 
     timer.begin("dense sampling");
     const MeshTopology topo = build_topology(mesh);
-    const LocalSpacingResult local =
+    LocalSpacingResult local =
         local_spacing(mesh, topo, {.distance = s.distance, .tolerance = s.tolerance, .spacing = s.final});
+    auto cap = [&](std::vector<double>& v, const std::vector<double>& by) {
+        for (size_t i = 0; i < by.size() && i < v.size(); ++i) v[i] = std::min(v[i], by[i]);
+        for (double x : v) local.finest = std::min(local.finest, x);
+    };
+    cap(local.face, refine.face), cap(local.edge, refine.edge), cap(local.vertex, refine.vertex);
+    local.refined_faces = 0;
+    for (double x : local.face) local.refined_faces += x < s.final;
     st.refined_faces = local.refined_faces, st.finest_spacing = local.finest;
     auto dense_of = [](std::vector<double> v) {
         for (double& x : v) x /= kDenseFactor;
@@ -195,6 +218,14 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
                                             .edge_spacing = &local.edge, .vertex_spacing = &local.vertex});
     st.crease_points = oriented.crease_points, st.dropped_opposed = oriented.dropped_opposed;
     timer.end(oriented.cloud.size(), std::to_string(oriented.crease_points) + " crease normals");
+    if (o.check) {
+        // What the check holds the mesh to: every point known to lie on the offset.
+        res.reference = crease_points.position;
+        for (size_t i = 0; i < cloud.size(); ++i)
+            if (trim.valid[i]) res.reference.push_back(cloud.position[i]);
+    }
+    res.face_spacing = std::move(local.face), res.edge_spacing = std::move(local.edge);
+    res.vertex_spacing = std::move(local.vertex);
 
     timer.begin("poisson-disk decimation");
     PoissonResult even = poisson_decimate(oriented.cloud, {.spacing = s.final, .seed = o.seed});
@@ -204,22 +235,11 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
     return res;
 }
 
-OffsetResult offset_mesh(const Mesh& mesh, const OffsetOptions& o, const Hooks& hooks)
+namespace {
+
+//! Interior ball pivoting and hole patching of one cloud (the cloud's stats carried on).
+OffsetResult triangulate(CloudResult& cloud, const TriangleGrid& grid, const Hooks& hooks)
 {
-    if (o.distance < 0) {
-        // Inward by D is outward by D from the complement, whose boundary is the mesh reversed:
-        // its convex edges (cylinders) are the concave ones of the part, the ball rolls inside
-        // the complement's offset solid, and the result faces the complement's way until it is
-        // reversed back. Distances to M are unsigned, so the trim is unchanged.
-        OffsetOptions inward = o;
-        inward.distance = -o.distance;
-        OffsetResult r = offset_mesh(reversed(mesh), inward, hooks);
-        r.mesh = reversed(std::move(r.mesh));
-        for (auto& n : r.cloud.normal) n = -n;
-        r.stats.distance = o.distance;
-        return r;
-    }
-    CloudResult cloud = make_offset_cloud(mesh, o, hooks);
     OffsetResult res;
     res.stats = std::move(cloud.stats);
     OffsetStats& st = res.stats;
@@ -228,7 +248,6 @@ OffsetResult offset_mesh(const Mesh& mesh, const OffsetOptions& o, const Hooks& 
     timer.begin("interior ball pivoting");
     // How far a point is off the offset, |dist(p, M) - d|: ball pivoting's larger balls and
     // hole patching's choice of fill are checked against it.
-    const TriangleGrid grid(mesh, st.distance);
     auto off_offset = [&](const glm::dvec3& p) {
         const double d2 = grid.distance2_within(p, 2 * st.distance);
         return std::isfinite(d2) ? std::abs(std::sqrt(d2) - st.distance) : st.distance;
@@ -272,6 +291,124 @@ OffsetResult offset_mesh(const Mesh& mesh, const OffsetOptions& o, const Hooks& 
     res.mesh = std::move(closed.mesh);
     res.cloud = std::move(cloud.cloud);
     return res;
+}
+
+//! Records the check in the stats; true when it passed.
+bool record_check(const CheckResult& c, double tolerance, OffsetStats& st)
+{
+    st.checked = true;
+    st.check_passed = c.passed(tolerance);
+    st.check_deviation = c.deviation();
+    st.check_output_deviation = c.output_deviation, st.check_reference_deviation = c.reference_deviation;
+    const glm::dvec3 w = c.where();
+    st.check_where[0] = w.x, st.check_where[1] = w.y, st.check_where[2] = w.z;
+    st.crossing_pairs = c.crossing_pairs;
+    return st.check_passed;
+}
+
+//! Spacing caps for the next round: the input faces whose sheets can reach a failure (within
+//! d plus a few spacings of it), with their edges and vertices, get kRepairShrink of the
+//! spacing they had. The deviation of a chord goes with the square of its length, and a
+//! narrow feature needs points across it; the global cost bound does not apply here.
+Refinement refine_at(const Mesh& mesh, const TriangleGrid& grid, const CloudResult& cloud, const std::vector<glm::dvec3>& failures,
+                     const OffsetStats& st, Refinement refine)
+{
+    const MeshTopology topo = build_topology(mesh);
+    refine.face.resize(mesh.triangles.size(), kUnlimited);
+    refine.edge.resize(topo.edges.size(), kUnlimited);
+    refine.vertex.resize(mesh.positions.size(), kUnlimited);
+    std::vector<uint8_t> hit(mesh.triangles.size(), 0);
+    // One failure per cell of the spacing is enough to find the faces around it.
+    std::vector<glm::dvec3> seeds;
+    {
+        PointGrid cells(failures, st.spacing);
+        std::vector<uint8_t> covered(failures.size(), 0);
+        for (size_t i = 0; i < failures.size(); ++i) {
+            if (covered[i]) continue;
+            seeds.push_back(failures[i]);
+            cells.within(failures[i], st.spacing, [&](uint32_t j) { covered[j] = 1; });
+        }
+    }
+    for (const auto& p : seeds)
+        grid.for_each_within(p, st.distance + kRepairReachOfSpacing * st.spacing, [&](uint32_t f, const ClosestPoint&) { hit[f] = 1; });
+    for (uint32_t f = 0; f < mesh.triangles.size(); ++f) {
+        if (!hit[f]) continue;
+        refine.face[f] = std::min(refine.face[f], kRepairShrink * cloud.face_spacing[f]);
+        for (uint32_t e : topo.face_edges[f]) refine.edge[e] = std::min(refine.edge[e], kRepairShrink * cloud.edge_spacing[e]);
+        for (uint32_t v : mesh.triangles[f]) refine.vertex[v] = std::min(refine.vertex[v], kRepairShrink * cloud.vertex_spacing[v]);
+    }
+    return refine;
+}
+
+//! The outward offset of the solid bounded by \p mesh (with \p complement: of the complement
+//! of the part that the reversed \p mesh bounds), checked and repaired.
+OffsetResult offset_outward(const Mesh& mesh, const OffsetOptions& o, const Hooks& hooks, bool complement)
+{
+    Refinement refine;
+    std::vector<StageStats> earlier;
+    double earlier_seconds = 0;
+    const TriangleGrid grid(mesh, o.distance);
+    for (size_t round = 0;; ++round) {
+        CloudResult cloud = make_offset_cloud(mesh, o, hooks, false, refine);
+        OffsetResult res = triangulate(cloud, grid, hooks);
+        OffsetStats& st = res.stats;
+        st.repair_rounds = round;
+        if (o.check) {
+            StageTimer timer(st, hooks.progress);
+            timer.begin(round ? "check (repair " + std::to_string(round) + ")" : "check");
+            const CheckOptions co{.distance = st.distance, .tolerance = st.tolerance, .complement = complement,
+                                  .reference = &cloud.reference};
+            st.reference_points = cloud.reference.size();
+            CheckResult c = check_offset(mesh, grid, res.mesh, co);
+            if (!c.inside_components.empty()) {
+                // A closed shell inside the solid is no part of its offset's boundary.
+                st.inside_shells_dropped = c.inside_components.size();
+                res.mesh = without_components(res.mesh, c.component_of, c.inside_components);
+                c = check_offset(mesh, grid, res.mesh, co);
+                const MeshReport rep = validate_mesh(res.mesh);
+                st.triangles = res.mesh.num_triangles(), st.components = rep.components;
+            }
+            const bool passed = record_check(c, st.tolerance, st);
+            std::ostringstream msg;
+            msg.precision(3);
+            msg << "deviation " << c.deviation() / st.tolerance << " t, " << c.crossing_pairs << " crossing pairs"
+                << (passed ? "" : round < kRepairRounds ? ": refining " : ": failed");
+            if (!passed && round < kRepairRounds) msg << c.failures.size() << " places";
+            timer.end(c.failures.size(), msg.str());
+            if (!passed && round < kRepairRounds) {
+                refine = refine_at(mesh, grid, cloud, c.failures, st, std::move(refine));
+                earlier.insert(earlier.end(), st.stages.begin(), st.stages.end());
+                earlier_seconds += st.seconds;
+                continue;
+            }
+        }
+        if (round) {
+            for (auto& s : st.stages) s.name = "repair " + std::to_string(round) + ": " + s.name;
+            st.stages.insert(st.stages.begin(), earlier.begin(), earlier.end());
+            st.seconds += earlier_seconds;
+        }
+        return res;
+    }
+}
+
+} // namespace
+
+OffsetResult offset_mesh(const Mesh& mesh, const OffsetOptions& o, const Hooks& hooks)
+{
+    if (o.distance < 0) {
+        // Inward by D is outward by D from the complement, whose boundary is the mesh reversed:
+        // its convex edges (cylinders) are the concave ones of the part, the ball rolls inside
+        // the complement's offset solid, and the result faces the complement's way until it is
+        // reversed back. Distances to M are unsigned, so the trim is unchanged.
+        OffsetOptions inward = o;
+        inward.distance = -o.distance;
+        OffsetResult r = offset_outward(reversed(mesh), inward, hooks, true);
+        r.mesh = reversed(std::move(r.mesh));
+        for (auto& n : r.cloud.normal) n = -n;
+        r.stats.distance = o.distance;
+        return r;
+    }
+    return offset_outward(mesh, o, hooks, false);
 }
 
 } // namespace meshoffset

@@ -17,6 +17,7 @@ struct OffsetOptions {
     double tolerance = 0;  // t, world units; > 0 (the CLI defaults it to 1e-3 of the diagonal)
     double resolution = 0; // r override, world units; 0 = from the tolerance
     uint64_t seed = 1;     // same seed -> same output at any thread count
+    bool check = true;     // check the mesh against t (check/check_offset.h) and repair it
 };
 
 struct StageStats {
@@ -37,6 +38,12 @@ struct OffsetStats {
     std::string prefilter; // what ran, or why none did
     size_t triangles = 0, failed_edges = 0, holes_patched = 0, largest_hole = 0, patch_splits = 0, vertices_split = 0, components = 0;
     size_t boundary_edges = 0, nonmanifold_edges = 0, nonmanifold_vertices = 0;
+    // The output check (absent when it did not run): the largest deviation from the offset,
+    // where it is, crossing pairs, shells found inside the solid and dropped, repair rounds.
+    bool checked = false, check_passed = false;
+    double check_deviation = 0, check_output_deviation = 0, check_reference_deviation = 0;
+    double check_where[3] = {0, 0, 0};
+    size_t crossing_pairs = 0, inside_shells_dropped = 0, repair_rounds = 0, reference_points = 0;
     double seconds = 0;
 
     std::string json() const;
@@ -51,9 +58,17 @@ struct SheetCloud {
 //! Sampling and offset sheets only.
 SheetCloud make_sheet_cloud(const Mesh& mesh, const OffsetOptions& options);
 
+//! Spacing caps on the input's entities (world units, +inf or empty = none), below what
+//! local_spacing() chooses: the repair of regions that failed the check.
+struct Refinement {
+    std::vector<double> face, edge, vertex;
+};
+
 struct CloudResult {
     OrientedCloud cloud; // decimated, with normals and crease tags
     OffsetStats stats;
+    std::vector<glm::dvec3> reference; // points of the true offset: valid dense samples, crease points
+    std::vector<double> face_spacing, edge_spacing, vertex_spacing; // what was used, world units
     SheetCloud sheets;   // its cloud only with sheets_only (make_sheet_cloud)
 };
 
@@ -61,7 +76,9 @@ struct OffsetResult {
     Mesh mesh;
     OrientedCloud cloud;
     OffsetStats stats;
-    bool ok() const { return stats.boundary_edges == 0 && stats.nonmanifold_edges == 0 && stats.nonmanifold_vertices == 0; }
+    bool watertight() const { return stats.boundary_edges == 0 && stats.nonmanifold_edges == 0 && stats.nonmanifold_vertices == 0; }
+    //! Watertight and, where the check ran, within t with no crossing pairs.
+    bool ok() const { return watertight() && (!stats.checked || stats.check_passed); }
 };
 
 struct Hooks {
@@ -76,7 +93,8 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& options, co
 
 //! make_offset_cloud() for a positive distance, or with \p sheets_only the stages up to the
 //! offset sheets.
-CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& options, const Hooks& hooks, bool sheets_only);
+CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& options, const Hooks& hooks, bool sheets_only,
+                              const Refinement& refine = {});
 
 //! The whole offset: cloud, interior ball pivoting, hole patching, checks.
 OffsetResult offset_mesh(const Mesh& mesh, const OffsetOptions& options, const Hooks& hooks = {});

@@ -17,7 +17,8 @@ const char* const kExitCodes = R"(Exit codes:
   6  input is open, non-manifold, inconsistently oriented or has degenerate faces
   7  distance (or tolerance) is zero, negative, non-finite, or absurd (> 10x the diagonal; --force)
   8  output path not writable, of an unknown format, or the same as the input
-  9  result failed its watertight/manifold checks (written only with --keep-defective)
+  9  result failed its checks: not watertight, or off the offset by more than the tolerance, or
+     self-intersecting, after repair (written only with --keep-defective)
  10  batch: some parts failed)";
 
 DistanceArg parse_distance(const std::string& text, const char* name)

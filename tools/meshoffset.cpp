@@ -41,7 +41,7 @@ struct Args {
     double resolution = 0;
     int threads = 0;
     uint64_t seed = 1;
-    bool json = false, force = false, no_prefilter = false, quiet = false, keep_defective = false;
+    bool json = false, force = false, no_prefilter = false, quiet = false, keep_defective = false, no_check = false;
     std::string shape;
     std::string backend = "auto", prefilter = "auto";
     int views = 6;
@@ -119,6 +119,7 @@ Prepared prepare_offset(const Args& a, const std::string& out_ext, bool sheet = 
         throw InputError(ExitCode::bad_distance, "--resolution must be a positive number");
     p.options.resolution = a.resolution;
     p.options.seed = a.seed;
+    p.options.check = !a.no_check;
     const glm::dvec3 size = p.in.report.box.hi - p.in.report.box.lo;
     if (p.options.distance < 0 && -2 * p.options.distance >= std::min({size.x, size.y, size.z})) {
         std::ostringstream s;
@@ -200,9 +201,21 @@ void require_result(const OffsetResult& r, double distance, const char* what_opt
         throw InputError(ExitCode::bad_distance, s.str());
     }
     if (r.ok()) return;
-    const std::string what = "result is not watertight: " + std::to_string(r.stats.boundary_edges) + " boundary edges, " +
-                             std::to_string(r.stats.nonmanifold_edges) + " non-manifold edges, " +
-                             std::to_string(r.stats.nonmanifold_vertices) + " non-manifold vertices";
+    const OffsetStats& st = r.stats;
+    std::string what;
+    if (!r.watertight()) {
+        what = "result is not watertight: " + std::to_string(st.boundary_edges) + " boundary edges, " +
+               std::to_string(st.nonmanifold_edges) + " non-manifold edges, " + std::to_string(st.nonmanifold_vertices) +
+               " non-manifold vertices";
+    } else {
+        char line[320];
+        std::snprintf(line, sizeof line,
+                      "result misses its tolerance after %zu repair rounds: deviation %.3g = %.2f t at (%.6g, %.6g, %.6g), "
+                      "%zu crossing triangle pairs",
+                      st.repair_rounds, st.check_deviation, st.check_deviation / st.tolerance, st.check_where[0],
+                      st.check_where[1], st.check_where[2], st.crossing_pairs);
+        what = line;
+    }
     if (!a.keep_defective) throw InputError(ExitCode::defective_result, what + " (not written; --keep-defective writes it)");
     write_mesh(r.mesh, a.output);
     throw InputError(ExitCode::defective_result, what + " (written anyway: --keep-defective)");
@@ -226,9 +239,18 @@ int run_offset(const Args& a, bool sheet = false)
         ra.overlay = inward ? &r.mesh : sheet ? nullptr : &p.in.mesh;
         cli::render_png(inward ? p.in.mesh : r.mesh, a.render, ra);
     }
-    if (!a.quiet)
-        std::fprintf(stderr, "meshoffset: wrote %s (%zu triangles, %zu component%s, %.2f s)\n", a.output.c_str(),
-                     r.mesh.num_triangles(), r.stats.components, r.stats.components == 1 ? "" : "s", r.stats.seconds);
+    if (!a.quiet) {
+        std::string checked = "not checked";
+        if (r.stats.checked) {
+            char c[96];
+            std::snprintf(c, sizeof c, "checked: within %.2f t%s", r.stats.check_deviation / r.stats.tolerance,
+                          r.stats.repair_rounds ? (", after " + std::to_string(r.stats.repair_rounds) + " repair rounds").c_str() : "");
+            checked = c;
+        }
+        std::fprintf(stderr, "meshoffset: wrote %s (%zu triangles, %zu component%s, %s, %.2f s)\n", a.output.c_str(),
+                     r.mesh.num_triangles(), r.stats.components, r.stats.components == 1 ? "" : "s", checked.c_str(),
+                     r.stats.seconds);
+    }
     return 0;
 }
 
@@ -272,6 +294,7 @@ int run_cloud(const Args& a)
     const auto limit = thread_limit(a.threads);
     TerminalProgress progress;
     const Hooks hooks = terminal_hooks(a, progress);
+    p.options.check = false; // no mesh to check: the check's reference points are not wanted
     const CloudResult r = make_offset_cloud(p.in.mesh, p.options, hooks);
     if (!a.stats.empty()) write_text_atomic(a.stats, r.stats.json());
     write_text_atomic(a.output, cloud_ply(r.cloud));
@@ -450,7 +473,11 @@ void add_offset_options(CLI::App* sub, Args& a, bool distance_required = true, c
 //! What offset and thicken do with their result.
 void add_result_options(CLI::App* sub, Args& a, const char* render_help)
 {
-    sub->add_flag("--keep-defective", a.keep_defective, "write the result even if it fails the watertight checks");
+    sub->add_flag("--keep-defective", a.keep_defective,
+                  "write the result even if it fails its checks (watertight, within the tolerance); exit 9 all the same");
+    sub->add_flag("--no-check", a.no_check,
+                  "skip the output check (every triangle within t of the offset and outside the solid, every point of "
+                  "the offset within t of the mesh, no crossing triangles) and its repair");
     sub->add_option("--render", a.render, render_help);
     sub->add_option("--view", a.view, "view of --render: iso, x, y, z, -x, -y, -z");
     sub->add_option("--size", a.size, "size of --render, WIDTHxHEIGHT");

@@ -1,29 +1,30 @@
 #include "geom/intersect.h"
 
-#include <glm/geometric.hpp>
+#include "geom/predicates.h"
 
 namespace meshoffset {
-namespace {
-
-// Relative margin for "strictly inside": shared edges and vertices never count.
-constexpr double kInsideMargin = 1e-12;
-
-} // namespace
 
 bool segment_crosses_triangle(const glm::dvec3& p, const glm::dvec3& q, const glm::dvec3& a, const glm::dvec3& b,
                               const glm::dvec3& c)
 {
-    const glm::dvec3 n = glm::cross(b - a, c - a);
-    const double dp = glm::dot(p - a, n), dq = glm::dot(q - a, n);
-    if ((dp > 0 && dq > 0) || (dp < 0 && dq < 0) || dp == 0 || dq == 0) return false;
-    const glm::dvec3 x = p + (dp / (dp - dq)) * (q - p);
-    const double eps = kInsideMargin * glm::dot(n, n);
-    return glm::dot(glm::cross(b - a, x - a), n) > eps && glm::dot(glm::cross(c - b, x - b), n) > eps &&
-           glm::dot(glm::cross(a - c, x - c), n) > eps;
+    // p and q strictly on opposite sides of the plane, and the line pq passing each edge of the
+    // triangle on the same side: exact signs, so touching (a zero) is never a crossing.
+    const int sp = orient3d(a, b, c, p), sq = orient3d(a, b, c, q);
+    if (sp == 0 || sq == 0 || sp == sq) return false;
+    const int s0 = orient3d(p, q, a, b);
+    if (s0 == 0) return false;
+    return orient3d(p, q, b, c) == s0 && orient3d(p, q, c, a) == s0;
 }
 
 bool triangles_cross(const std::array<glm::dvec3, 3>& t, const std::array<glm::dvec3, 3>& u)
 {
+    // A triangle strictly on one side of the other's plane meets nothing of it.
+    auto one_side = [](const std::array<glm::dvec3, 3>& plane, const std::array<glm::dvec3, 3>& x) {
+        const int s0 = orient3d(plane[0], plane[1], plane[2], x[0]);
+        return s0 != 0 && orient3d(plane[0], plane[1], plane[2], x[1]) == s0 &&
+               orient3d(plane[0], plane[1], plane[2], x[2]) == s0;
+    };
+    if (one_side(u, t) || one_side(t, u)) return false;
     for (int k = 0; k < 3; ++k)
         if (segment_crosses_triangle(t[k], t[(k + 1) % 3], u[0], u[1], u[2]) ||
             segment_crosses_triangle(u[k], u[(k + 1) % 3], t[0], t[1], t[2]))

@@ -1,5 +1,5 @@
 #pragma once
-// Exact-enough crossing tests between triangles, shared by the evaluator and hole patching.
+// Exact crossing tests (geom/predicates.h) between triangles, shared by the evaluator and hole patching.
 
 #include <array>
 #include <cstdint>

@@ -1,0 +1,161 @@
+#include "check/check_offset.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <cstdio>
+
+#include <glm/geometric.hpp>
+
+#include "check/crossing_pairs.h"
+#include "geom/winding.h"
+#include "parallel.h"
+
+namespace meshoffset {
+namespace {
+
+// The output's grid: cells of a few mean edges keep a query of radius t to a few cells.
+constexpr double kOutputCellOfMeanEdge = 2;
+// A component is judged by the winding number at this many of its vertices; they must agree.
+constexpr size_t kInsideProbes = 3;
+
+uint32_t find(std::vector<uint32_t>& parent, uint32_t x)
+{
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+}
+
+//! Vertex-connected components: id per triangle, ids 0..n-1 in order of first triangle.
+std::vector<uint32_t> components_of(const Mesh& m, size_t& count)
+{
+    std::vector<uint32_t> parent(m.positions.size());
+    std::iota(parent.begin(), parent.end(), 0u);
+    for (const auto& t : m.triangles)
+        for (int k = 1; k < 3; ++k) {
+            const uint32_t a = find(parent, t[0]), b = find(parent, t[k]);
+            if (a != b) parent[std::max(a, b)] = std::min(a, b);
+        }
+    std::vector<uint32_t> id(m.positions.size(), kNone), of(m.triangles.size());
+    count = 0;
+    for (size_t f = 0; f < m.triangles.size(); ++f) {
+        const uint32_t root = find(parent, m.triangles[f][0]);
+        if (id[root] == kNone) id[root] = uint32_t(count++);
+        of[f] = id[root];
+    }
+    return of;
+}
+
+} // namespace
+
+CheckResult check_offset(const Mesh& input, const TriangleGrid& grid, const Mesh& m, const CheckOptions& o)
+{
+    const auto t0 = std::chrono::steady_clock::now();
+    CheckResult r;
+    const double d = o.distance, t = o.tolerance;
+
+    // Output side: test points of every triangle. Each vertex once; each edge midpoint once
+    // from the triangle that runs the edge from its lower index (both do where a mesh is
+    // inconsistent, which only repeats work).
+    const size_t nv = m.positions.size(), nt = m.triangles.size();
+    auto deviation = [&](const glm::dvec3& p) {
+        double d2 = grid.distance2_within(p, d + 2 * t);
+        if (!std::isfinite(d2)) d2 = grid.distance2_within(p, 2 * d);
+        return std::isfinite(d2) ? std::abs(std::sqrt(d2) - d) : d;
+    };
+    std::vector<double> dev(nv + 4 * nt, 0);
+    std::vector<glm::dvec3> at(nv + 4 * nt);
+    parallel_for(nv, [&](size_t b, size_t e) {
+        for (size_t i = b; i < e; ++i) at[i] = m.positions[i], dev[i] = deviation(at[i]);
+    });
+    parallel_for(nt, [&](size_t b, size_t e) {
+        for (size_t f = b; f < e; ++f) {
+            const auto& tri = m.triangles[f];
+            const size_t base = nv + 4 * f;
+            at[base] = (m.positions[tri[0]] + m.positions[tri[1]] + m.positions[tri[2]]) / 3.0;
+            dev[base] = deviation(at[base]);
+            for (int k = 0; k < 3; ++k) {
+                const uint32_t a = tri[k], c = tri[(k + 1) % 3];
+                if (a > c) continue;
+                at[base + 1 + k] = 0.5 * (m.positions[a] + m.positions[c]);
+                dev[base + 1 + k] = deviation(at[base + 1 + k]);
+            }
+        }
+    });
+    for (size_t i = 0; i < dev.size(); ++i) {
+        if (dev[i] > r.output_deviation) r.output_deviation = dev[i], r.output_where = at[i];
+        if (dev[i] > t) r.failures.push_back(at[i]);
+    }
+
+    fprintf(stderr, "T out %.3f\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    // Inside the solid: a component whose points all keep their distance to M near d never
+    // crosses M, so it lies wholly inside or wholly outside; a few of its vertices decide.
+    r.component_of = components_of(m, r.components);
+    std::vector<std::vector<uint32_t>> probes(r.components);
+    for (size_t f = 0; f < nt; ++f) {
+        auto& p = probes[r.component_of[f]];
+        if (p.size() < kInsideProbes) p.push_back(m.triangles[f][(p.size() % 3)]);
+    }
+    std::vector<uint8_t> inside(r.components, 0);
+    parallel_for(r.components, [&](size_t b, size_t e) {
+        for (size_t c = b; c < e; ++c) {
+            size_t votes = 0;
+            for (uint32_t v : probes[c]) {
+                const double w = winding_number(input, m.positions[v]);
+                votes += o.complement ? w > -0.5 : w >= 0.5;
+            }
+            inside[c] = votes * 2 > probes[c].size();
+        }
+    }, 1);
+    for (uint32_t c = 0; c < r.components; ++c)
+        if (inside[c]) r.inside_components.push_back(c);
+
+    fprintf(stderr, "T inside %.3f\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    // Reference side: every point of the true offset within t of the mesh.
+    if (o.reference && !o.reference->empty() && nt > 0) {
+        double mean_edge = 0;
+        for (const auto& tri : m.triangles) mean_edge += glm::length(m.positions[tri[1]] - m.positions[tri[0]]);
+        mean_edge /= double(nt);
+        const TriangleGrid out_grid(m, std::max(kOutputCellOfMeanEdge * mean_edge, 1e-12));
+        const auto& ref = *o.reference;
+        std::vector<double> gap(ref.size(), 0);
+        parallel_for(ref.size(), [&](size_t b, size_t e) {
+            for (size_t i = b; i < e; ++i) {
+                // Within t is all that is asked (one triangle found ends the search); how far
+                // only where it is not.
+                if (out_grid.any_closer(ref[i], t)) continue;
+                double d2 = INFINITY;
+                for (double reach = 4 * t; !std::isfinite(d2) && reach < 4 * d; reach *= 4)
+                    d2 = out_grid.distance2_within(ref[i], reach);
+                gap[i] = std::isfinite(d2) ? std::sqrt(d2) : 4 * d;
+            }
+        });
+        for (size_t i = 0; i < ref.size(); ++i) {
+            if (gap[i] > r.reference_deviation) r.reference_deviation = gap[i], r.reference_where = ref[i];
+            if (gap[i] > t) r.failures.push_back(ref[i]);
+        }
+    }
+
+    fprintf(stderr, "T ref %.3f\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    const auto pairs = crossing_pairs(m);
+    r.crossing_pairs = pairs.size();
+    for (const auto& [i, j] : pairs)
+        for (uint32_t f : {i, j}) {
+            const auto& tri = m.triangles[f];
+            r.failures.push_back((m.positions[tri[0]] + m.positions[tri[1]] + m.positions[tri[2]]) / 3.0);
+        }
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return r;
+}
+
+Mesh without_components(const Mesh& m, const std::vector<uint32_t>& component_of, const std::vector<uint32_t>& drop)
+{
+    Mesh out;
+    out.positions = m.positions;
+    for (size_t f = 0; f < m.triangles.size(); ++f)
+        if (!std::binary_search(drop.begin(), drop.end(), component_of[f])) out.triangles.push_back(m.triangles[f]);
+    weld_unreferenced(out);
+    return out;
+}
+
+} // namespace meshoffset

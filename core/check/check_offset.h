@@ -1,0 +1,56 @@
+#pragma once
+// The check of every output (DESIGN.md "check + repair"): is the mesh the offset, within t?
+// Three sides, each of which a wrong mesh fails:
+//  - every triangle's vertices, edge midpoints and centroid lie at |dist(p, M) - d| <= t, and
+//    outside the solid (a closed shell inside the solid is no part of the offset);
+//  - every reference point (points of the true offset: the pipeline's valid dense samples and
+//    crease points) lies within t of the mesh, so a capped tube or a patched-over region fails;
+//  - no two triangles cross (exact predicates).
+
+#include <cstdint>
+#include <vector>
+
+#include "index/triangle_grid.h"
+#include "types/mesh.h"
+
+namespace meshoffset {
+
+struct CheckOptions {
+    double distance = 0;  // d > 0, world units: the mesh is meant as the outward offset of M
+    double tolerance = 0; // t, world units
+    //! M is given reversed, as the boundary of the complement of a part (an inward offset,
+    //! offset_mesh): the solid is where M's winding number is > -1/2, not >= 1/2.
+    bool complement = false;
+    const std::vector<glm::dvec3>* reference = nullptr; // may be null: that side is skipped
+};
+
+struct CheckResult {
+    double output_deviation = 0;    // max |dist(p, M) - d| over the mesh's test points, world units
+    glm::dvec3 output_where{0};
+    double reference_deviation = 0; // max distance of a reference point to the mesh where one is
+                                    // farther than t, world units; 0 when each is within t
+    glm::dvec3 reference_where{0};
+    size_t components = 0;
+    std::vector<uint32_t> inside_components; // component ids (of component_of) inside the solid
+    std::vector<uint32_t> component_of;      // per triangle
+    size_t crossing_pairs = 0;
+    //! Where the check failed: test points off by more than t, reference points farther than t,
+    //! centroids of crossing triangles. Sorted by position in the mesh / reference.
+    std::vector<glm::dvec3> failures;
+    double seconds = 0;
+
+    double deviation() const { return output_deviation > reference_deviation ? output_deviation : reference_deviation; }
+    glm::dvec3 where() const { return output_deviation > reference_deviation ? output_where : reference_where; }
+    bool passed(double tolerance) const
+    {
+        return deviation() <= tolerance && crossing_pairs == 0 && inside_components.empty();
+    }
+};
+
+//! \param grid over \p input with cell >= d (the pipeline's)
+CheckResult check_offset(const Mesh& input, const TriangleGrid& grid, const Mesh& mesh, const CheckOptions& options);
+
+//! The mesh without the triangles of the given components (unreferenced vertices removed).
+Mesh without_components(const Mesh& mesh, const std::vector<uint32_t>& component_of, const std::vector<uint32_t>& drop);
+
+} // namespace meshoffset

@@ -1,0 +1,19 @@
+#pragma once
+// Generalized winding number (Jacobson et al. 2013): the solid angle a triangle soup subtends
+// at a point, over 4 pi. 1 inside a closed outward mesh, 0 outside, the union's count for
+// nested or overlapping shells, and a smooth value across cracks and small holes.
+
+#include <glm/vec3.hpp>
+
+#include "types/mesh.h"
+
+namespace meshoffset {
+
+//! Signed solid angle of triangle abc seen from q, over 4 pi (Van Oosterom and Strackee):
+//! positive when q lies on the side opposite to the right-hand normal.
+double triangle_winding(const glm::dvec3& q, const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c);
+
+//! The exact sum over every triangle: O(faces) per query.
+double winding_number(const Mesh& mesh, const glm::dvec3& q);
+
+} // namespace meshoffset

@@ -1,0 +1,221 @@
+// The output check and what it rests on: exact orientation, crossing pairs, winding numbers,
+// and the check finding defects planted in a good offset.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <random>
+
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+
+#include "check/check_offset.h"
+#include "check/crossing_pairs.h"
+#include "geom/predicates.h"
+#include "geom/winding.h"
+#include "index/triangle_grid.h"
+#include "pipeline.h"
+#include "shapes.h"
+
+using namespace meshoffset;
+
+namespace {
+
+//! The orientation determinant of integer points, exactly (|coordinates| < 2^30).
+int orient_int(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c, const glm::dvec3& d)
+{
+    auto i = [](double x) { return __int128(int64_t(x)); };
+    const __int128 ax = i(a.x) - i(d.x), ay = i(a.y) - i(d.y), az = i(a.z) - i(d.z);
+    const __int128 bx = i(b.x) - i(d.x), by = i(b.y) - i(d.y), bz = i(b.z) - i(d.z);
+    const __int128 cx = i(c.x) - i(d.x), cy = i(c.y) - i(d.y), cz = i(c.z) - i(d.z);
+    const __int128 det = ax * (by * cz - bz * cy) + ay * (bz * cx - bx * cz) + az * (bx * cy - by * cx);
+    return det > 0 ? 1 : det < 0 ? -1 : 0;
+}
+
+TEST(Orient3d, SignsOfThePlaneSides)
+{
+    const glm::dvec3 a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
+    EXPECT_EQ(orient3d(a, b, c, {0.2, 0.2, -1}), 1);  // below the CCW plane
+    EXPECT_EQ(orient3d(a, b, c, {0.2, 0.2, 1}), -1);
+    EXPECT_EQ(orient3d(a, b, c, {5, -3, 0}), 0);
+    EXPECT_EQ(orient3d(a, b, c, {0.2, 0.2, -1e-300}), 1); // far below any filter
+}
+
+TEST(Orient3d, AgreesWithIntegerArithmeticOnNearlyCoplanarPoints)
+{
+    // Large, nearly parallel spans and a fourth point within a unit of their plane: the double
+    // determinant is noise next to its error bound, so the exact stages decide.
+    std::mt19937_64 rng(5);
+    std::uniform_int_distribution<int64_t> big(-(int64_t(1) << 24), int64_t(1) << 24), small(-3, 3), k(-8, 8), e(-1, 1);
+    int zeros = 0, disagreements = 0;
+    for (int n = 0; n < 20000; ++n) {
+        const glm::dvec3 a(big(rng), big(rng), big(rng));
+        const glm::dvec3 u(big(rng), big(rng), big(rng));
+        const glm::dvec3 v = 2.0 * u + glm::dvec3(small(rng), small(rng), small(rng));
+        const glm::dvec3 b = a + u, c = a + v;
+        const glm::dvec3 d = a + double(k(rng)) * u + double(k(rng)) * v + glm::dvec3(0, 0, double(e(rng)));
+        const int exact = orient_int(a, b, c, d);
+        zeros += exact == 0;
+        disagreements += orient3d(a, b, c, d) != exact;
+    }
+    EXPECT_GT(zeros, 1000);
+    EXPECT_EQ(disagreements, 0);
+}
+
+//! Every pair tested, no grid: the oracle for crossing_pairs().
+size_t brute_force_pairs(const Mesh& m)
+{
+    size_t n = 0;
+    for (uint32_t i = 0; i < m.triangles.size(); ++i)
+        for (uint32_t j = i + 1; j < m.triangles.size(); ++j) {
+            Mesh two;
+            two.positions = m.positions;
+            two.triangles = {m.triangles[i], m.triangles[j]};
+            n += crossing_pairs(two).size();
+        }
+    return n;
+}
+
+TEST(CrossingPairs, NoneOnCleanShapes)
+{
+    for (const char* name : {"cube", "staircase", "torus", "icosphere"})
+        EXPECT_EQ(crossing_pairs(shapes::by_name(name)).size(), 0u) << name;
+}
+
+TEST(CrossingPairs, AgreesWithEveryPairOnAJitteredTorus)
+{
+    Mesh m = shapes::torus(0.5, 0.2, 24, 12);
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> jitter(-0.06, 0.06);
+    for (auto& p : m.positions) p += glm::dvec3(jitter(rng), jitter(rng), jitter(rng));
+    const size_t expected = brute_force_pairs(m);
+    EXPECT_GT(expected, 0u);
+    EXPECT_EQ(crossing_pairs(m).size(), expected);
+}
+
+TEST(CrossingPairs, FindsTwoCrossingTrianglesAndOnesSharingAVertex)
+{
+    Mesh m;
+    m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0.2, 0.2, -0.5}, {0.3, 0.2, 0.5}, {0.2, 0.3, 0.5}};
+    m.triangles = {{0, 1, 2}, {3, 4, 5}};
+    EXPECT_EQ(crossing_pairs(m).size(), 1u);
+    // Sharing vertex 0: a fin through the middle of the first triangle, and one that only
+    // touches it along a line from the shared corner.
+    Mesh v;
+    v.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0.3, 0.3, -0.5}, {0.3, 0.3, 0.5}};
+    v.triangles = {{0, 1, 2}, {0, 3, 4}};
+    EXPECT_EQ(crossing_pairs(v).size(), 1u);
+    v.positions[3] = {0.3, 0.3, 0}, v.positions[4] = {0.3, 0.3, 0.5}; // touches, in the plane
+    EXPECT_EQ(crossing_pairs(v).size(), 0u);
+}
+
+TEST(WindingNumber, InsideOutsideAndNestedShells)
+{
+    const Mesh cube = shapes::cube();
+    EXPECT_NEAR(winding_number(cube, {0.5, 0.5, 0.5}), 1.0, 1e-12);
+    EXPECT_NEAR(winding_number(cube, {0.1, 0.9, 0.3}), 1.0, 1e-12);
+    EXPECT_NEAR(winding_number(cube, {1.5, 0.5, 0.5}), 0.0, 1e-12);
+    EXPECT_NEAR(winding_number(reversed(cube), {0.5, 0.5, 0.5}), -1.0, 1e-12);
+    // A cube inside a cube, both facing out: 2 inside both.
+    Mesh two = cube;
+    const Mesh inner = shapes::box({0.3, 0.3, 0.3}, {0.6, 0.6, 0.6});
+    const uint32_t base = uint32_t(two.positions.size());
+    two.positions.insert(two.positions.end(), inner.positions.begin(), inner.positions.end());
+    for (auto t : inner.triangles) two.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+    EXPECT_NEAR(winding_number(two, {0.45, 0.45, 0.45}), 2.0, 1e-12);
+    EXPECT_NEAR(winding_number(two, {0.8, 0.8, 0.8}), 1.0, 1e-12);
+    // A missing face leaves half of the cube's solid angle from its centre... of that face.
+    Mesh open = cube;
+    open.triangles.pop_back();
+    open.triangles.pop_back();
+    EXPECT_NEAR(winding_number(open, {0.5, 0.5, 0.5}), 5.0 / 6.0, 1e-12);
+}
+
+//! A good offset of the unit cube, the grid over the cube and the check's reference points.
+struct CubeOffset {
+    Mesh input = shapes::cube();
+    OffsetOptions options{.distance = 0.1, .tolerance = 2e-3};
+    CloudResult cloud = make_offset_cloud(input, options);
+    OffsetResult offset = offset_mesh(input, options);
+    TriangleGrid grid{input, options.distance};
+    CheckResult check(const Mesh& m) const
+    {
+        return check_offset(input, grid, m,
+                            {.distance = options.distance, .tolerance = options.tolerance, .reference = &cloud.reference});
+    }
+};
+
+TEST(CheckOffset, PassesAGoodOffsetAndAgreesWithTheStats)
+{
+    const CubeOffset c;
+    ASSERT_TRUE(c.offset.ok()) << c.offset.stats.json();
+    EXPECT_TRUE(c.offset.stats.checked);
+    const CheckResult r = c.check(c.offset.mesh);
+    EXPECT_TRUE(r.passed(c.options.tolerance)) << r.deviation();
+    EXPECT_GT(r.output_deviation, 0); // chords of the edge cylinders and corner spheres
+    EXPECT_DOUBLE_EQ(r.output_deviation, c.offset.stats.check_output_deviation);
+    EXPECT_EQ(r.components, 1u);
+    EXPECT_GT(c.cloud.reference.size(), c.offset.mesh.num_vertices());
+}
+
+TEST(CheckOffset, FindsAVertexMovedByThreeTolerances)
+{
+    const CubeOffset c;
+    Mesh m = c.offset.mesh;
+    // A vertex on the top face (z = 1 + d), moved up by 3 t.
+    size_t v = 0;
+    for (size_t i = 0; i < m.positions.size(); ++i)
+        if (std::abs(m.positions[i].z - 1.1) < 1e-9 && std::abs(m.positions[i].x - 0.5) < 0.2 && std::abs(m.positions[i].y - 0.5) < 0.2) v = i;
+    ASSERT_NE(v, 0u);
+    m.positions[v].z += 3 * c.options.tolerance;
+    const CheckResult r = c.check(m);
+    EXPECT_FALSE(r.passed(c.options.tolerance));
+    EXPECT_NEAR(r.output_deviation, 3 * c.options.tolerance, 1e-9);
+    EXPECT_LT(glm::length(r.output_where - m.positions[v]), 1e-12);
+    EXPECT_FALSE(r.failures.empty());
+}
+
+TEST(CheckOffset, FindsCrossingTrianglesAShellInsideAndAMissingRegion)
+{
+    const CubeOffset c;
+    const double t = c.options.tolerance;
+    // Two small triangles crossing each other on the top face, both within t of it.
+    {
+        Mesh m = c.offset.mesh;
+        const uint32_t b = uint32_t(m.positions.size());
+        const double z = 1.1;
+        m.positions.insert(m.positions.end(), {{0.40, 0.40, z}, {0.44, 0.40, z}, {0.40, 0.44, z},
+                                               {0.41, 0.41, z - 0.5 * t}, {0.43, 0.41, z + 0.5 * t}, {0.41, 0.43, z + 0.5 * t}});
+        m.triangles.push_back({b, b + 1, b + 2});
+        m.triangles.push_back({b + 3, b + 4, b + 5});
+        const CheckResult r = c.check(m);
+        EXPECT_GE(r.crossing_pairs, 1u);
+        EXPECT_FALSE(r.passed(t));
+    }
+    // A closed shell inside the solid, at distance d from the cube's faces: a cube offset
+    // outward, then reversed and shrunk into the part... simply a small box inside it.
+    {
+        Mesh m = c.offset.mesh;
+        const Mesh inner = shapes::box({0.45, 0.45, 0.45}, {0.55, 0.55, 0.55});
+        const uint32_t b = uint32_t(m.positions.size());
+        m.positions.insert(m.positions.end(), inner.positions.begin(), inner.positions.end());
+        for (auto tri : inner.triangles) m.triangles.push_back({tri[0] + b, tri[1] + b, tri[2] + b});
+        const CheckResult r = c.check(m);
+        ASSERT_EQ(r.inside_components.size(), 1u);
+        EXPECT_FALSE(r.passed(t));
+        const Mesh dropped = without_components(m, r.component_of, r.inside_components);
+        EXPECT_EQ(dropped.num_triangles(), c.offset.mesh.num_triangles());
+    }
+    // The top face's triangles pushed down by 2 t over a patch: the reference points there are
+    // farther than t from the mesh, and so are the moved vertices from the offset.
+    {
+        Mesh m = c.offset.mesh;
+        for (auto& p : m.positions)
+            if (std::abs(p.z - 1.1) < 1e-9 && glm::length(glm::dvec3(p.x - 0.5, p.y - 0.5, 0)) < 0.2) p.z -= 2 * t;
+        const CheckResult r = c.check(m);
+        EXPECT_GT(r.reference_deviation, t);
+        EXPECT_FALSE(r.passed(t));
+    }
+}
+
+} // namespace
