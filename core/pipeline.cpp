@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <tuple>
 #include <sstream>
 
 #include "assign_normals.h"
@@ -96,7 +97,7 @@ std::string OffsetStats::json() const
       << (tolerance > 0 ? check_deviation / tolerance : 0) << ",\n  \"check_output_deviation\": " << check_output_deviation
       << ",\n  \"check_reference_deviation\": " << check_reference_deviation << ",\n  \"check_where\": [" << check_where[0]
       << ", " << check_where[1] << ", " << check_where[2] << "],\n  \"crossing_pairs\": " << crossing_pairs
-      << ",\n  \"inside_shells_dropped\": " << inside_shells_dropped << ",\n  \"repair_rounds\": " << repair_rounds
+      << ",\n  \"inside_shells_dropped\": " << inside_shells_dropped << ",\n  \"repair_rounds\": " << repair_rounds << ",\n  \"kept_round\": " << kept_round
       << ",\n  \"reference_points\": " << reference_points
       << ",\n  \"seconds\": " << seconds << ",\n  \"stages\": [";
     for (size_t i = 0; i < stages.size(); ++i)
@@ -219,10 +220,10 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
     st.crease_points = oriented.crease_points, st.dropped_opposed = oriented.dropped_opposed;
     timer.end(oriented.cloud.size(), std::to_string(oriented.crease_points) + " crease normals");
     if (o.check) {
-        // What the check holds the mesh to: every point known to lie on the offset.
-        res.reference = crease_points.position;
-        for (size_t i = 0; i < cloud.size(); ++i)
-            if (trim.valid[i]) res.reference.push_back(cloud.position[i]);
+        // What the check holds the mesh to: every point known to lie on the offset, and which
+        // way it faces.
+        res.reference = oriented.cloud.position;
+        res.reference_normal = oriented.cloud.normal;
     }
     res.face_spacing = std::move(local.face), res.edge_spacing = std::move(local.edge);
     res.vertex_spacing = std::move(local.vertex);
@@ -344,20 +345,26 @@ Refinement refine_at(const Mesh& mesh, const TriangleGrid& grid, const CloudResu
 //! of the part that the reversed \p mesh bounds), checked and repaired.
 OffsetResult offset_outward(const Mesh& mesh, const OffsetOptions& o, const Hooks& hooks, bool complement)
 {
+    // Better is: passes, then watertight, then fewer crossing pairs, then a smaller deviation.
+    auto rank = [](const OffsetResult& r) {
+        return std::make_tuple(!r.ok(), !r.watertight(), r.stats.crossing_pairs, r.stats.check_deviation);
+    };
     Refinement refine;
-    std::vector<StageStats> earlier;
-    double earlier_seconds = 0;
+    std::vector<StageStats> stages;
+    double seconds = 0;
+    size_t last_failures = SIZE_MAX;
+    OffsetResult best;
     const TriangleGrid grid(mesh, o.distance);
     for (size_t round = 0;; ++round) {
         CloudResult cloud = make_offset_cloud(mesh, o, hooks, false, refine);
         OffsetResult res = triangulate(cloud, grid, hooks);
         OffsetStats& st = res.stats;
-        st.repair_rounds = round;
+        size_t failures = 0;
         if (o.check) {
             StageTimer timer(st, hooks.progress);
-            timer.begin(round ? "check (repair " + std::to_string(round) + ")" : "check");
+            timer.begin("check");
             const CheckOptions co{.distance = st.distance, .tolerance = st.tolerance, .complement = complement,
-                                  .reference = &cloud.reference};
+                                  .reference = &cloud.reference, .reference_normal = &cloud.reference_normal};
             st.reference_points = cloud.reference.size();
             CheckResult c = check_offset(mesh, grid, res.mesh, co);
             if (!c.inside_components.empty()) {
@@ -368,27 +375,31 @@ OffsetResult offset_outward(const Mesh& mesh, const OffsetOptions& o, const Hook
                 const MeshReport rep = validate_mesh(res.mesh);
                 st.triangles = res.mesh.num_triangles(), st.components = rep.components;
             }
-            const bool passed = record_check(c, st.tolerance, st);
+            record_check(c, st.tolerance, st);
+            failures = c.failures.size();
             std::ostringstream msg;
             msg.precision(3);
-            msg << "deviation " << c.deviation() / st.tolerance << " t, " << c.crossing_pairs << " crossing pairs"
-                << (passed ? "" : round < kRepairRounds ? ": refining " : ": failed");
-            if (!passed && round < kRepairRounds) msg << c.failures.size() << " places";
-            timer.end(c.failures.size(), msg.str());
-            if (!passed && round < kRepairRounds) {
+            msg << "deviation " << c.deviation() / st.tolerance << " t, " << c.crossing_pairs << " crossing pairs";
+            if (!st.check_passed) msg << ", " << failures << " failing places";
+            timer.end(failures, msg.str());
+            if (!st.check_passed && round < kRepairRounds && failures < last_failures)
                 refine = refine_at(mesh, grid, cloud, c.failures, st, std::move(refine));
-                earlier.insert(earlier.end(), st.stages.begin(), st.stages.end());
-                earlier_seconds += st.seconds;
-                continue;
-            }
         }
-        if (round) {
-            for (auto& s : st.stages) s.name = "repair " + std::to_string(round) + ": " + s.name;
-            st.stages.insert(st.stages.begin(), earlier.begin(), earlier.end());
-            st.seconds += earlier_seconds;
+        const std::string prefix = round ? "repair " + std::to_string(round) + ": " : "";
+        for (auto& s : st.stages) stages.push_back({prefix + s.name, s.seconds, s.points, s.peak_rss_kb});
+        seconds += st.seconds;
+        if (round == 0 || rank(res) < rank(best)) best = std::move(res), best.stats.kept_round = round;
+        // Another round only while the failures shrink: refinement that does not help is cost.
+        const bool again = o.check && !best.ok() && round < kRepairRounds && failures < last_failures;
+        last_failures = failures;
+        if (!again) {
+            best.stats.repair_rounds = round;
+            break;
         }
-        return res;
     }
+    best.stats.stages = std::move(stages);
+    best.stats.seconds = seconds;
+    return best;
 }
 
 } // namespace

@@ -43,7 +43,8 @@ struct OffsetStats {
     bool checked = false, check_passed = false;
     double check_deviation = 0, check_output_deviation = 0, check_reference_deviation = 0;
     double check_where[3] = {0, 0, 0};
-    size_t crossing_pairs = 0, inside_shells_dropped = 0, repair_rounds = 0, reference_points = 0;
+    size_t crossing_pairs = 0, inside_shells_dropped = 0, reference_points = 0;
+    size_t repair_rounds = 0, kept_round = 0; // rounds after the first; the one whose mesh was kept
     double seconds = 0;
 
     std::string json() const;
@@ -67,7 +68,9 @@ struct Refinement {
 struct CloudResult {
     OrientedCloud cloud; // decimated, with normals and crease tags
     OffsetStats stats;
-    std::vector<glm::dvec3> reference; // points of the true offset: valid dense samples, crease points
+    // Points of the true offset (valid dense samples, crease points) and their outward normals,
+    // for the check; empty unless OffsetOptions::check.
+    std::vector<glm::dvec3> reference, reference_normal;
     std::vector<double> face_spacing, edge_spacing, vertex_spacing; // what was used, world units
     SheetCloud sheets;   // its cloud only with sheets_only (make_sheet_cloud)
 };

@@ -221,6 +221,36 @@ Mesh washer(double outer, double inner, double height, int segments)
     return m;
 }
 
+Mesh torus_knot(int p, int q, double tube, int nu, int nv)
+{
+    // The (p, q) knot on the torus of radii 0.5 and 0.2; the cross-section frame is the torus
+    // normal there (perpendicular to the curve, which lies on the torus) and its cross product
+    // with the tangent: periodic, so the tube closes without a twist.
+    const double big = 0.5, small = 0.2;
+    auto curve = [&](double s) {
+        const double rr = big + small * std::cos(q * s);
+        return glm::dvec3(rr * std::cos(p * s), rr * std::sin(p * s), small * std::sin(q * s));
+    };
+    Mesh m;
+    for (int i = 0; i < nu; ++i) {
+        const double s = 2 * kPi * i / nu, h = 1e-6;
+        const glm::dvec3 c = curve(s), tangent = glm::normalize(curve(s + h) - curve(s - h));
+        const glm::dvec3 n = glm::normalize(glm::dvec3(std::cos(q * s) * std::cos(p * s), std::cos(q * s) * std::sin(p * s), std::sin(q * s)));
+        const glm::dvec3 b = glm::cross(tangent, n);
+        for (int j = 0; j < nv; ++j) {
+            const double v = 2 * kPi * j / nv;
+            m.positions.push_back(c + tube * (std::cos(v) * n + std::sin(v) * b));
+        }
+    }
+    auto id = [&](int i, int j) { return uint32_t((i % nu) * nv + (j % nv)); };
+    for (int i = 0; i < nu; ++i)
+        for (int j = 0; j < nv; ++j) { // v turns from n to b, anticlockwise about the tangent: this order faces out
+            m.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i + 1, j)});
+            m.triangles.push_back({id(i, j), id(i, j + 1), id(i + 1, j + 1)});
+        }
+    return m;
+}
+
 Mesh cube_fans(int k)
 {
     // Integer lattice coordinates keep shared edge points bit-identical on both faces; the
@@ -264,7 +294,7 @@ Mesh cube_nonuniform()
 std::vector<std::string> names()
 {
     return {"cube", "box-with-hole", "l-block", "staircase", "slot", "slot-narrow", "two-cubes", "box-with-cavity",
-            "cylinder", "icosphere", "torus", "washer", "cube-fans", "cube-nonuniform"};
+            "cylinder", "icosphere", "torus", "washer", "cube-fans", "cube-nonuniform", "torus-knot"};
 }
 
 Mesh by_name(const std::string& name)
@@ -285,6 +315,7 @@ Mesh by_name(const std::string& name)
     if (name == "washer") return washer();
     if (name == "cube-fans") return cube_fans();
     if (name == "cube-nonuniform") return cube_nonuniform();
+    if (name == "torus-knot") return torus_knot();
     throw InputError(ExitCode::usage, "unknown shape '" + name + "'");
 }
 

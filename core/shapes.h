@@ -22,6 +22,8 @@ Mesh icosphere(int subdivisions = 3, double radius = 0.5);
 Mesh torus(double major = 0.5, double minor = 0.2, int nu = 48, int nv = 24);
 //! Ring of outer radius `outer`, inner (concave) radius `inner`, height h, n segments, axis z.
 Mesh washer(double outer = 0.5, double inner = 0.2, double height = 0.3, int segments = 64);
+//! Tube of radius `tube` around the (p, q) torus knot on the torus of radii 0.5 and 0.2.
+Mesh torus_knot(int p = 2, int q = 3, double tube = 0.06, int nu = 192, int nv = 16);
 Mesh cube_fans(int k = 16);                   // unit cube, each face a fan of long thin triangles
 Mesh cube_nonuniform();                       // unit cube, triangle sizes over three decades
 

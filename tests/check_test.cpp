@@ -158,6 +158,14 @@ TEST(CheckOffset, PassesAGoodOffsetAndAgreesWithTheStats)
     EXPECT_GT(c.cloud.reference.size(), c.offset.mesh.num_vertices());
 }
 
+TEST(CheckOffset, AnEmptyMeshMissesEveryReferencePoint)
+{
+    const CubeOffset c;
+    const CheckResult r = c.check(Mesh{});
+    EXPECT_FALSE(r.passed(c.options.tolerance));
+    EXPECT_EQ(r.failures.size(), c.cloud.reference.size());
+}
+
 TEST(CheckOffset, FindsAVertexMovedByThreeTolerances)
 {
     const CubeOffset c;

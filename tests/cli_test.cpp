@@ -100,6 +100,23 @@ TEST_F(CliBadInput, NanInTextIsReported)
     EXPECT_EQ(lines(r.err), 1);
 }
 
+TEST_F(CliBadInput, AnOffsetThatMissesItsToleranceIsNotWritten)
+{
+    // A spacing far too coarse for the tolerance, which three repair rounds cannot make up for.
+    const std::string args = "offset " + p("cube.off") + " " + p("out.ply") + " -d 0.1 -t 1e-5 --resolution 0.05";
+    expect_failure(args, ExitCode::defective_result);
+    const test::CliRun r = test::run_cli(args);
+    EXPECT_NE(r.err.find("misses its tolerance"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("deviation"), std::string::npos) << r.err;
+    const test::CliRun kept = test::run_cli(args + " --keep-defective");
+    EXPECT_EQ(kept.exit_code, int(ExitCode::defective_result)) << kept.err;
+    EXPECT_TRUE(std::filesystem::exists(p("out.ply")));
+    std::filesystem::remove(p("out.ply"));
+    const test::CliRun unchecked = test::run_cli(args + " --no-check");
+    EXPECT_EQ(unchecked.exit_code, 0) << unchecked.err;
+    EXPECT_NE(unchecked.err.find("not checked"), std::string::npos) << unchecked.err;
+}
+
 TEST(Cli, HelpListsSubcommandsAndExitCodes)
 {
     const test::CliRun r = test::run_cli("--help");
@@ -107,7 +124,7 @@ TEST(Cli, HelpListsSubcommandsAndExitCodes)
     for (const char* word : {"info", "offset", "Exit codes", "input is open"})
         EXPECT_NE(r.out.find(word), std::string::npos) << word;
     const test::CliRun o = test::run_cli("offset --help");
-    for (const char* word : {"--distance", "--tolerance", "--seed", "--stats", "--no-prefilter", "--threads"})
+    for (const char* word : {"--distance", "--tolerance", "--seed", "--stats", "--no-prefilter", "--threads", "--no-check"})
         EXPECT_NE(o.out.find(word), std::string::npos) << word;
 }
 

@@ -210,9 +210,9 @@ void require_result(const OffsetResult& r, double distance, const char* what_opt
     } else {
         char line[320];
         std::snprintf(line, sizeof line,
-                      "result misses its tolerance after %zu repair rounds: deviation %.3g = %.2f t at (%.6g, %.6g, %.6g), "
+                      "result misses its tolerance after %zu repair round%s: deviation %.3g = %.2f t at (%.6g, %.6g, %.6g), "
                       "%zu crossing triangle pairs",
-                      st.repair_rounds, st.check_deviation, st.check_deviation / st.tolerance, st.check_where[0],
+                      st.repair_rounds, st.repair_rounds == 1 ? "" : "s", st.check_deviation, st.check_deviation / st.tolerance, st.check_where[0],
                       st.check_where[1], st.check_where[2], st.crossing_pairs);
         what = line;
     }
@@ -244,7 +244,8 @@ int run_offset(const Args& a, bool sheet = false)
         if (r.stats.checked) {
             char c[96];
             std::snprintf(c, sizeof c, "checked: within %.2f t%s", r.stats.check_deviation / r.stats.tolerance,
-                          r.stats.repair_rounds ? (", after " + std::to_string(r.stats.repair_rounds) + " repair rounds").c_str() : "");
+                          r.stats.kept_round ? (", repaired in " + std::to_string(r.stats.kept_round) + " round" +
+                                                (r.stats.kept_round == 1 ? "" : "s")).c_str() : "");
             checked = c;
         }
         std::fprintf(stderr, "meshoffset: wrote %s (%zu triangles, %zu component%s, %s, %.2f s)\n", a.output.c_str(),

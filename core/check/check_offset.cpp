@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <numeric>
-#include <cstdio>
 
 #include <glm/geometric.hpp>
 
@@ -87,7 +86,6 @@ CheckResult check_offset(const Mesh& input, const TriangleGrid& grid, const Mesh
         if (dev[i] > t) r.failures.push_back(at[i]);
     }
 
-    fprintf(stderr, "T out %.3f\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     // Inside the solid: a component whose points all keep their distance to M near d never
     // crosses M, so it lies wholly inside or wholly outside; a few of its vertices decide.
     r.component_of = components_of(m, r.components);
@@ -110,9 +108,12 @@ CheckResult check_offset(const Mesh& input, const TriangleGrid& grid, const Mesh
     for (uint32_t c = 0; c < r.components; ++c)
         if (inside[c]) r.inside_components.push_back(c);
 
-    fprintf(stderr, "T inside %.3f\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     // Reference side: every point of the true offset within t of the mesh.
-    if (o.reference && !o.reference->empty() && nt > 0) {
+    if (o.reference && !o.reference->empty() && nt == 0) {
+        // Nothing where the offset is: every reference point is missing.
+        r.reference_deviation = 4 * d, r.reference_where = o.reference->front();
+        r.failures.insert(r.failures.end(), o.reference->begin(), o.reference->end());
+    } else if (o.reference && !o.reference->empty()) {
         double mean_edge = 0;
         for (const auto& tri : m.triangles) mean_edge += glm::length(m.positions[tri[1]] - m.positions[tri[0]]);
         mean_edge /= double(nt);
@@ -124,6 +125,7 @@ CheckResult check_offset(const Mesh& input, const TriangleGrid& grid, const Mesh
                 // Within t is all that is asked (one triangle found ends the search); how far
                 // only where it is not.
                 if (out_grid.any_closer(ref[i], t)) continue;
+                if (o.reference_normal && grid.any_closer(ref[i] + t * (*o.reference_normal)[i], d)) continue;
                 double d2 = INFINITY;
                 for (double reach = 4 * t; !std::isfinite(d2) && reach < 4 * d; reach *= 4)
                     d2 = out_grid.distance2_within(ref[i], reach);
@@ -136,7 +138,6 @@ CheckResult check_offset(const Mesh& input, const TriangleGrid& grid, const Mesh
         }
     }
 
-    fprintf(stderr, "T ref %.3f\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     const auto pairs = crossing_pairs(m);
     r.crossing_pairs = pairs.size();
     for (const auto& [i, j] : pairs)

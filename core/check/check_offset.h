@@ -5,6 +5,7 @@
 //    outside the solid (a closed shell inside the solid is no part of the offset);
 //  - every reference point (points of the true offset: the pipeline's valid dense samples and
 //    crease points) lies within t of the mesh, so a capped tube or a patched-over region fails;
+//    features of the offset thinner than t (a slit, a tube) may be closed over;
 //  - no two triangles cross (exact predicates).
 
 #include <cstdint>
@@ -22,6 +23,10 @@ struct CheckOptions {
     //! offset_mesh): the solid is where M's winding number is > -1/2, not >= 1/2.
     bool complement = false;
     const std::vector<glm::dvec3>* reference = nullptr; // may be null: that side is skipped
+    //! Outward normals of the reference points. A point farther than t from the mesh is a
+    //! failure only where the offset solid does not come back within t in front of it
+    //! (dist(p + t n, M) >= d): a slit or tube of the offset narrower than t may be closed.
+    const std::vector<glm::dvec3>* reference_normal = nullptr;
 };
 
 struct CheckResult {
