@@ -61,8 +61,17 @@ TEST_P(PrefilterShape, NoFalsePositivesAtTwoDistances)
     }
 }
 
+//! The shapes that probe the prefilter's rule; the knotted tube is there for the output check
+//! (thin_features_test) and would add two minutes on lavapipe without a case the others lack.
+std::vector<std::string> prefilter_shapes()
+{
+    std::vector<std::string> names = shapes::names();
+    std::erase(names, "torus-knot");
+    return names;
+}
+
 INSTANTIATE_TEST_SUITE_P(Shapes, PrefilterShape,
-                         ::testing::Combine(::testing::ValuesIn(shapes::names()), ::testing::Values("cpu", "vulkan")),
+                         ::testing::Combine(::testing::ValuesIn(prefilter_shapes()), ::testing::Values("cpu", "vulkan")),
                          [](const auto& param_info) {
                              std::string n = std::get<0>(param_info.param) + "_" + std::get<1>(param_info.param);
                              for (auto& c : n) if (c == '-') c = '_';

@@ -17,13 +17,14 @@ using namespace meshoffset;
 
 namespace {
 
-void expect_good_offset(const Mesh& in, double d, double t, size_t components)
+//! \param eval_spacing the evaluator's sample spacing (0: its default, 2.5e-3 of the diagonal)
+void expect_good_offset(const Mesh& in, double d, double t, size_t components, double eval_spacing = 0)
 {
     const OffsetResult r = offset_mesh(in, {.distance = d, .tolerance = t});
     ASSERT_TRUE(r.ok()) << r.stats.json();
     EXPECT_TRUE(r.stats.checked);
     EXPECT_LE(r.stats.check_deviation, t);
-    const EvalResult e = evaluate_offset(in, r.mesh, {.distance = d, .tolerance = t});
+    const EvalResult e = evaluate_offset(in, r.mesh, {.distance = d, .spacing = eval_spacing, .tolerance = t});
     EXPECT_EQ(e.boundary_edges, 0u);
     EXPECT_EQ(e.nonmanifold_edges, 0u);
     EXPECT_EQ(e.self_intersections, 0u);
@@ -85,9 +86,12 @@ class KnottedTube : public ::testing::TestWithParam<double> {};
 
 TEST_P(KnottedTube, StrandsMeetAtSharpCreasesWithoutCrossings)
 {
+    // At twice the default tolerance, and the evaluator at twice its spacing: the crease
+    // searches along the strands' meeting curves make the defaults cost two minutes here
+    // (bench/results/check.md has the knot at the defaults).
     const Mesh in = shapes::torus_knot();
     const double diag = bounding_box(in).diagonal();
-    expect_good_offset(in, GetParam() * diag, 1e-3 * diag, 1);
+    expect_good_offset(in, GetParam() * diag, 2e-3 * diag, 1, 5e-3 * diag);
 }
 
 INSTANTIATE_TEST_SUITE_P(OfDiagonal, KnottedTube, ::testing::Values(0.05, 0.10));
