@@ -20,11 +20,13 @@ add_library(meshoffset_core STATIC
     ball_pivot_interior.cpp
     patch_holes.cpp
     two_sided.cpp
+    solid.cpp
     pipeline.cpp
     write_cloud.cpp
     evaluate.cpp
     geom/predicates.cpp
     geom/winding.cpp
+    geom/fast_winding.cpp
     check/crossing_pairs.cpp
     check/check_offset.cpp
 )

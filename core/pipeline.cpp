@@ -17,6 +17,7 @@
 #include "patch_holes.h"
 #include "poisson_decimate.h"
 #include "sample_surface.h"
+#include "solid.h"
 #include "spacing.h"
 #include "trim_exact.h"
 #include "trim_points.h"
@@ -87,7 +88,8 @@ std::string OffsetStats::json() const
       << ",\n  \"finest_spacing\": " << finest_spacing << ",\n  \"dense_points\": " << dense_points
       << ",\n  \"valid_points\": " << valid_points << ",\n  \"near_points\": " << near_points
       << ",\n  \"crease_points\": " << crease_points << ",\n  \"dropped_opposed\": " << dropped_opposed
-      << ",\n  \"cloud_points\": " << cloud_points << ",\n  \"prefilter\": \"" << prefilter
+      << ",\n  \"solid_faces_off\": " << solid_faces_off << ",\n  \"solid_faces_crossed\": " << solid_faces_crossed
+      << ",\n  \"inside_points\": " << inside_points << ",\n  \"cloud_points\": " << cloud_points << ",\n  \"prefilter\": \"" << prefilter
       << "\",\n  \"prefilter_valid\": " << prefilter_valid << ",\n  \"triangles\": " << triangles
       << ",\n  \"failed_edges\": " << failed_edges << ",\n  \"holes_patched\": " << holes_patched
       << ",\n  \"largest_hole\": " << largest_hole << ",\n  \"patch_splits\": " << patch_splits << ",\n  \"vertices_split\": " << vertices_split << ",\n  \"boundary_edges\": " << boundary_edges
@@ -119,7 +121,7 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
         // the inward offset solid.
         OffsetOptions outward = o;
         outward.distance = -o.distance;
-        CloudResult r = make_offset_cloud(reversed(mesh), outward, hooks, false);
+        CloudResult r = make_offset_cloud(reversed(mesh), outward, hooks, false, {}, true);
         for (auto& n : r.cloud.normal) n = -n;
         r.stats.distance = o.distance;
         return r;
@@ -128,7 +130,7 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
 }
 
 CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Hooks& hooks, bool sheets_only,
-                              const Refinement& refine)
+                              const Refinement& refine, bool complement)
 {
     CloudResult res;
     OffsetStats& st = res.stats;
@@ -192,10 +194,20 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
 
     timer.begin("exact trim");
     const TriangleGrid grid(mesh, s.distance);
-    const TrimResult trim = trim_exact(grid, cloud, surely,
-                                       {.distance = s.distance, .slack = s.trim_slack, .search = s.final, .gather = gather});
+    TrimResult trim = trim_exact(grid, cloud, surely,
+                                 {.distance = s.distance, .slack = s.trim_slack, .search = s.final, .gather = gather});
+    // Valid by distance is not enough where shells overlap or nest: outside the solid too.
+    const Solid solid(mesh, topo, {.complement = complement});
+    st.solid_faces_off = solid.faces_off, st.solid_faces_crossed = solid.faces_crossed;
+    st.inside_points = keep_outside(solid, cloud.position, cloud.sheet, trim.valid);
+    if (st.inside_points) {
+        for (size_t i = 0; i < trim.valid.size(); ++i)
+            if (!trim.valid[i] && trim.state[i] == TrimState::valid) trim.state[i] = TrimState::deep;
+        trim.valid_count -= st.inside_points;
+    }
     st.valid_points = trim.valid_count, st.near_points = trim.near_count;
-    timer.end(trim.valid_count, std::to_string(trim.valid_count) + " valid points");
+    timer.end(trim.valid_count, std::to_string(trim.valid_count) + " valid points" +
+                                    (st.inside_points ? ", " + std::to_string(st.inside_points) + " inside the solid" : ""));
 
     timer.begin("trim-boundary points");
     const TrimPointResult creases =
@@ -210,6 +222,20 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
     crease_points.sheet.insert(crease_points.sheet.end(), corners.sheet.begin(), corners.sheet.end());
     crease_points.meet_sum.insert(crease_points.meet_sum.end(), corners.meet_sum.begin(), corners.meet_sum.end());
     crease_points.meet_count.insert(crease_points.meet_count.end(), corners.meet_count.begin(), corners.meet_count.end());
+    if (!solid.trivial()) {
+        std::vector<uint8_t> keep(crease_points.size(), 1);
+        keep_outside(solid, crease_points.position, crease_points.sheet, keep);
+        size_t at = 0;
+        for (size_t i = 0; i < keep.size(); ++i)
+            if (keep[i]) {
+                crease_points.position[at] = crease_points.position[i], crease_points.sheet[at] = crease_points.sheet[i];
+                if (crease_points.meet_sum.size() == keep.size())
+                    crease_points.meet_sum[at] = crease_points.meet_sum[i], crease_points.meet_count[at] = crease_points.meet_count[i];
+                ++at;
+            }
+        crease_points.position.resize(at), crease_points.sheet.resize(at);
+        if (crease_points.meet_sum.size() == keep.size()) crease_points.meet_sum.resize(at), crease_points.meet_count.resize(at);
+    }
     timer.end(crease_points.size(), std::to_string(creases.points.size()) + " crease points, " +
                                         std::to_string(corners.size()) + " at corners");
 
@@ -356,7 +382,7 @@ OffsetResult offset_outward(const Mesh& mesh, const OffsetOptions& o, const Hook
     OffsetResult best;
     const TriangleGrid grid(mesh, o.distance);
     for (size_t round = 0;; ++round) {
-        CloudResult cloud = make_offset_cloud(mesh, o, hooks, false, refine);
+        CloudResult cloud = make_offset_cloud(mesh, o, hooks, false, refine, complement);
         OffsetResult res = triangulate(cloud, grid, hooks);
         OffsetStats& st = res.stats;
         size_t failures = 0;

@@ -35,6 +35,9 @@ struct OffsetStats {
     double finest_spacing = 0;
     size_t dense_points = 0, valid_points = 0, near_points = 0, crease_points = 0, cloud_points = 0;
     size_t dropped_opposed = 0, prefilter_valid = 0;
+    // The solid (solid.h): input faces off its boundary, faces crossed by others, and points
+    // valid by distance that lie inside it.
+    size_t solid_faces_off = 0, solid_faces_crossed = 0, inside_points = 0;
     std::string prefilter; // what ran, or why none did
     size_t triangles = 0, failed_edges = 0, holes_patched = 0, largest_hole = 0, patch_splits = 0, vertices_split = 0, components = 0;
     size_t boundary_edges = 0, nonmanifold_edges = 0, nonmanifold_vertices = 0;
@@ -96,8 +99,9 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& options, co
 
 //! make_offset_cloud() for a positive distance, or with \p sheets_only the stages up to the
 //! offset sheets.
+//! \param complement the mesh is given reversed, as the boundary of a part's complement (solid.h)
 CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& options, const Hooks& hooks, bool sheets_only,
-                              const Refinement& refine = {});
+                              const Refinement& refine = {}, bool complement = false);
 
 //! The whole offset: cloud, interior ball pivoting, hole patching, checks.
 OffsetResult offset_mesh(const Mesh& mesh, const OffsetOptions& options, const Hooks& hooks = {});

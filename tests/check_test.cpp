@@ -12,6 +12,7 @@
 #include "check/check_offset.h"
 #include "check/crossing_pairs.h"
 #include "geom/predicates.h"
+#include "geom/fast_winding.h"
 #include "geom/winding.h"
 #include "index/triangle_grid.h"
 #include "pipeline.h"
@@ -129,6 +130,29 @@ TEST(WindingNumber, InsideOutsideAndNestedShells)
     open.triangles.pop_back();
     open.triangles.pop_back();
     EXPECT_NEAR(winding_number(open, {0.5, 0.5, 0.5}), 5.0 / 6.0, 1e-12);
+}
+
+TEST(FastWinding, AgreesWithTheExactSum)
+{
+    // A finely tessellated torus and a nested pair of boxes, queried all over their boxes.
+    Mesh nested = shapes::box({0, 0, 0}, {1, 1, 1});
+    const Mesh inner = shapes::torus(0.25, 0.1, 96, 48);
+    const uint32_t base = uint32_t(nested.positions.size());
+    for (const auto& p : inner.positions) nested.positions.push_back(p + glm::dvec3(0.5, 0.5, 0.5));
+    for (auto t : inner.triangles) nested.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+    const FastWinding fast(nested);
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(-0.2, 1.2);
+    double worst = 0;
+    int twos = 0;
+    for (int n = 0; n < 4000; ++n) {
+        const glm::dvec3 q(u(rng), u(rng), u(rng));
+        const double exact = winding_number(nested, q), approx = fast(q);
+        worst = std::max(worst, std::abs(exact - approx));
+        twos += exact > 1.5;
+    }
+    EXPECT_LT(worst, 0.04); // measured 0.025; the inside test asks for better than 0.5
+    EXPECT_GT(twos, 10); // inside both shells
 }
 
 //! A good offset of the unit cube, the grid over the cube and the check's reference points.

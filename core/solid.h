@@ -1,0 +1,58 @@
+#pragma once
+// The solid S a mesh bounds (DESIGN.md "solid"): the points where its generalized winding number
+// is at least 1/2. The ordinary inside of a clean closed mesh; the union of overlapping or
+// nested shells; blind to cracks and small holes. A sheet point valid by distance (at least
+// d - slack from M) is on the offset only if it is also outside S.
+//
+// Cost: a sheet point p = s + d n valid by distance is outside S whenever its base s lies on the
+// boundary of S on the side n points to (else the segment from s to p would cross that boundary
+// closer than d to p). So each face is classified once, by the winding number just in front of
+// and just behind its centroid; only faces that another face crosses, and the cylinders and
+// spheres around edges and vertices that touch such faces or faces off the boundary, need a
+// winding number at each point.
+
+#include <cstdint>
+#include <vector>
+
+#include "geom/fast_winding.h"
+#include "types/clouds.h"
+#include "types/mesh.h"
+#include "types/topology.h"
+
+namespace meshoffset {
+
+enum class OnBoundary : uint8_t {
+    yes = 0,     // its sheet points that are valid by distance are outside S
+    no = 1,      // inside S, or a wall between two parts of it (a shell within another)
+    unsure = 2,  // crossed by another face, or next to one: ask each point
+};
+
+struct SolidOptions {
+    //! The mesh is given reversed, as the boundary of the complement of a part (an inward
+    //! offset): the solid is where its winding number is > -1/2.
+    bool complement = false;
+};
+
+class Solid {
+public:
+    Solid(const Mesh& mesh, const MeshTopology& topo, const SolidOptions& options = {});
+
+    bool inside(const glm::dvec3& p) const;
+    //! How the sheet of \p ref relates to the boundary of S.
+    OnBoundary sheet(SheetRef ref) const;
+    //! Counts for the stats: faces off the boundary, faces crossed by others.
+    size_t faces_off = 0, faces_crossed = 0;
+    //! True when every face is on the boundary and none is crossed: nothing to ask per point.
+    bool trivial() const { return faces_off == 0 && faces_crossed == 0; }
+
+private:
+    FastWinding winding_;
+    bool complement_;
+    std::vector<OnBoundary> face_, edge_, vertex_;
+};
+
+//! Clears the \p valid bits of points inside S (and counts what it cleared).
+size_t keep_outside(const Solid& solid, const std::vector<glm::dvec3>& position, const std::vector<SheetRef>& sheet,
+                    std::vector<uint8_t>& valid);
+
+} // namespace meshoffset
