@@ -15,6 +15,7 @@
 #include "parallel.h"
 #include "random.h"
 #include "sample_surface.h"
+#include "solid.h"
 #include "spacing.h"
 #include "trim_exact.h"
 #include "trim_points.h"
@@ -79,16 +80,29 @@ size_t count_self_intersections(const Mesh& m)
     return n;
 }
 
+namespace {
+
+EvalResult evaluate_outward(const Mesh& input, const Mesh& offset, const EvalOptions& o, bool complement);
+
+} // namespace
+
 EvalResult evaluate_offset(const Mesh& input, const Mesh& offset, const EvalOptions& o)
 {
     if (o.distance < 0) {
         // The reference of an inward offset is the outward one of the complement (pipeline.cpp).
         EvalOptions outward = o;
         outward.distance = -o.distance;
-        EvalResult r = evaluate_offset(reversed(input), reversed(offset), outward);
+        EvalResult r = evaluate_outward(reversed(input), reversed(offset), outward, true);
         r.volume = -r.volume;
         return r;
     }
+    return evaluate_outward(input, offset, o, false);
+}
+
+namespace {
+
+EvalResult evaluate_outward(const Mesh& input, const Mesh& offset, const EvalOptions& o, bool complement)
+{
     EvalResult r;
     r.diagonal = bounding_box(input).diagonal();
     const double d = o.distance;
@@ -144,14 +158,20 @@ EvalResult evaluate_offset(const Mesh& input, const Mesh& offset, const EvalOpti
     // of a slit thinner than any tolerance.
     const double t = o.tolerance > 0 ? o.tolerance : 1e-3 * r.diagonal;
     const double gather = kGatherOfTolerance * t;
-    const TrimResult trim = trim_exact(in_grid, sheets, {}, {.distance = d, .slack = slack, .search = 2 * s, .gather = gather});
+    TrimResult trim = trim_exact(in_grid, sheets, {}, {.distance = d, .slack = slack, .search = 2 * s, .gather = gather});
+    // The same solid as the pipeline's: outside the winding number's, not only far from M.
+    const Solid solid(input, in_topo, {.complement = complement});
+    keep_outside(solid, sheets.position, sheets.sheet, trim.valid);
     const TrimPointResult creases = find_trim_points(input, in_topo, in_grid, sheets, trim,
                                                      {.distance = d, .slack = slack, .search = 2 * s,
                                                       .precision = kReferencePrecision * s, .gather = gather});
     // Only real creases count for the crease error: where distinct sheets meet.
     std::vector<glm::dvec3> crease_ref;
-    for (const auto& p : creases.points.position) {
-        if (meeting_normals(in_grid, p, d + 1e-6 * d).size() >= 2) crease_ref.push_back(p);
+    std::vector<uint8_t> crease_outside(creases.points.size(), 1);
+    keep_outside(solid, creases.points.position, creases.points.sheet, crease_outside);
+    for (size_t i = 0; i < creases.points.size(); ++i) {
+        const glm::dvec3& p = creases.points.position[i];
+        if (crease_outside[i] && meeting_normals(in_grid, p, d + 1e-6 * d).size() >= 2) crease_ref.push_back(p);
     }
     r.crease_samples = crease_ref.size();
     std::vector<glm::dvec3> ref;
@@ -189,7 +209,8 @@ EvalResult evaluate_offset(const Mesh& input, const Mesh& offset, const EvalOpti
     // fans of nearly coplanar faces (the double torus's non-planar polygons) leave whole regions
     // without a sample, each point a hair (7e-8) inside a neighbour's sheet.
     {
-        const TrimResult loose = trim_exact(in_grid, sheets, {}, {.distance = d, .slack = kTrimSlackOfTolerance * t, .search = 2 * s, .gather = gather});
+        TrimResult loose = trim_exact(in_grid, sheets, {}, {.distance = d, .slack = kTrimSlackOfTolerance * t, .search = 2 * s, .gather = gather});
+        keep_outside(solid, sheets.position, sheets.sheet, loose.valid);
         std::vector<glm::dvec3> all = crease_ref;
         for (size_t i = 0; i < sheets.size(); ++i)
             if (loose.valid[i]) all.push_back(sheets.position[i]);
@@ -210,6 +231,8 @@ EvalResult evaluate_offset(const Mesh& input, const Mesh& offset, const EvalOpti
     if (r.crease_error > r.true_to_out) r.true_to_out = r.crease_error, r.worst_reference = crease_where;
     return r;
 }
+
+} // namespace
 
 std::string EvalResult::json() const
 {
