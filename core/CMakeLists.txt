@@ -21,6 +21,7 @@ add_library(meshoffset_core STATIC
     patch_holes.cpp
     two_sided.cpp
     solid.cpp
+    repair_input.cpp
     pipeline.cpp
     write_cloud.cpp
     evaluate.cpp

@@ -37,6 +37,31 @@ void orthonormal_frame(const glm::dvec3& n, glm::dvec3& e1, glm::dvec3& e2)
     e2 = glm::cross(n, e1);
 }
 
+//! Vertices whose faces do not form one fan, or that end a full-cylinder edge.
+std::vector<uint8_t> generous_vertices(const Mesh& mesh, const MeshTopology& topo, const std::vector<uint8_t>& full_edge)
+{
+    std::vector<uint8_t> full(mesh.positions.size(), 0);
+    for (size_t e = 0; e < topo.edges.size(); ++e)
+        if (full_edge[e]) full[topo.edges[e].v[0]] = full[topo.edges[e].v[1]] = 1;
+    std::vector<uint32_t> fan, queue;
+    for (uint32_t v = 0; v < mesh.positions.size(); ++v) {
+        const uint32_t b = topo.vertex_offsets[v], e = topo.vertex_offsets[v + 1];
+        if (full[v] || e - b < 2) continue;
+        // Walk the fan from the first face across the two-face edges at v.
+        queue.assign(1, topo.vertex_faces[b]);
+        for (size_t q = 0; q < queue.size(); ++q)
+            for (uint32_t ed : topo.face_edges[queue[q]]) {
+                if (ed == kNone) continue;
+                const auto& edge = topo.edges[ed];
+                if (edge.face_count != 2 || (edge.v[0] != v && edge.v[1] != v)) continue;
+                for (uint32_t g : edge.faces)
+                    if (std::find(queue.begin(), queue.end(), g) == queue.end()) queue.push_back(g);
+            }
+        full[v] = queue.size() < e - b;
+    }
+    return full;
+}
+
 } // namespace
 
 std::vector<glm::dvec3> face_normals(const Mesh& mesh)
@@ -91,7 +116,13 @@ SheetResult make_offset_sheets(const Mesh& mesh, const MeshTopology& topo, const
     auto edge_step = [&](uint32_t e) { return o.edge_spacing ? std::min(step, (*o.edge_spacing)[e] / d) : step; };
     auto vertex_step = [&](uint32_t v) { return o.vertex_spacing ? std::min(step, (*o.vertex_spacing)[v] / d) : step; };
     const auto normals = face_normals(mesh);
-    const auto convex = convex_edges(mesh, topo, normals);
+    // Where the surface is not a disk (boundary and non-manifold edges, vertices with several
+    // fans) the offset's pieces are not known from the faces around: full cylinders and spheres
+    // there, and the trim (with the winding-number solid) keeps what is on the offset.
+    std::vector<uint8_t> convex = convex_edges(mesh, topo, normals), full_edge(topo.edges.size(), 0);
+    for (size_t e = 0; e < topo.edges.size(); ++e)
+        if (topo.edges[e].face_count != 2) full_edge[e] = convex[e] = 1;
+    const std::vector<uint8_t> full_vertex = generous_vertices(mesh, topo, full_edge);
 
     std::vector<Arc> arcs(topo.edges.size());
     SheetResult res;
@@ -99,6 +130,13 @@ SheetResult make_offset_sheets(const Mesh& mesh, const MeshTopology& topo, const
         if (!convex[e]) continue;
         ++res.convex_edges;
         const auto& ed = topo.edges[e];
+        if (full_edge[e]) {
+            const glm::dvec3 dir = glm::normalize(mesh.positions[ed.v[1]] - mesh.positions[ed.v[0]]);
+            glm::dvec3 u, w;
+            orthonormal_frame(dir, u, w);
+            arcs[e] = {u, w, 2 * std::numbers::pi};
+            continue;
+        }
         const glm::dvec3 n0 = normals[ed.faces[0]], n1 = normals[ed.faces[1]];
         Arc& arc = arcs[e];
         arc.u = n0;
@@ -118,9 +156,16 @@ SheetResult make_offset_sheets(const Mesh& mesh, const MeshTopology& topo, const
     std::vector<uint8_t> convex_vertex(mesh.positions.size(), 0);
     for (const auto& ed : topo.edges)
         if (convex[&ed - topo.edges.data()]) convex_vertex[ed.v[0]] = convex_vertex[ed.v[1]] = 1;
+    for (uint32_t v = 0; v < mesh.positions.size(); ++v) convex_vertex[v] |= full_vertex[v];
     for (uint32_t v = 0; v < mesh.positions.size(); ++v) {
         if (!convex_vertex[v]) continue;
         ++res.convex_vertices;
+        if (full_vertex[v]) {
+            Cap& cap = caps[v];
+            cap.axis = glm::dvec3(0, 0, 1), cap.angle = std::numbers::pi;
+            orthonormal_frame(cap.axis, cap.e1, cap.e2);
+            continue;
+        }
         glm::dvec3 m(0);
         for (uint32_t k = topo.vertex_offsets[v]; k < topo.vertex_offsets[v + 1]; ++k) m += normals[topo.vertex_faces[k]];
         Cap& cap = caps[v];

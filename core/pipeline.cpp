@@ -37,10 +37,11 @@ constexpr double kThinHoleOfTolerance = 0.5;
 // The last ball-pivoting pass uses this multiple of the first radius.
 constexpr double kLastBallOfFirst = 2;
 // Repair: rounds of refinement after a failed check, each halving the spacing of the input
-// faces whose sheets come within d + kRepairReachOfSpacing r of a failure.
+// faces whose sheets come within d + kRepairReachOfSpacing r of a failure, while the count of
+// failing places at least halves.
 constexpr size_t kRepairRounds = 3;
 constexpr double kRepairShrink = 0.5;
-constexpr double kRepairReachOfSpacing = 2;
+constexpr double kRepairReachOfSpacing = 1;
 constexpr double kUnlimited = 1e300;
 
 size_t peak_rss_kb()
@@ -334,7 +335,7 @@ bool record_check(const CheckResult& c, double tolerance, OffsetStats& st)
 }
 
 //! Spacing caps for the next round: the input faces whose sheets can reach a failure (within
-//! d plus a few spacings of it), with their edges and vertices, get kRepairShrink of the
+//! d plus kRepairReachOfSpacing r of it), with their edges and vertices, get kRepairShrink of the
 //! spacing they had. The deviation of a chord goes with the square of its length, and a
 //! narrow feature needs points across it; the global cost bound does not apply here.
 Refinement refine_at(const Mesh& mesh, const TriangleGrid& grid, const CloudResult& cloud, const std::vector<glm::dvec3>& failures,
@@ -408,15 +409,16 @@ OffsetResult offset_outward(const Mesh& mesh, const OffsetOptions& o, const Hook
             msg << "deviation " << c.deviation() / st.tolerance << " t, " << c.crossing_pairs << " crossing pairs";
             if (!st.check_passed) msg << ", " << failures << " failing places";
             timer.end(failures, msg.str());
-            if (!st.check_passed && round < kRepairRounds && failures < last_failures)
+            if (!st.check_passed && round < kRepairRounds && 2 * failures <= last_failures)
                 refine = refine_at(mesh, grid, cloud, c.failures, st, std::move(refine));
         }
         const std::string prefix = round ? "repair " + std::to_string(round) + ": " : "";
         for (auto& s : st.stages) stages.push_back({prefix + s.name, s.seconds, s.points, s.peak_rss_kb});
         seconds += st.seconds;
         if (round == 0 || rank(res) < rank(best)) best = std::move(res), best.stats.kept_round = round;
-        // Another round only while the failures shrink: refinement that does not help is cost.
-        const bool again = o.check && !best.ok() && round < kRepairRounds && failures < last_failures;
+        // Another round only while the failures at least halve: refinement that does not help
+        // is cost (a round costs a whole offset, and more: its refined regions hold 4x points).
+        const bool again = o.check && !best.ok() && round < kRepairRounds && 2 * failures <= last_failures;
         last_failures = failures;
         if (!again) {
             best.stats.repair_rounds = round;

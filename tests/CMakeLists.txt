@@ -13,6 +13,7 @@ add_executable(meshoffset_tests
     inward_test.cpp
     check_test.cpp
     thin_features_test.cpp
+    real_world_test.cpp
 )
 target_include_directories(meshoffset_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(meshoffset_tests PRIVATE meshoffset_core GTest::gtest_main TBB::tbb)

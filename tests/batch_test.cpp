@@ -60,7 +60,7 @@ TEST(Batch, BadPartsAreRecordedAndTheRestSucceed)
     EXPECT_TRUE(fs::file_size(dir.path("out/l.stl")) > 0);
     EXPECT_NE(summary_line(s, "missing-offset.ply").find("not found"), std::string::npos) << s;
     EXPECT_NE(summary_line(s, "corrupt-offset.ply").find("\"exit_code\": 4"), std::string::npos) << s;
-    EXPECT_NE(summary_line(s, "open-offset.ply").find("boundary edges"), std::string::npos) << s;
+    EXPECT_NE(summary_line(s, "open-offset.ply").find("bounds no solid"), std::string::npos) << s;
     EXPECT_NE(summary_line(s, "zero.ply").find("\"exit_code\": 7"), std::string::npos) << s;
     EXPECT_NE(summary_line(s, "slow.ply").find("time limit of 8 s exceeded"), std::string::npos) << s;
     for (const char* failed : {"missing-offset.ply", "corrupt-offset.ply", "open-offset.ply", "zero.ply", "slow.ply"})

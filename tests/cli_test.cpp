@@ -27,9 +27,8 @@ protected:
     void SetUp() override
     {
         write_mesh(shapes::cube(), dir.path("cube.off"));
-        Mesh open = shapes::cube();
-        open.triangles.pop_back();
-        write_mesh(open, dir.path("open.off"));
+        // An open sheet bounds no solid (a cube missing a face would: its hole is closed).
+        test::write_file(dir.path("open.off"), "OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n");
         test::write_file(dir.path("nonmanifold.off"),
                          "OFF\n5 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n0 0 -1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n3 0 2 3\n");
         test::write_file(dir.path("nan.off"), "OFF\n4 4 0\n0 0 0\n1 0 0\nnan 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3 2\n");

@@ -17,6 +17,7 @@
 
 #include "cli_options.h"
 #include "pipeline.h"
+#include "repair_input.h"
 #include "index/triangle_grid.h"
 #include "render_command.h"
 #include "batch.h"
@@ -48,6 +49,7 @@ struct Args {
     std::string render, view = "iso", size = "1024x768", overlay, reference;
     bool error_map = false;
     std::string wall; // hollow
+    bool strict = false;
 };
 
 void print_warning(const std::string& msg) { std::fprintf(stderr, "meshoffset: warning: %s\n", msg.c_str()); }
@@ -75,6 +77,25 @@ struct Prepared {
     LoadResult in;
     OffsetOptions options;
 };
+
+//! The input as the solid it bounds: a clean closed mesh as it is; anything else repaired and
+//! read generously (one warning per kind of repair), unless it bounds no solid; --strict
+//! refuses all but clean closed 2-manifolds.
+void read_solid(LoadResult& in, const Args& a, bool warn = true)
+{
+    const MeshReport& r = in.report;
+    const bool clean = r.closed() && r.manifold() && r.oriented() && r.degenerate_faces == 0;
+    if (a.strict || r.nonfinite_vertices || r.faces == 0 || clean) {
+        require_closed_manifold(r);
+        return;
+    }
+    const RepairResult rr = repair_input(in.mesh);
+    require_inside(rr);
+    if (warn)
+        for (const std::string& w : rr.warnings()) print_warning(w);
+    in.mesh = rr.mesh;
+    in.report = validate_mesh(in.mesh);
+}
 
 //! --distance and --tolerance as given: parsed before the mesh is loaded, so that a malformed
 //! number is reported first; resolved against the diagonal afterwards.
@@ -111,7 +132,7 @@ Prepared prepare_offset(const Args& a, const std::string& out_ext, bool sheet = 
         if (targets.distance.value < 0) throw InputError(ExitCode::bad_distance, "thicken takes a positive --distance");
         p.in.mesh = make_two_sided(p.in.mesh);
     } else {
-        require_closed_manifold(p.in.report);
+        read_solid(p.in, a);
     }
     if (p.in.flipped) print_warning("input was inverted (negative volume); flipped it outward");
     resolve_targets(targets, a, p.in.report.box.diagonal(), p.options);
@@ -310,7 +331,7 @@ int run_eval(const Args& a)
         require_sheet(in.report); // a thickened sheet: distances to S are distances to its two-sided surface
         in.mesh = make_two_sided(in.mesh);
     } else {
-        require_closed_manifold(in.report);
+        read_solid(in, a, false);
     }
     LoadResult off = load_mesh(a.output);
     OffsetOptions o;
@@ -371,7 +392,7 @@ int run_profile(const Args& a)
 {
     const Targets targets = parse_targets(a);
     LoadResult in = load_mesh(a.input);
-    require_closed_manifold(in.report);
+    read_solid(in, a);
     OffsetOptions o;
     resolve_targets(targets, a, in.report.box.diagonal(), o);
     o.seed = a.seed;
@@ -476,6 +497,9 @@ void add_result_options(CLI::App* sub, Args& a, const char* render_help)
 {
     sub->add_flag("--keep-defective", a.keep_defective,
                   "write the result even if it fails its checks (watertight, within the tolerance); exit 9 all the same");
+    sub->add_flag("--strict", a.strict,
+                  "refuse anything but a clean closed 2-manifold (default: repair what can be repaired, read the solid "
+                  "by its winding number, say what was done)");
     sub->add_flag("--no-check", a.no_check,
                   "skip the output check (every triangle within t of the offset and outside the solid, every point of "
                   "the offset within t of the mesh, no crossing triangles) and its repair");
@@ -548,6 +572,7 @@ int main(int argc, char** argv)
     eval->add_option("-t,--tolerance", a.tolerance, "the tolerance the offset was made for (default 0.1% of the diagonal)");
     eval->add_option("--threads", a.threads, "worker threads");
     eval->add_flag("--json", a.json, "print JSON");
+    eval->add_flag("--strict", a.strict, "refuse an input that is not a clean closed 2-manifold (default: read it as offset does)");
     eval->add_flag("--force", a.force, "accept a distance larger than 10x the bbox diagonal");
 
     auto* profile = app.add_subcommand("profile-prefilter",

@@ -1,0 +1,199 @@
+// Defective input that still bounds a solid is offset, not refused (issue "real-world meshes"):
+// shells touching at a vertex or an edge, overlapping and nested shells, duplicated, degenerate
+// and flipped faces, cracks and missing triangles. Each is repaired (repair_input), offset, and
+// judged by the evaluator against the solid it should be (the winding number's).
+
+#include <cmath>
+#include <numbers>
+
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+
+#include "error.h"
+#include "evaluate.h"
+#include "pipeline.h"
+#include "repair_input.h"
+#include "shapes.h"
+#include "support/test_util.h"
+#include "validate_mesh.h"
+#include "write_mesh.h"
+
+using namespace meshoffset;
+
+namespace {
+
+Mesh joined(const Mesh& a, const Mesh& b)
+{
+    Mesh m = a;
+    const uint32_t base = uint32_t(m.positions.size());
+    m.positions.insert(m.positions.end(), b.positions.begin(), b.positions.end());
+    for (auto t : b.triangles) m.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+    return m;
+}
+
+struct Offset {
+    OffsetResult result;
+    EvalResult eval;
+    double t = 0;
+};
+
+//! Repair \p in, offset it by \p d, evaluate against \p truth (the clean solid it stands for).
+Offset offset_defective(const Mesh& in, const Mesh& truth, double d)
+{
+    const RepairResult rr = repair_input(in);
+    require_inside(rr);
+    Offset o;
+    o.t = 1e-3 * bounding_box(truth).diagonal();
+    o.result = offset_mesh(rr.mesh, {.distance = d, .tolerance = o.t});
+    o.eval = evaluate_offset(truth, o.result.mesh, {.distance = d, .tolerance = o.t});
+    return o;
+}
+
+void expect_closed_within_t(const Offset& o, size_t components = 1)
+{
+    ASSERT_TRUE(o.result.ok()) << o.result.stats.json();
+    EXPECT_EQ(o.eval.boundary_edges, 0u);
+    EXPECT_EQ(o.eval.nonmanifold_edges, 0u);
+    EXPECT_EQ(o.eval.nonmanifold_vertices, 0u);
+    EXPECT_EQ(o.eval.self_intersections, 0u);
+    EXPECT_EQ(o.eval.components, components);
+    EXPECT_LE(o.eval.hausdorff(), o.t) << o.eval.json();
+    EXPECT_LE(o.eval.crease_error, o.t) << o.eval.json();
+}
+
+std::vector<char> cells(int n, std::initializer_list<int> occupied)
+{
+    std::vector<char> c(n * n * n, 0);
+    for (int i : occupied) c[i] = 1;
+    return c;
+}
+
+TEST(RealWorld, CubesSharingOnlyAVertexOrAnEdge)
+{
+    const std::vector<double> g = {0, 1, 2};
+    // Cells (0,0,0) and (1,1,1): one vertex shared; (0,0,0) and (1,1,0): one edge shared.
+    for (const int other : {1 + 2 * (1 + 2 * 1), 1 + 2 * 1}) {
+        const Mesh two = shapes::grid_solid(g, g, g, cells(2, {0, other}));
+        const MeshReport rep = validate_mesh(two);
+        EXPECT_FALSE(rep.manifold());
+        const Offset o = offset_defective(two, two, 0.1);
+        expect_closed_within_t(o);
+    }
+}
+
+TEST(RealWorld, OverlappingCubesOffsetAsTheirUnion)
+{
+    const Mesh a = shapes::cube(), b = shapes::box({0.5, 0.25, 0.3}, {1.5, 1.25, 1.3});
+    const Mesh both = joined(a, b);
+    const Offset o = offset_defective(both, both, 0.1);
+    expect_closed_within_t(o);
+    EXPECT_GT(o.result.stats.solid_faces_crossed, 0u);
+    EXPECT_GT(o.result.stats.inside_points, 0u);
+}
+
+TEST(RealWorld, NestedCubeFacingOutIsInsideTheUnion)
+{
+    const double d = 0.1;
+    const Mesh outer = shapes::cube();
+    const Mesh nested = joined(outer, shapes::box({0.3, 0.3, 0.3}, {0.6, 0.6, 0.6}));
+    const Offset o = offset_defective(nested, outer, d);
+    expect_closed_within_t(o);
+    // Steiner: the unit cube grown by d.
+    const double steiner = 1 + 6 * d + 3 * std::numbers::pi * d * d + 4.0 / 3 * std::numbers::pi * d * d * d;
+    EXPECT_NEAR(o.eval.volume, steiner, (6 + 12 * d) * o.t);
+}
+
+TEST(RealWorld, NestedCubeFacingInIsACavity)
+{
+    const Mesh outer = shapes::cube();
+    const Mesh cavity = reversed(shapes::box({0.2, 0.2, 0.2}, {0.8, 0.8, 0.8}));
+    const Mesh both = joined(outer, cavity);
+    const RepairResult rr = repair_input(both);
+    EXPECT_EQ(rr.components_flipped, 0u); // a cavity, not an inverted shell
+    const Offset o = offset_defective(both, both, 0.1);
+    expect_closed_within_t(o, 2);
+}
+
+TEST(RealWorld, DuplicatedDegenerateAndFlippedFaces)
+{
+    const double d = 0.1;
+    const Mesh cube = shapes::cube_fans(8);
+    {
+        Mesh dup = cube;
+        dup.triangles.push_back(dup.triangles[5]);
+        const RepairResult rr = repair_input(dup);
+        EXPECT_EQ(rr.duplicates_dropped, 1u);
+        expect_closed_within_t(offset_defective(dup, cube, d));
+    }
+    {
+        // Zero-area slivers: a vertex in the middle of an edge's span, fanned flat.
+        Mesh sliver = cube;
+        const auto t = sliver.triangles[0];
+        const uint32_t mid = uint32_t(sliver.positions.size());
+        sliver.positions.push_back(0.5 * (sliver.positions[t[0]] + sliver.positions[t[1]]));
+        sliver.triangles.push_back({t[0], mid, t[1]});
+        sliver.triangles.push_back({t[1], mid, t[0]});
+        const RepairResult rr = repair_input(sliver);
+        EXPECT_EQ(rr.degenerate_dropped, 2u);
+        expect_closed_within_t(offset_defective(sliver, cube, d));
+    }
+    {
+        Mesh flipped = cube;
+        size_t n = 0;
+        for (size_t f = 50; f < flipped.triangles.size(); f += 100, ++n) std::swap(flipped.triangles[f][1], flipped.triangles[f][2]);
+        const RepairResult rr = repair_input(flipped);
+        EXPECT_EQ(rr.faces_flipped, n);
+        expect_closed_within_t(offset_defective(flipped, cube, d));
+    }
+}
+
+TEST(RealWorld, CrackAndMissingTrianglesAreClosed)
+{
+    const double d = 0.1;
+    {
+        // A T-junction left open: one face's edge split on one side only.
+        Mesh crack = shapes::cube();
+        const auto t = crack.triangles[0];
+        const uint32_t mid = uint32_t(crack.positions.size());
+        crack.positions.push_back(0.5 * (crack.positions[t[0]] + crack.positions[t[1]]));
+        crack.triangles[0] = {t[0], mid, t[2]};
+        crack.triangles.push_back({mid, t[1], t[2]});
+        EXPECT_GT(validate_mesh(crack).boundary_edges, 0u);
+        expect_closed_within_t(offset_defective(crack, shapes::cube(), d));
+    }
+    {
+        const Mesh sphere = shapes::icosphere();
+        Mesh holes = sphere;
+        for (int k = 0; k < 3; ++k) holes.triangles.erase(holes.triangles.begin() + 40 * (k + 1));
+        const RepairResult rr = repair_input(holes);
+        EXPECT_EQ(rr.holes_filled, 3u);
+        expect_closed_within_t(offset_defective(holes, sphere, d));
+    }
+}
+
+TEST(RealWorld, AnOpenSheetHasNoInside)
+{
+    Mesh sheet;
+    sheet.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+    sheet.triangles = {{0, 1, 2}, {0, 2, 3}};
+    const RepairResult rr = repair_input(sheet);
+    EXPECT_GT(rr.ambiguous_area, 0.9);
+    EXPECT_THROW(require_inside(rr), InputError);
+}
+
+TEST(RealWorld, CliWarnsOncePerKindAndStrictRefuses)
+{
+    test::TempDir dir;
+    Mesh dup = shapes::cube();
+    dup.triangles.push_back(dup.triangles[3]);
+    std::swap(dup.triangles[7][1], dup.triangles[7][2]);
+    write_mesh(dup, dir.path("dup.off"));
+    const test::CliRun r = test::run_cli("offset " + dir.path("dup.off") + " " + dir.path("out.ply") + " -d 0.1");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.err.find("warning: 1 duplicate faces dropped"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("warning: 1 faces flipped"), std::string::npos) << r.err;
+    const test::CliRun strict = test::run_cli("offset " + dir.path("dup.off") + " " + dir.path("strict.ply") + " -d 0.1 --strict");
+    EXPECT_EQ(strict.exit_code, int(ExitCode::input_topology)) << strict.err;
+}
+
+} // namespace
