@@ -40,7 +40,10 @@ Solid::Solid(const Mesh& mesh, const MeshTopology& topo, const SolidOptions& o)
             }
             const double h = kProbeOfEdge * std::max({glm::length(bb - a), glm::length(c - bb), glm::length(a - c)});
             const glm::dvec3 centre = (a + bb + c) / 3.0, step = (h / len) * n;
-            face_[f] = inside(centre - step) && !inside(centre + step) ? OnBoundary::yes : OnBoundary::no;
+            // Off the boundary only where the solid lies in front: a face with the outside on
+            // both sides (a thickened sheet's two-sided surface, a loose fin) is offset as part
+            // of what is offset, the solid together with the surface itself.
+            face_[f] = inside(centre + step) ? OnBoundary::no : OnBoundary::yes;
         }
     }, 64);
     for (const auto& [i, j] : crossing_pairs(mesh)) face_[i] = face_[j] = OnBoundary::unsure;

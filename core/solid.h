@@ -4,12 +4,13 @@
 // nested shells; blind to cracks and small holes. A sheet point valid by distance (at least
 // d - slack from M) is on the offset only if it is also outside S.
 //
-// Cost: a sheet point p = s + d n valid by distance is outside S whenever its base s lies on the
-// boundary of S on the side n points to (else the segment from s to p would cross that boundary
-// closer than d to p). So each face is classified once, by the winding number just in front of
-// and just behind its centroid; only faces that another face crosses, and the cylinders and
-// spheres around edges and vertices that touch such faces or faces off the boundary, need a
-// winding number at each point.
+// Cost: a sheet point p = s + d n valid by distance is outside S whenever the solid does not lie
+// just in front of its base s (else the segment from s to p would cross the boundary of S closer
+// than d to p). So each face is classified once, by the winding number just in front of its
+// centroid; a face with the outside on both sides (a thickened sheet's two-sided surface, a
+// loose fin) counts with the solid, so what is offset is S together with such surfaces. Only
+// faces that another face crosses, and the cylinders and spheres around edges and vertices that
+// touch such faces or faces in the solid, need a winding number at each point.
 
 #include <cstdint>
 #include <vector>
@@ -23,7 +24,7 @@ namespace meshoffset {
 
 enum class OnBoundary : uint8_t {
     yes = 0,     // its sheet points that are valid by distance are outside S
-    no = 1,      // inside S, or a wall between two parts of it (a shell within another)
+    no = 1,      // S lies in front of it: inside S, or a wall between two parts of S
     unsure = 2,  // crossed by another face, or next to one: ask each point
 };
 

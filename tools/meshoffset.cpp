@@ -197,18 +197,36 @@ std::unique_ptr<tbb::global_control> thread_limit(int threads)
 int run_info(const Args& a)
 {
     LoadResult in = load_mesh(a.input);
+    // How offset will read it: the repairs it makes and whether a solid is left.
+    const MeshReport& r = in.report;
+    const bool clean = r.closed() && r.manifold() && r.oriented() && r.degenerate_faces == 0;
+    std::vector<std::string> reading;
+    std::string verdict = clean ? "a clean closed 2-manifold" : "";
+    double ambiguous = 0;
+    if (!clean && r.nonfinite_vertices == 0 && r.faces > 0) {
+        const RepairResult rr = repair_input(in.mesh);
+        reading = rr.warnings();
+        ambiguous = rr.ambiguous_area;
+        verdict = rr.ambiguous_area > kMaxAmbiguousArea ? "no solid (an open sheet: meshoffset thicken)"
+                                                        : "the winding number's solid, after the repairs below";
+    }
     if (a.json) {
         std::string j = report_json(in.report);
         j.pop_back();
         j += ", \"welded_vertices\": " + std::to_string(in.welded_vertices) +
              ", \"dropped_faces\": " + std::to_string(in.dropped_faces) +
-             ", \"flipped\": " + (in.flipped ? "true" : "false") + "}";
+             ", \"flipped\": " + (in.flipped ? "true" : "false") + ", \"read_as\": \"" + verdict +
+             "\", \"ambiguous_area\": " + std::to_string(ambiguous) + ", \"repairs\": [";
+        for (size_t i = 0; i < reading.size(); ++i) j += (i ? ", \"" : "\"") + reading[i] + "\"";
+        j += "]}";
         std::printf("%s\n", j.c_str());
     } else {
         std::printf("file:                  %s\n%s", a.input.c_str(), format_report(in.report).c_str());
         if (in.welded_vertices) std::printf("welded vertices:       %zu\n", in.welded_vertices);
         if (in.dropped_faces) std::printf("dropped faces:         %zu (collapsed after welding)\n", in.dropped_faces);
         if (in.flipped) std::printf("orientation:           was inverted; reported after flipping outward\n");
+        if (!verdict.empty()) std::printf("read as:               %s\n", verdict.c_str());
+        for (const std::string& line : reading) std::printf("  %s\n", line.c_str());
     }
     return 0;
 }
