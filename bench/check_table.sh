@@ -4,6 +4,7 @@
 # check and, side by side, without it; the outcome (exit code), the check's reported deviation,
 # meshoffset eval's Hausdorff of what was written, crossing pairs, and both wall times.
 # Usage: bash bench/check_table.sh [PERCENT ...] > bench/results/check.md
+#        MODELS="a.off b.stl" bash bench/check_table.sh 5 (only these files; no header with NO_HEADER=1)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=${MESHOFFSET_BIN:-./build/tools/meshoffset}
@@ -11,6 +12,7 @@ percents=("$@")
 [ ${#percents[@]} -gt 0 ] || percents=(1 2 5 10)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
+if [ -z "${NO_HEADER:-}" ]; then
 echo "# The output check on every model (t = 1e-3 of the bbox diagonal)"
 echo
 echo "Machine: $(nproc) cores, $(awk '/MemTotal/ {printf "%.0f GiB", $2/1048576}' /proc/meminfo), $(date -u +%Y-%m-%d)."
@@ -22,8 +24,9 @@ echo "check stages: the seconds of the check itself (every round), against the w
 echo
 echo "| model | d | exit | deviation (t) | eval Hausdorff (t) | crossing pairs | rounds | wall s | wall s --no-check | check stages s | check / no-check wall |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|"
+fi
 for pct in "${percents[@]}"; do
-    for f in ../shared/models/*.off ../shared/models/*.obj ../shared/models-wild/*.stl ../shared/models-wild/*.off; do
+    for f in ${MODELS:-../shared/models/*.off ../shared/models/*.obj ../shared/models-wild/*.stl ../shared/models-wild/*.off}; do
         [ -e "$f" ] || continue
         name=$(basename "$f")
         rm -f "$tmp/out.ply" "$tmp/stats.json"
