@@ -345,8 +345,13 @@ int run_eval(const Args& a)
 {
     const Targets targets = parse_targets(a);
     LoadResult in = load_mesh(a.input);
-    if (in.report.boundary_edges && in.report.manifold()) {
-        require_sheet(in.report); // a thickened sheet: distances to S are distances to its two-sided surface
+    // A sheet with no inside was thickened: distances to S are distances to its two-sided
+    // surface. A mesh with boundary edges that bounds a solid (cracks, holes) is read as offset
+    // reads it.
+    const bool sheet = in.report.boundary_edges && in.report.manifold() &&
+                       (a.strict || repair_input(in.mesh).ambiguous_area > kMaxAmbiguousArea);
+    if (sheet) {
+        require_sheet(in.report);
         in.mesh = make_two_sided(in.mesh);
     } else {
         read_solid(in, a, false);
