@@ -385,6 +385,9 @@ OffsetResult offset_outward(const Mesh& mesh, const OffsetOptions& o, const Hook
     for (size_t round = 0;; ++round) {
         CloudResult cloud = make_offset_cloud(mesh, o, hooks, false, refine, complement);
         OffsetResult res = triangulate(cloud, grid, hooks);
+        // Binary STL and PLY store floats: the mesh is rounded to them here, so that the check
+        // judges the coordinates that are written. Far below any tolerance: 6e-8 of them.
+        for (auto& p : res.mesh.positions) p = glm::dvec3(glm::vec3(p));
         OffsetStats& st = res.stats;
         size_t failures = 0;
         if (o.check) {
