@@ -197,12 +197,12 @@ TEST(CheckOffset, FindsAVertexMovedByThreeTolerances)
     // A vertex on the top face (z = 1 + d), moved up by 3 t.
     size_t v = 0;
     for (size_t i = 0; i < m.positions.size(); ++i)
-        if (std::abs(m.positions[i].z - 1.1) < 1e-9 && std::abs(m.positions[i].x - 0.5) < 0.2 && std::abs(m.positions[i].y - 0.5) < 0.2) v = i;
+        if (std::abs(m.positions[i].z - 1.1) < 1e-6 && std::abs(m.positions[i].x - 0.5) < 0.2 && std::abs(m.positions[i].y - 0.5) < 0.2) v = i;
     ASSERT_NE(v, 0u);
     m.positions[v].z += 3 * c.options.tolerance;
     const CheckResult r = c.check(m);
     EXPECT_FALSE(r.passed(c.options.tolerance));
-    EXPECT_NEAR(r.output_deviation, 3 * c.options.tolerance, 1e-9);
+    EXPECT_NEAR(r.output_deviation, 3 * c.options.tolerance, 1e-6); // the vertex sits at float-rounded 1.1
     EXPECT_LT(glm::length(r.output_where - m.positions[v]), 1e-12);
     EXPECT_FALSE(r.failures.empty());
 }
@@ -243,7 +243,7 @@ TEST(CheckOffset, FindsCrossingTrianglesAShellInsideAndAMissingRegion)
     {
         Mesh m = c.offset.mesh;
         for (auto& p : m.positions)
-            if (std::abs(p.z - 1.1) < 1e-9 && glm::length(glm::dvec3(p.x - 0.5, p.y - 0.5, 0)) < 0.2) p.z -= 2 * t;
+            if (std::abs(p.z - 1.1) < 1e-6 && glm::length(glm::dvec3(p.x - 0.5, p.y - 0.5, 0)) < 0.2) p.z -= 2 * t;
         const CheckResult r = c.check(m);
         EXPECT_GT(r.reference_deviation, t);
         EXPECT_FALSE(r.passed(t));
