@@ -239,7 +239,6 @@ RepairResult repair_input(const Mesh& input, const RepairOptions& o)
     // Duplicates: one copy of a face stays; a face and its reverse cancel (a wall between two
     // parts of one solid) and both go.
     {
-        std::map<std::array<uint32_t, 3>, std::pair<int, int>> seen; // sorted corners -> (count same, count reversed)
         auto canonical = [](std::array<uint32_t, 3> t) {
             // Rotate so the smallest index comes first; orientation kept.
             while (t[0] > t[1] || t[0] > t[2]) t = {t[1], t[2], t[0]};
