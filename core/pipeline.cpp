@@ -321,8 +321,8 @@ OffsetResult triangulate(CloudResult& cloud, const TriangleGrid& grid, const Hoo
     return res;
 }
 
-//! Records the check in the stats; true when it passed.
-bool record_check(const CheckResult& c, double tolerance, OffsetStats& st)
+//! Records the check in the stats.
+void record_check(const CheckResult& c, double tolerance, OffsetStats& st)
 {
     st.checked = true;
     st.check_passed = c.passed(tolerance);
@@ -331,7 +331,6 @@ bool record_check(const CheckResult& c, double tolerance, OffsetStats& st)
     const glm::dvec3 w = c.where();
     st.check_where[0] = w.x, st.check_where[1] = w.y, st.check_where[2] = w.z;
     st.crossing_pairs = c.crossing_pairs;
-    return st.check_passed;
 }
 
 //! Spacing caps for the next round: the input faces whose sheets can reach a failure (within
@@ -390,6 +389,7 @@ OffsetResult offset_outward(const Mesh& mesh, const OffsetOptions& o, const Hook
         for (auto& p : res.mesh.positions) p = glm::dvec3(glm::vec3(p));
         OffsetStats& st = res.stats;
         size_t failures = 0;
+        std::vector<glm::dvec3> last_check_failures;
         if (o.check) {
             StageTimer timer(st, hooks.progress);
             timer.begin("check");
@@ -407,21 +407,23 @@ OffsetResult offset_outward(const Mesh& mesh, const OffsetOptions& o, const Hook
             }
             record_check(c, st.tolerance, st);
             failures = c.failures.size();
+            last_check_failures = std::move(c.failures);
             std::ostringstream msg;
             msg.precision(3);
             msg << "deviation " << c.deviation() / st.tolerance << " t, " << c.crossing_pairs << " crossing pairs";
             if (!st.check_passed) msg << ", " << failures << " failing places";
             timer.end(failures, msg.str());
-            if (!st.check_passed && round < kRepairRounds && 2 * failures <= last_failures)
-                refine = refine_at(mesh, grid, cloud, c.failures, st, std::move(refine));
         }
+        // Another round only after a failed check, and while the failures at least halve:
+        // refinement that does not help is cost (a round costs a whole offset, and more: its
+        // refined regions hold 4x points). A round that passed the check but is not watertight
+        // would only be made again unchanged.
+        const bool again = o.check && !st.check_passed && round < kRepairRounds && 2 * failures <= last_failures;
+        if (again) refine = refine_at(mesh, grid, cloud, last_check_failures, st, std::move(refine));
         const std::string prefix = round ? "repair " + std::to_string(round) + ": " : "";
         for (auto& s : st.stages) stages.push_back({prefix + s.name, s.seconds, s.points, s.peak_rss_kb});
         seconds += st.seconds;
         if (round == 0 || rank(res) < rank(best)) best = std::move(res), best.stats.kept_round = round;
-        // Another round only while the failures at least halve: refinement that does not help
-        // is cost (a round costs a whole offset, and more: its refined regions hold 4x points).
-        const bool again = o.check && !best.ok() && round < kRepairRounds && 2 * failures <= last_failures;
         last_failures = failures;
         if (!again) {
             best.stats.repair_rounds = round;

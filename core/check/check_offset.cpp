@@ -1,7 +1,6 @@
 #include "check/check_offset.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <numeric>
 
@@ -49,7 +48,6 @@ std::vector<uint32_t> components_of(const Mesh& m, size_t& count)
 
 CheckResult check_offset(const Mesh& input, const TriangleGrid& grid, const Mesh& m, const CheckOptions& o)
 {
-    const auto t0 = std::chrono::steady_clock::now();
     CheckResult r;
     const double d = o.distance, t = o.tolerance;
 
@@ -145,7 +143,6 @@ CheckResult check_offset(const Mesh& input, const TriangleGrid& grid, const Mesh
             const auto& tri = m.triangles[f];
             r.failures.push_back((m.positions[tri[0]] + m.positions[tri[1]] + m.positions[tri[2]]) / 3.0);
         }
-    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return r;
 }
 

@@ -42,7 +42,6 @@ struct CheckResult {
     //! Where the check failed: test points off by more than t, reference points farther than t,
     //! centroids of crossing triangles. Sorted by position in the mesh / reference.
     std::vector<glm::dvec3> failures;
-    double seconds = 0;
 
     double deviation() const { return output_deviation > reference_deviation ? output_deviation : reference_deviation; }
     glm::dvec3 where() const { return output_deviation > reference_deviation ? output_where : reference_where; }
