@@ -5,6 +5,7 @@
 #include <map>
 #include <numbers>
 
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
 #include "error.h"
@@ -178,6 +179,56 @@ Mesh icosphere(int subdivisions, double radius)
     return m;
 }
 
+Mesh golf_ball(int dimples, int frequency)
+{
+    const Mesh ico = icosphere(0, 1.0);
+    Mesh m;
+    const int n = frequency;
+    for (const auto& f : ico.triangles) {
+        const glm::dvec3 A = ico.positions[f[0]], B = ico.positions[f[1]], C = ico.positions[f[2]];
+        auto node = [&](int i, int j) { return uint32_t(m.positions.size() - size_t((n + 1) * (n + 2) / 2) +
+                                                        size_t(i * (n + 1) - i * (i - 1) / 2 + j)); };
+        for (int i = 0; i <= n; ++i)
+            for (int j = 0; i + j <= n; ++j)
+                // Rounded so that the copies on an edge shared by two faces weld exactly.
+                m.positions.push_back(glm::round(1e12 * glm::normalize(A + (double(i) / n) * (B - A) +
+                                                                        (double(j) / n) * (C - A))) * 1e-12);
+        for (int i = 0; i < n; ++i)
+            for (int j = 0; i + j < n; ++j) {
+                m.triangles.push_back({node(i, j), node(i + 1, j), node(i, j + 1)});
+                if (i + j + 1 < n) m.triangles.push_back({node(i + 1, j), node(i + 1, j + 1), node(i, j + 1)});
+            }
+    }
+    weld_exact(m);
+    // Dimple centres on a Fibonacci lattice; each cap's angular radius a little under half the
+    // mean spacing, depth a quarter of its rim radius.
+    std::vector<glm::dvec3> centre(static_cast<size_t>(dimples));
+    const double golden = kPi * (3 - std::sqrt(5.0));
+    for (int k = 0; k < dimples; ++k) {
+        const double z = 1 - (2 * k + 1.0) / dimples, rho = std::sqrt(1 - z * z);
+        centre[size_t(k)] = {rho * std::cos(golden * k), rho * std::sin(golden * k), z};
+    }
+    const double alpha = 0.45 * std::sqrt(4 * kPi / dimples);
+    const double a = std::sin(alpha), h = 0.25 * a, R = (a * a + h * h) / (2 * h);
+    const double cos_alpha = std::cos(alpha);
+    for (auto& p : m.positions) {
+        // Nearest centre by its latitude band: the lattice's z is uniform in k.
+        const int k0 = int((1 - p.z) * dimples / 2);
+        for (int k = std::max(0, k0 - 60); k < std::min(dimples, k0 + 60); ++k) {
+            const glm::dvec3& c = centre[size_t(k)];
+            if (glm::dot(p, c) <= cos_alpha) continue;
+            // The dimple sphere: centre on the axis through c, through the rim, depth h at c.
+            const glm::dvec3 o = c * (1 - h + R);
+            // p moved along itself to |s p - o| = R, the root nearer the unit sphere.
+            const double b = glm::dot(p, o), disc = b * b - (glm::dot(o, o) - R * R);
+            p *= b - std::sqrt(std::max(0.0, disc));
+            break;
+        }
+    }
+    for (auto& p : m.positions) p *= 0.5;
+    return m;
+}
+
 Mesh torus(double major, double minor, int nu, int nv)
 {
     Mesh m;
@@ -294,7 +345,7 @@ Mesh cube_nonuniform()
 std::vector<std::string> names()
 {
     return {"cube", "box-with-hole", "l-block", "staircase", "slot", "slot-narrow", "two-cubes", "box-with-cavity",
-            "cylinder", "icosphere", "torus", "washer", "cube-fans", "cube-nonuniform", "torus-knot"};
+            "cylinder", "icosphere", "torus", "washer", "cube-fans", "cube-nonuniform", "torus-knot", "golf-ball"};
 }
 
 Mesh by_name(const std::string& name)
@@ -316,6 +367,7 @@ Mesh by_name(const std::string& name)
     if (name == "cube-fans") return cube_fans();
     if (name == "cube-nonuniform") return cube_nonuniform();
     if (name == "torus-knot") return torus_knot();
+    if (name == "golf-ball") return golf_ball();
     throw InputError(ExitCode::usage, "unknown shape '" + name + "'");
 }
 

@@ -24,6 +24,10 @@ Mesh torus(double major = 0.5, double minor = 0.2, int nu = 48, int nv = 24);
 Mesh washer(double outer = 0.5, double inner = 0.2, double height = 0.3, int segments = 64);
 //! Tube of radius `tube` around the (p, q) torus knot on the torus of radii 0.5 and 0.2.
 Mesh torus_knot(int p = 2, int q = 3, double tube = 0.06, int nu = 192, int nv = 16);
+//! Stand-in for a finely tessellated real part (a golf ball): a geodesic sphere of radius 0.5
+//! with 20 frequency^2 faces whose vertices inside `dimples` spherical caps (Fibonacci centres)
+//! are pushed down onto the dimple spheres: slightly concave edges everywhere, sharper at rims.
+Mesh golf_ball(int dimples = 2000, int frequency = 55);
 Mesh cube_fans(int k = 16);                   // unit cube, each face a fan of long thin triangles
 Mesh cube_nonuniform();                       // unit cube, triangle sizes over three decades
 

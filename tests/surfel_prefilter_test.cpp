@@ -67,6 +67,7 @@ std::vector<std::string> prefilter_shapes()
 {
     std::vector<std::string> names = shapes::names();
     std::erase(names, "torus-knot");
+    std::erase(names, "golf-ball");
     return names;
 }
 
