@@ -14,7 +14,6 @@ option(MESHOFFSET_BENCH "Build the benchmarks (extra dependencies)" OFF)
 find_package(glm REQUIRED)
 find_package(TBB REQUIRED)
 find_package(OpenMesh REQUIRED)
-find_package(nanoflann REQUIRED)
 find_package(Vulkan REQUIRED)
 find_package(ZLIB REQUIRED)
 

@@ -8,7 +8,7 @@ add_library(meshoffset_core STATIC
     parallel.cpp
     geom/point_triangle.cpp
     geom/intersect.cpp
-    index/triangle_grid.cpp
+    index/triangle_tree.cpp
     spacing.cpp
     local_spacing.cpp
     sample_surface.cpp
@@ -34,5 +34,5 @@ add_library(meshoffset_core STATIC
 target_include_directories(meshoffset_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(meshoffset_core
     PUBLIC glm::glm
-    PRIVATE TBB::tbb nanoflann::nanoflann OpenMeshCore)
+    PRIVATE TBB::tbb OpenMeshCore)
 meshoffset_warnings(meshoffset_core)

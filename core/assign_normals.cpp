@@ -12,7 +12,7 @@ namespace {
 
 } // namespace
 
-std::vector<glm::dvec3> meeting_normals(const TriangleGrid& grid, const glm::dvec3& x, double radius)
+std::vector<glm::dvec3> meeting_normals(const TriangleTree& grid, const glm::dvec3& x, double radius)
 {
     std::vector<glm::dvec3> dirs;
     grid.for_each_within(x, radius, [&](uint32_t, const ClosestPoint& cp) {
@@ -26,7 +26,7 @@ std::vector<glm::dvec3> meeting_normals(const TriangleGrid& grid, const glm::dve
     return dirs;
 }
 
-NormalResult assign_normals(const TriangleGrid& grid, const OffsetCloud& cloud, const ValidMask& valid,
+NormalResult assign_normals(const TriangleTree& grid, const OffsetCloud& cloud, const ValidMask& valid,
                             const TrimPoints& creases, const NormalOptions& o)
 {
     NormalResult res;

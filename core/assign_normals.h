@@ -5,7 +5,7 @@
 // weak point, §4.2-4.3).
 
 #include "geom/meeting.h"
-#include "index/triangle_grid.h"
+#include "index/triangle_tree.h"
 #include "types/clouds.h"
 
 namespace meshoffset {
@@ -27,12 +27,12 @@ struct NormalResult {
 
 //! Unit normals of the sheets meeting at \p x: one per distinct direction (x - c)/|x - c| over
 //! the triangles within \p radius; directions within kMinCreaseAngle of a listed one are merged.
-std::vector<glm::dvec3> meeting_normals(const TriangleGrid& grid, const glm::dvec3& x, double radius);
+std::vector<glm::dvec3> meeting_normals(const TriangleTree& grid, const glm::dvec3& x, double radius);
 
 //! Below this length the mean of the meeting normals has no direction (two sheets face each other).
 inline constexpr double kMinMeanNormal = 1e-3;
 
-NormalResult assign_normals(const TriangleGrid& grid, const OffsetCloud& cloud, const ValidMask& valid,
+NormalResult assign_normals(const TriangleTree& grid, const OffsetCloud& cloud, const ValidMask& valid,
                             const TrimPoints& creases, const NormalOptions& options);
 
 } // namespace meshoffset

@@ -10,7 +10,7 @@
 #include "assign_normals.h"
 #include "geom/intersect.h"
 #include "index/point_grid.h"
-#include "index/triangle_grid.h"
+#include "index/triangle_tree.h"
 #include "offset_sheets.h"
 #include "parallel.h"
 #include "random.h"
@@ -43,10 +43,7 @@ constexpr double kReferenceCover = 2.5;
 size_t count_self_intersections(const Mesh& m)
 {
     if (m.triangles.empty()) return 0;
-    double mean_edge = 0;
-    for (const auto& t : m.triangles) mean_edge += glm::length(m.positions[t[1]] - m.positions[t[0]]);
-    mean_edge /= double(m.triangles.size());
-    // Triangles as points at their centroids in a grid; candidates within two max-sizes.
+    // Candidates: triangles within one box diagonal of a triangle's centroid.
     double max_size = 0;
     std::vector<glm::dvec3> lo(m.triangles.size()), hi(m.triangles.size());
     for (size_t i = 0; i < m.triangles.size(); ++i) {
@@ -55,7 +52,7 @@ size_t count_self_intersections(const Mesh& m)
         hi[i] = glm::max(m.positions[t[0]], glm::max(m.positions[t[1]], m.positions[t[2]]));
         max_size = std::max(max_size, glm::length(hi[i] - lo[i]));
     }
-    const TriangleGrid grid(m, std::max(mean_edge, 1e-12));
+    const TriangleTree grid(m);
     std::vector<size_t> hits(m.triangles.size(), 0);
     parallel_for(m.triangles.size(), [&](size_t b, size_t e) {
         for (size_t i = b; i < e; ++i) {
@@ -131,7 +128,7 @@ EvalResult evaluate_outward(const Mesh& input, const Mesh& offset, const EvalOpt
     }
 
     // Output -> true: |dist(p, M) - d| over the output's own dense samples.
-    const TriangleGrid in_grid(input, d);
+    const TriangleTree in_grid(input);
     const MeshTopology out_topo = build_topology(offset);
     const Samples out_samples = sample_surface(offset, out_topo, {.spacing = s, .seed = o.seed});
     r.output_samples = out_samples.size();
@@ -185,7 +182,7 @@ EvalResult evaluate_outward(const Mesh& input, const Mesh& offset, const EvalOpt
     for (const auto& tri : offset.triangles) mean_edge += glm::length(offset.positions[tri[1]] - offset.positions[tri[0]]);
     mean_edge /= std::max<size_t>(1, offset.triangles.size());
     const double near = std::min(2 * d, std::max(4 * s, 2 * mean_edge));
-    const TriangleGrid out_grid(offset, std::max(near, 1e-12));
+    const TriangleTree out_grid(offset);
     auto dist_to_output = [&](const std::vector<glm::dvec3>& pts, glm::dvec3* where) {
         std::vector<double> dist(pts.size());
         parallel_for(pts.size(), [&](size_t b, size_t e) {

@@ -10,6 +10,15 @@
 #include "spacing.h"
 
 namespace meshoffset {
+namespace {
+
+// An offset region bent to a radius rho lies within 2 rho of whatever spans it (a chord across
+// an arc strays at most its radius, a cap across a tube its diameter): at rho <= t/2 it is a
+// crease as far as the tolerance goes, and refining its faces only multiplies sheet points
+// (golf-ball stand-in: dimples of radius just above d, 58 % of the faces refined to the floor).
+constexpr double kNoBendOfTolerance = 0.5;
+
+} // namespace
 
 LocalSpacingResult local_spacing(const Mesh& mesh, const MeshTopology& topo, const LocalSpacingOptions& o)
 {
@@ -35,7 +44,7 @@ LocalSpacingResult local_spacing(const Mesh& mesh, const MeshTopology& topo, con
         };
         const double radius = 0.5 * (height(f0) + height(f1)) / theta;
         const double bend = radius - o.distance; // the offset's radius there
-        if (bend <= 0) continue;                 // collapses into a sharp crease: crease points
+        if (bend <= kNoBendOfTolerance * o.tolerance) continue; // a crease, or as good as one
         const double want = std::max(floor, kSpacingSafety * std::sqrt(2 * bend * o.tolerance));
         if (want >= o.spacing) continue;
         for (uint32_t f : {f0, f1}) res.face[f] = std::min(res.face[f], want);
@@ -72,7 +81,7 @@ LocalSpacingResult local_spacing(const Mesh& mesh, const MeshTopology& topo, con
                 // so only the cylinders are refined.
                 if (glm::dot(inside, mid_normal(e1) + mid_normal(e2)) <= 0) continue;
                 const double bend = 0.5 * (la + lb) / turn - o.distance;
-                if (bend <= 0) continue;
+                if (bend <= kNoBendOfTolerance * o.tolerance) continue;
                 const double want = std::max(floor, kSpacingSafety * std::sqrt(2 * bend * o.tolerance));
                 if (want >= o.spacing) continue;
                 res.edge[e1] = std::min(res.edge[e1], want);

@@ -1,5 +1,11 @@
-// Paper §3 (offset point cloud), §3.1; deviation: patches cover the full normal cone of each
-// convex edge/vertex widened by one spacing, instead of an estimated extent.
+// Paper §3 (offset point cloud), §3.1; deviation: a cylinder covers exactly the normal cone of
+// its convex edge (the arc between its faces' normals; the arc's ends are those faces' points
+// at the edge), a sphere the cap around its vertex's normals widened by one step, instead of
+// the paper's estimated, wider patches. A wider arc only adds points that the trim removes and
+// that each start a crease search for the junction, where the sheets are tangent and there is
+// no crease: on a finely tessellated part (golf-ball stand-in) that was 70 % of the sheet
+// points. Where the junction is a crease, the search along the arc from the face point finds it
+// (trim_points.cpp).
 #include "offset_sheets.h"
 
 #include <algorithm>
@@ -12,16 +18,6 @@
 
 namespace meshoffset {
 namespace {
-
-struct Arc {
-    glm::dvec3 u{0}, w{0}; // n(phi) = cos(phi) u + sin(phi) w; n(0) = n0, n(alpha) = n1
-    double alpha = 0;
-};
-
-struct Cap {
-    glm::dvec3 axis{0}, e1{0}, e2{0};
-    double angle = 0; // half-angle of the cone, radians
-};
 
 uint32_t opposite_vertex(const std::array<uint32_t, 3>& t, uint32_t a, uint32_t b)
 {
@@ -63,6 +59,76 @@ std::vector<uint8_t> generous_vertices(const Mesh& mesh, const MeshTopology& top
 }
 
 } // namespace
+
+std::vector<Arc> edge_arcs(const Mesh& mesh, const MeshTopology& topo, const std::vector<glm::dvec3>& normals)
+{
+    std::vector<uint8_t> convex = convex_edges(mesh, topo, normals);
+    std::vector<Arc> arcs(topo.edges.size());
+    for (size_t e = 0; e < topo.edges.size(); ++e) {
+        const auto& ed = topo.edges[e];
+        if (ed.face_count != 2) {
+            const glm::dvec3 dir = glm::normalize(mesh.positions[ed.v[1]] - mesh.positions[ed.v[0]]);
+            glm::dvec3 u, w;
+            orthonormal_frame(dir, u, w);
+            arcs[e] = {u, w, 2 * std::numbers::pi};
+            continue;
+        }
+        if (!convex[e]) continue;
+        const glm::dvec3 n0 = normals[ed.faces[0]], n1 = normals[ed.faces[1]];
+        Arc& arc = arcs[e];
+        arc.u = n0;
+        // A fold (a thickened sheet's boundary, where the sheet meets its reversed copy) gets
+        // the half cylinder from n0 over the edge's outward side to n1 = -n0.
+        // (alpha = pi exactly: atan2 of a rounded -0 would give -pi)
+        if (is_fold(mesh, topo, normals, uint32_t(e))) {
+            arc.w = fold_outward(mesh, topo, normals, uint32_t(e));
+            arc.alpha = std::numbers::pi;
+        } else {
+            arc.w = glm::normalize(n1 - glm::dot(n1, n0) * n0);
+            arc.alpha = std::atan2(glm::dot(n1, arc.w), glm::dot(n1, n0));
+        }
+    }
+    return arcs;
+}
+
+std::vector<Cap> vertex_caps(const Mesh& mesh, const MeshTopology& topo, const std::vector<glm::dvec3>& normals,
+                             const std::vector<Arc>& arcs)
+{
+    std::vector<uint8_t> full_edge(topo.edges.size(), 0);
+    for (size_t e = 0; e < topo.edges.size(); ++e) full_edge[e] = topo.edges[e].face_count != 2;
+    const std::vector<uint8_t> full_vertex = generous_vertices(mesh, topo, full_edge);
+    std::vector<Cap> caps(mesh.positions.size());
+    std::vector<uint8_t> convex_vertex(mesh.positions.size(), 0);
+    for (size_t e = 0; e < topo.edges.size(); ++e)
+        if (arcs[e].alpha > 0) convex_vertex[topo.edges[e].v[0]] = convex_vertex[topo.edges[e].v[1]] = 1;
+    for (uint32_t v = 0; v < mesh.positions.size(); ++v) {
+        if (!convex_vertex[v] && !full_vertex[v]) continue;
+        Cap& cap = caps[v];
+        if (full_vertex[v]) {
+            cap.axis = glm::dvec3(0, 0, 1), cap.angle = std::numbers::pi, cap.full = true;
+            orthonormal_frame(cap.axis, cap.e1, cap.e2);
+            continue;
+        }
+        glm::dvec3 m(0);
+        for (uint32_t k = topo.vertex_offsets[v]; k < topo.vertex_offsets[v + 1]; ++k) m += normals[topo.vertex_faces[k]];
+        if (glm::length(m) <= 1e-12) {
+            // On a fold the faces cancel (a sheet and its reversed copy): the cap looks outward
+            // across the sheet's boundary, between its fold edges' outward directions.
+            m = glm::dvec3(0);
+            for (uint32_t k = topo.vertex_offsets[v]; k < topo.vertex_offsets[v + 1]; ++k)
+                for (uint32_t e : topo.face_edges[topo.vertex_faces[k]]) {
+                    const auto& ed = topo.edges[e];
+                    if ((ed.v[0] == v || ed.v[1] == v) && is_fold(mesh, topo, normals, e)) m += fold_outward(mesh, topo, normals, e);
+                }
+        }
+        cap.axis = glm::length(m) > 1e-12 ? glm::normalize(m) : normals[topo.vertex_faces[topo.vertex_offsets[v]]];
+        for (uint32_t k = topo.vertex_offsets[v]; k < topo.vertex_offsets[v + 1]; ++k)
+            cap.angle = std::max(cap.angle, std::acos(std::clamp(glm::dot(cap.axis, normals[topo.vertex_faces[k]]), -1.0, 1.0)));
+        cap.angle = std::max(cap.angle, 1e-12); // > 0 marks a sphere, even where rounding gives 0
+        orthonormal_frame(cap.axis, cap.e1, cap.e2);
+    }
+    return caps;
+}
 
 std::vector<glm::dvec3> face_normals(const Mesh& mesh)
 {
@@ -112,79 +178,27 @@ SheetResult make_offset_sheets(const Mesh& mesh, const MeshTopology& topo, const
 {
     const double d = o.distance;
     const double step = o.spacing / d;  // patch angle between samples, radians
-    const double widen = step;          // "a little wider than needed" (paper §3)
     auto edge_step = [&](uint32_t e) { return o.edge_spacing ? std::min(step, (*o.edge_spacing)[e] / d) : step; };
     auto vertex_step = [&](uint32_t v) { return o.vertex_spacing ? std::min(step, (*o.vertex_spacing)[v] / d) : step; };
     const auto normals = face_normals(mesh);
     // Where the surface is not a disk (boundary and non-manifold edges, vertices with several
     // fans) the offset's pieces are not known from the faces around: full cylinders and spheres
-    // there, and the trim (with the winding-number solid) keeps what is on the offset.
-    std::vector<uint8_t> convex = convex_edges(mesh, topo, normals), full_edge(topo.edges.size(), 0);
-    for (size_t e = 0; e < topo.edges.size(); ++e)
-        if (topo.edges[e].face_count != 2) full_edge[e] = convex[e] = 1;
-    const std::vector<uint8_t> full_vertex = generous_vertices(mesh, topo, full_edge);
-
-    std::vector<Arc> arcs(topo.edges.size());
+    // there (edge_arcs, vertex_caps), and the trim (with the winding-number solid) keeps what
+    // is on the offset.
+    const std::vector<Arc> arcs = edge_arcs(mesh, topo, normals);
     SheetResult res;
+    std::vector<uint8_t> convex(topo.edges.size(), 0);
     for (size_t e = 0; e < topo.edges.size(); ++e) {
-        if (!convex[e]) continue;
-        ++res.convex_edges;
-        const auto& ed = topo.edges[e];
-        if (full_edge[e]) {
-            const glm::dvec3 dir = glm::normalize(mesh.positions[ed.v[1]] - mesh.positions[ed.v[0]]);
-            glm::dvec3 u, w;
-            orthonormal_frame(dir, u, w);
-            arcs[e] = {u, w, 2 * std::numbers::pi};
-            continue;
-        }
-        const glm::dvec3 n0 = normals[ed.faces[0]], n1 = normals[ed.faces[1]];
-        Arc& arc = arcs[e];
-        arc.u = n0;
-        const glm::dvec3 w = n1 - glm::dot(n1, n0) * n0;
-        // A fold (a thickened sheet's boundary, where the sheet meets its reversed copy) gets
-        // the half cylinder from n0 over the edge's outward side to n1 = -n0.
-        // (alpha = pi exactly: atan2 of a rounded -0 would give -pi)
-        if (is_fold(mesh, topo, normals, uint32_t(e))) {
-            arc.w = fold_outward(mesh, topo, normals, uint32_t(e));
-            arc.alpha = std::numbers::pi;
-        } else {
-            arc.w = glm::normalize(w);
-            arc.alpha = std::atan2(glm::dot(n1, arc.w), glm::dot(n1, n0));
-        }
+        convex[e] = arcs[e].alpha > 0;
+        res.convex_edges += convex[e];
     }
-    std::vector<Cap> caps(mesh.positions.size());
+    const std::vector<Cap> caps = vertex_caps(mesh, topo, normals, arcs);
     std::vector<uint8_t> convex_vertex(mesh.positions.size(), 0);
-    for (const auto& ed : topo.edges)
-        if (convex[&ed - topo.edges.data()]) convex_vertex[ed.v[0]] = convex_vertex[ed.v[1]] = 1;
-    for (uint32_t v = 0; v < mesh.positions.size(); ++v) convex_vertex[v] |= full_vertex[v];
     for (uint32_t v = 0; v < mesh.positions.size(); ++v) {
-        if (!convex_vertex[v]) continue;
-        ++res.convex_vertices;
-        if (full_vertex[v]) {
-            Cap& cap = caps[v];
-            cap.axis = glm::dvec3(0, 0, 1), cap.angle = std::numbers::pi;
-            orthonormal_frame(cap.axis, cap.e1, cap.e2);
-            continue;
-        }
-        glm::dvec3 m(0);
-        for (uint32_t k = topo.vertex_offsets[v]; k < topo.vertex_offsets[v + 1]; ++k) m += normals[topo.vertex_faces[k]];
-        Cap& cap = caps[v];
-        if (glm::length(m) <= 1e-12) {
-            // On a fold the faces cancel (a sheet and its reversed copy): the cap looks outward
-            // across the sheet's boundary, between its fold edges' outward directions.
-            m = glm::dvec3(0);
-            for (uint32_t k = topo.vertex_offsets[v]; k < topo.vertex_offsets[v + 1]; ++k)
-                for (uint32_t e : topo.face_edges[topo.vertex_faces[k]]) {
-                    const auto& ed = topo.edges[e];
-                    if ((ed.v[0] == v || ed.v[1] == v) && is_fold(mesh, topo, normals, e)) m += fold_outward(mesh, topo, normals, e);
-                }
-        }
-        cap.axis = glm::length(m) > 1e-12 ? glm::normalize(m) : normals[topo.vertex_faces[topo.vertex_offsets[v]]];
-        for (uint32_t k = topo.vertex_offsets[v]; k < topo.vertex_offsets[v + 1]; ++k)
-            cap.angle = std::max(cap.angle, std::acos(std::clamp(glm::dot(cap.axis, normals[topo.vertex_faces[k]]), -1.0, 1.0)));
-        cap.angle = std::min(cap.angle + widen, std::numbers::pi);
-        orthonormal_frame(cap.axis, cap.e1, cap.e2);
+        convex_vertex[v] = caps[v].angle > 0;
+        res.convex_vertices += convex_vertex[v];
     }
+    auto cap_angle = [&](uint32_t v) { return caps[v].angle; };
 
     // Each sample emits its points through `out(base, normal, sheet)`: once to count, once to
     // write at its own offset, so the parallel result is in sample order at any thread count.
@@ -193,10 +207,14 @@ SheetResult make_offset_sheets(const Mesh& mesh, const MeshTopology& topo, const
         const FeatureRef ft = samples.feature[i];
         auto arc_at = [&](const glm::dvec3& base, uint32_t e) {
             const Arc& arc = arcs[e];
-            const double span = arc.alpha + 2 * widen;
-            const int k = std::max(1, int(std::ceil(span / edge_step(e))));
-            for (int j = 0; j <= k; ++j) {
-                const double phi = -widen + span * j / k;
+            const bool full = topo.edges[e].face_count != 2;
+            // The ends are the faces' own points at this edge sample, except around a full
+            // cylinder (no faces to end on); at least the middle is the cylinder's own, so
+            // that every cylinder has samples (the surfel prefilter's premise: it asks only
+            // sheets that have a sample near the point it judges).
+            const int k = std::max(2, int(std::ceil(arc.alpha / edge_step(e))));
+            for (int j = full ? 0 : 1; j < k; ++j) {
+                const double phi = arc.alpha * j / k;
                 out(base, std::cos(phi) * arc.u + std::sin(phi) * arc.w, SheetRef{SheetKind::cylinder, e});
             }
         };
@@ -225,11 +243,12 @@ SheetResult make_offset_sheets(const Mesh& mesh, const MeshTopology& topo, const
                     arc_at(p, e);
                 }
             const Cap& cap = caps[v];
-            const double area = 2 * std::numbers::pi * (1 - std::cos(cap.angle)); // on the unit sphere
+            const double angle = cap_angle(v);
+            const double area = 2 * std::numbers::pi * (1 - std::cos(angle)); // on the unit sphere
             const int n = std::max(1, int(std::ceil(area / (vertex_step(v) * vertex_step(v)))));
             const double golden = std::numbers::pi * (3 - std::sqrt(5.0));
             for (int k = 0; k < n; ++k) {
-                const double z = 1 - (1 - std::cos(cap.angle)) * (k + 0.5) / n;
+                const double z = 1 - (1 - std::cos(angle)) * (k + 0.5) / n;
                 const double rr = std::sqrt(std::max(0.0, 1 - z * z)), a = golden * k;
                 out(p, z * cap.axis + rr * (std::cos(a) * cap.e1 + std::sin(a) * cap.e2), SheetRef{SheetKind::sphere, v});
             }

@@ -1,8 +1,8 @@
 #pragma once
 // Offset sheets (paper §3, DESIGN.md "Facts"): face samples moved by d along the face normal,
 // cylinder patches around convex edges over the arc between the two face normals, sphere patches
-// at vertices with a convex edge over the cap of their face normals; patches are widened by one
-// sample spacing, and exact trimming removes what lies closer than d.
+// at vertices with a convex edge over the cap of their face normals; exact trimming removes what
+// lies closer than d.
 
 #include <vector>
 
@@ -37,6 +37,26 @@ bool is_fold(const Mesh& mesh, const MeshTopology& topo, const std::vector<glm::
 glm::dvec3 fold_outward(const Mesh& mesh, const MeshTopology& topo, const std::vector<glm::dvec3>& normals, uint32_t edge);
 
 std::vector<glm::dvec3> face_normals(const Mesh& mesh);
+
+//! The normals of an edge's cylinder: n(phi) = cos(phi) u + sin(phi) w for phi in [0, alpha];
+//! n(0) is the normal of the edge's first face, n(alpha) of its second. alpha = 0: no cylinder
+//! (a flat or concave edge); 2 pi: a full one (an edge without exactly two faces).
+struct Arc {
+    glm::dvec3 u{0}, w{0};
+    double alpha = 0;
+};
+std::vector<Arc> edge_arcs(const Mesh& mesh, const MeshTopology& topo, const std::vector<glm::dvec3>& normals);
+
+//! The normals of a vertex's sphere: the cone of half-angle `angle` around `axis` that holds its
+//! faces' normals (angle 0: no sphere, the vertex is on no convex edge; full: the whole sphere,
+//! where the faces around do not make one fan).
+struct Cap {
+    glm::dvec3 axis{0}, e1{0}, e2{0};
+    double angle = 0;
+    bool full = false;
+};
+std::vector<Cap> vertex_caps(const Mesh& mesh, const MeshTopology& topo, const std::vector<glm::dvec3>& normals,
+                             const std::vector<Arc>& arcs);
 
 //! True where the dihedral angle at the edge is convex seen from outside (the two face normals
 //! diverge). Flat edges (to kFlatSine) are not convex.

@@ -11,7 +11,7 @@
 #include "check/check_offset.h"
 #include "index/point_grid.h"
 #include "ball_pivot_interior.h"
-#include "index/triangle_grid.h"
+#include "index/triangle_tree.h"
 #include "local_spacing.h"
 #include "offset_sheets.h"
 #include "patch_holes.h"
@@ -88,7 +88,8 @@ std::string OffsetStats::json() const
       << ",\n  \"spacing_capped\": " << (spacing_capped ? "true" : "false") << ",\n  \"refined_faces\": " << refined_faces
       << ",\n  \"finest_spacing\": " << finest_spacing << ",\n  \"dense_points\": " << dense_points
       << ",\n  \"valid_points\": " << valid_points << ",\n  \"near_points\": " << near_points
-      << ",\n  \"crease_points\": " << crease_points << ",\n  \"dropped_opposed\": " << dropped_opposed
+      << ",\n  \"crease_points\": " << crease_points << ",\n  \"crease_seeds\": " << crease_seeds
+      << ",\n  \"crease_bisections\": " << crease_bisections << ",\n  \"dropped_opposed\": " << dropped_opposed
       << ",\n  \"solid_faces_off\": " << solid_faces_off << ",\n  \"solid_faces_crossed\": " << solid_faces_crossed
       << ",\n  \"inside_points\": " << inside_points << ",\n  \"cloud_points\": " << cloud_points << ",\n  \"prefilter\": \"" << prefilter
       << "\",\n  \"prefilter_valid\": " << prefilter_valid << ",\n  \"triangles\": " << triangles
@@ -194,7 +195,7 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
     }
 
     timer.begin("exact trim");
-    const TriangleGrid grid(mesh, s.distance);
+    const TriangleTree grid(mesh);
     TrimResult trim = trim_exact(grid, cloud, surely,
                                  {.distance = s.distance, .slack = s.trim_slack, .search = s.final, .gather = gather});
     // Valid by distance is not enough where shells overlap or nest: outside the solid too.
@@ -216,6 +217,7 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
                          {.distance = s.distance, .slack = s.trim_slack, .search = s.final,
                           .precision = kCreasePrecisionOfTolerance * s.tolerance, .gather = gather});
     TrimPoints crease_points = creases.points;
+    st.crease_seeds = creases.searched, st.crease_bisections = creases.bisections;
     const TrimPoints corners = find_corner_points(grid, crease_points,
                                                   {.distance = s.distance, .slack = s.trim_slack, .search = s.final,
                                                    .precision = kCreasePrecisionOfTolerance * s.tolerance, .gather = gather});
@@ -266,7 +268,7 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
 namespace {
 
 //! Interior ball pivoting and hole patching of one cloud (the cloud's stats carried on).
-OffsetResult triangulate(CloudResult& cloud, const TriangleGrid& grid, const Hooks& hooks)
+OffsetResult triangulate(CloudResult& cloud, const TriangleTree& grid, const Hooks& hooks)
 {
     OffsetResult res;
     res.stats = std::move(cloud.stats);
@@ -337,7 +339,7 @@ void record_check(const CheckResult& c, double tolerance, OffsetStats& st)
 //! d plus kRepairReachOfSpacing r of it), with their edges and vertices, get kRepairShrink of the
 //! spacing they had. The deviation of a chord goes with the square of its length, and a
 //! narrow feature needs points across it; the global cost bound does not apply here.
-Refinement refine_at(const Mesh& mesh, const TriangleGrid& grid, const CloudResult& cloud, const std::vector<glm::dvec3>& failures,
+Refinement refine_at(const Mesh& mesh, const TriangleTree& grid, const CloudResult& cloud, const std::vector<glm::dvec3>& failures,
                      const OffsetStats& st, Refinement refine)
 {
     const MeshTopology topo = build_topology(mesh);
@@ -380,7 +382,7 @@ OffsetResult offset_outward(const Mesh& mesh, const OffsetOptions& o, const Hook
     double seconds = 0;
     size_t last_failures = SIZE_MAX;
     OffsetResult best;
-    const TriangleGrid grid(mesh, o.distance);
+    const TriangleTree grid(mesh);
     for (size_t round = 0;; ++round) {
         CloudResult cloud = make_offset_cloud(mesh, o, hooks, false, refine, complement);
         OffsetResult res = triangulate(cloud, grid, hooks);

@@ -201,7 +201,7 @@ Mesh golf_ball(int dimples, int frequency)
     }
     weld_exact(m);
     // Dimple centres on a Fibonacci lattice; each cap's angular radius a little under half the
-    // mean spacing, depth a quarter of its rim radius.
+    // mean spacing, its depth 0.13 of its rim radius (a real ball: 0.25 mm deep, 1.9 mm rim).
     std::vector<glm::dvec3> centre(static_cast<size_t>(dimples));
     const double golden = kPi * (3 - std::sqrt(5.0));
     for (int k = 0; k < dimples; ++k) {
@@ -209,7 +209,7 @@ Mesh golf_ball(int dimples, int frequency)
         centre[size_t(k)] = {rho * std::cos(golden * k), rho * std::sin(golden * k), z};
     }
     const double alpha = 0.45 * std::sqrt(4 * kPi / dimples);
-    const double a = std::sin(alpha), h = 0.25 * a, R = (a * a + h * h) / (2 * h);
+    const double a = std::sin(alpha), h = 0.13 * a, R = (a * a + h * h) / (2 * h);
     const double cos_alpha = std::cos(alpha);
     for (auto& p : m.positions) {
         // Nearest centre by its latitude band: the lattice's z is uniform in k.

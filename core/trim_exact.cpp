@@ -8,12 +8,12 @@
 
 namespace meshoffset {
 
-bool on_offset(const TriangleGrid& grid, const glm::dvec3& x, const TrimOptions& o)
+bool on_offset(const TriangleTree& grid, const glm::dvec3& x, const TrimOptions& o)
 {
     return grid.clear_and_unopposed(x, o.distance - o.slack, o.distance + o.gather, std::cos(kMinCreaseAngle));
 }
 
-TrimResult trim_exact(const TriangleGrid& grid, const OffsetCloud& cloud, const ValidMask& surely_valid,
+TrimResult trim_exact(const TriangleTree& grid, const OffsetCloud& cloud, const ValidMask& surely_valid,
                       const TrimOptions& o)
 {
     MO_ASSERT(surely_valid.empty() || surely_valid.size() == cloud.size());

@@ -3,7 +3,7 @@
 // d - trim_slack. Points the prefilter already marked valid are not tested again.
 
 #include "geom/meeting.h"
-#include "index/triangle_grid.h"
+#include "index/triangle_tree.h"
 #include "types/clouds.h"
 
 namespace meshoffset {
@@ -20,7 +20,7 @@ struct TrimOptions {
 //! The validity rule shared by trimming and the crease searches: dist(x, M) >= d - slack, and
 //! x does not lie between two walls facing each other at distance d (then the offset solid is
 //! on both sides of x, and x is not on its boundary).
-bool on_offset(const TriangleGrid& grid, const glm::dvec3& x, const TrimOptions& options);
+bool on_offset(const TriangleTree& grid, const glm::dvec3& x, const TrimOptions& options);
 
 enum class TrimState : uint8_t { deep = 0, near = 1, valid = 2 };
 
@@ -31,7 +31,7 @@ struct TrimResult {
 };
 
 //! \param surely_valid empty, or one byte per point: 1 = already known valid (prefilter)
-TrimResult trim_exact(const TriangleGrid& grid, const OffsetCloud& cloud, const ValidMask& surely_valid,
+TrimResult trim_exact(const TriangleTree& grid, const OffsetCloud& cloud, const ValidMask& surely_valid,
                       const TrimOptions& options);
 
 } // namespace meshoffset

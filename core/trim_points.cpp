@@ -1,9 +1,14 @@
-// Paper §3.4, Algorithm 3. Deviation: segments are limited to the sheet's own domain (a plane
+// Paper §3.4, Algorithm 3. Deviations: segments are limited to the sheet's own domain (a plane
 // point stays over its face, a cylinder point over its edge), so a search never "finds" a
-// boundary beyond where the sheet ends.
+// boundary beyond where the sheet ends; and since the cylinders and spheres cover exactly their
+// normal cones (offset_sheets.cpp), a face point at a convex edge or vertex also searches into
+// that cylinder or sphere, and a cylinder point at a vertex into its sphere, for creases that
+// lie on the junction.
 #include "trim_points.h"
 
+#include <algorithm>
 #include <cmath>
+#include <mutex>
 
 #include <glm/geometric.hpp>
 
@@ -39,35 +44,69 @@ bool inside_triangle(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3&
 
 } // namespace
 
-TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, const TriangleGrid& grid,
+TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, const TriangleTree& grid,
                                  const OffsetCloud& cloud, const TrimResult& trim, const TrimPointOptions& o)
 {
     const double d = o.distance;
     const TrimOptions rule{.distance = d, .slack = o.slack, .search = o.search, .gather = o.gather};
     auto valid_at = [&](const glm::dvec3& x) { return on_offset(grid, x, rule); };
+    const std::vector<glm::dvec3> normals = face_normals(mesh);
+    const std::vector<Arc> arcs = edge_arcs(mesh, topo, normals);
+    const std::vector<Cap> caps = vertex_caps(mesh, topo, normals, arcs);
 
-    // A segment is a map s in [0, 1] -> point on the sheet; s = 0 is the invalid point.
-    struct Found {
-        glm::dvec3 p[6];
-        int n = 0;
-        int bisections = 0;
+    // Found points chunk by chunk, put in seed order afterwards: the same at any thread count.
+    struct Chunk {
+        size_t begin = 0, searched = 0, bisections = 0;
+        TrimPoints points;
     };
-    std::vector<Found> found(cloud.size());
+    std::vector<Chunk> chunks;
+    std::mutex chunks_mutex;
     parallel_for(cloud.size(), [&](size_t b, size_t e) {
+        Chunk out;
+        out.begin = b;
         for (size_t i = b; i < e; ++i) {
             if (trim.state[i] != TrimState::near) continue;
-            Found& f = found[i];
             const SheetRef sh = cloud.sheet[i];
             const glm::dvec3 base = cloud.base[i], n = cloud.normal[i];
-            auto bisect = [&](auto&& at, double length) {
-                if (!valid_at(at(1.0))) return;
+            // A segment is a map s in [0, 1] -> point on the sheet; s = 0 is the invalid point.
+            auto bisect_to = [&](auto&& at, double length, const SheetRef& on) {
                 double lo = 0, hi = 1; // lo invalid, hi valid
                 while ((hi - lo) * length > o.precision) {
                     const double mid = 0.5 * (lo + hi);
                     (valid_at(at(mid)) ? hi : lo) = mid;
                 }
-                if (f.n < 6) f.p[f.n++] = at(hi);
-                ++f.bisections;
+                out.points.position.push_back(at(hi));
+                out.points.sheet.push_back(on);
+                ++out.bisections;
+            };
+            auto bisect = [&](auto&& at, double length) {
+                if (valid_at(at(1.0))) bisect_to(at, length, sh);
+            };
+            // A point at a vertex is also on the rim of the vertex's sphere, and a face point at
+            // a convex edge is the end of that edge's cylinder: where the point is invalid and
+            // the sphere or cylinder next to it is not, the crease is the junction (the cusps
+            // where the rim cylinders and corner spheres over a slot exactly 2d wide meet),
+            // which only a search from the point into that patch finds.
+            auto into_cap = [&](uint32_t v) {
+                const Cap& cap = caps[v];
+                if (!(cap.angle > 0) || cap.full || base != mesh.positions[v]) return;
+                const glm::dvec3 k = glm::cross(n, cap.axis);
+                const double theta = std::atan2(glm::length(k), glm::dot(n, cap.axis));
+                if (theta < 1e-9) return;
+                const double span = std::min(o.search / d, theta);
+                bisect([&](double s) { return base + d * rotate(n, glm::normalize(k), s * span); }, d * span);
+            };
+            auto into_arc = [&](uint32_t edge) {
+                if (edge == kNone || !(arcs[edge].alpha > 0) || topo.edges[edge].face_count != 2) return;
+                const glm::dvec3 P = mesh.positions[topo.edges[edge].v[0]], Q = mesh.positions[topo.edges[edge].v[1]];
+                if (glm::length(glm::cross(Q - P, base - P)) > 1e-9 * glm::dot(Q - P, Q - P)) return;
+                const Arc& arc = arcs[edge];
+                const bool first = topo.edges[edge].faces[0] == sh.entity;
+                const double span = std::min(o.search / d, arc.alpha);
+                bisect([&](double s) {
+                    const double phi = first ? s * span : arc.alpha - s * span;
+                    return base + d * (std::cos(phi) * arc.u + std::sin(phi) * arc.w);
+                }, d * span);
             };
             if (sh.kind == SheetKind::plane) {
                 const auto& t = mesh.triangles[sh.entity];
@@ -88,6 +127,8 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
                     if (len <= o.precision) continue;
                     bisect([&](double s) { return base + (s * len) * dir + d * n; }, len);
                 }
+                for (const uint32_t edge : topo.face_edges[sh.entity]) into_arc(edge);
+                for (const uint32_t v : t) into_cap(v);
             } else if (sh.kind == SheetKind::cylinder) {
                 const auto& ed = topo.edges[sh.entity];
                 const glm::dvec3 A = mesh.positions[ed.v[0]], B = mesh.positions[ed.v[1]];
@@ -101,6 +142,7 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
                     const double ang = sgn * o.search / d;
                     bisect([&](double s) { return base + d * rotate(n, axis, s * ang); }, o.search);
                 }
+                into_cap(ed.v[0]), into_cap(ed.v[1]);
             } else {
                 glm::dvec3 e1, e2;
                 frame(n, e1, e2);
@@ -109,16 +151,17 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
                     for (const double sgn : {1.0, -1.0})
                         bisect([&](double s) { return base + d * rotate(n, axis, sgn * s * ang); }, o.search);
             }
+            ++out.searched;
         }
+        const std::lock_guard<std::mutex> lock(chunks_mutex);
+        chunks.push_back(std::move(out));
     });
+    std::sort(chunks.begin(), chunks.end(), [](const Chunk& x, const Chunk& y) { return x.begin < y.begin; });
     TrimPointResult res;
-    for (size_t i = 0; i < cloud.size(); ++i) {
-        res.searched += trim.state[i] == TrimState::near;
-        res.bisections += size_t(found[i].bisections);
-        for (int k = 0; k < found[i].n; ++k) {
-            res.points.position.push_back(found[i].p[k]);
-            res.points.sheet.push_back(cloud.sheet[i]);
-        }
+    for (const Chunk& ch : chunks) {
+        res.searched += ch.searched, res.bisections += ch.bisections;
+        res.points.position.insert(res.points.position.end(), ch.points.position.begin(), ch.points.position.end());
+        res.points.sheet.insert(res.points.sheet.end(), ch.points.sheet.begin(), ch.points.sheet.end());
     }
     return res;
 }
@@ -130,7 +173,7 @@ namespace {
 //! tangent over a slot of exactly 2d): the bisection stops where the facing sheet is at
 //! d + gather, so it falls just outside the first radius. Facing means what it means in that
 //! rule: within kMinCreaseAngle of opposite.
-std::vector<glm::dvec3> meeting_at(const TriangleGrid& grid, const glm::dvec3& x, double d, double gather)
+std::vector<glm::dvec3> meeting_at(const TriangleTree& grid, const glm::dvec3& x, double d, double gather)
 {
     auto dirs = meeting_normals(grid, x, d + gather);
     if (dirs.size() != 1) return dirs;
@@ -151,7 +194,7 @@ void record_meet(const std::vector<glm::dvec3>& dirs, glm::dvec3& sum, uint8_t& 
 
 } // namespace
 
-TrimPoints find_corner_points(const TriangleGrid& grid, TrimPoints& creases, const TrimPointOptions& o)
+TrimPoints find_corner_points(const TriangleTree& grid, TrimPoints& creases, const TrimPointOptions& o)
 {
     creases.meet_sum.assign(creases.size(), glm::dvec3(0));
     creases.meet_count.assign(creases.size(), 0);

@@ -4,7 +4,7 @@
 // and the circular arc on a cylinder; two great arcs on a sphere) whose far end is valid are
 // bisected to the valid/invalid boundary.
 
-#include "index/triangle_grid.h"
+#include "index/triangle_tree.h"
 #include "trim_exact.h"
 #include "types/clouds.h"
 #include "types/mesh.h"
@@ -22,11 +22,11 @@ struct TrimPointOptions {
 
 struct TrimPointResult {
     TrimPoints points;
-    size_t searched = 0;   // invalid points whose segments were tried
+    size_t searched = 0;   // invalid points whose segments were tried (near, with a valid point of their sheet within reach)
     size_t bisections = 0; // segments bisected
 };
 
-TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, const TriangleGrid& grid,
+TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, const TriangleTree& grid,
                                  const OffsetCloud& cloud, const TrimResult& trim, const TrimPointOptions& options);
 
 //! Corner and fill points: where a third sheet cuts a crease, the crease ends. From every crease
@@ -36,6 +36,6 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
 //! is won or lost, and a corner is where three creases end).
 //! Also records the meeting sheets of every crease point in creases.meet_*, and of every point
 //! it returns in theirs.
-TrimPoints find_corner_points(const TriangleGrid& grid, TrimPoints& creases, const TrimPointOptions& options);
+TrimPoints find_corner_points(const TriangleTree& grid, TrimPoints& creases, const TrimPointOptions& options);
 
 } // namespace meshoffset

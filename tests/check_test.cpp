@@ -14,7 +14,7 @@
 #include "geom/predicates.h"
 #include "geom/fast_winding.h"
 #include "geom/winding.h"
-#include "index/triangle_grid.h"
+#include "index/triangle_tree.h"
 #include "pipeline.h"
 #include "shapes.h"
 
@@ -161,7 +161,7 @@ struct CubeOffset {
     OffsetOptions options{.distance = 0.1, .tolerance = 2e-3};
     CloudResult cloud = make_offset_cloud(input, options);
     OffsetResult offset = offset_mesh(input, options);
-    TriangleGrid grid{input, options.distance};
+    TriangleTree grid{input};
     CheckResult check(const Mesh& m) const
     {
         return check_offset(input, grid, m,

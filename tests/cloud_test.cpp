@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "geom/point_triangle.h"
-#include "index/triangle_grid.h"
+#include "index/triangle_tree.h"
 #include "pipeline.h"
 #include "shapes.h"
 #include "spacing.h"
@@ -39,10 +39,10 @@ TEST(PointTriangle, ClosedFormCases)
     EXPECT_NEAR(h.distance2, 0.5, 1e-15);
 }
 
-TEST(TriangleGrid, AgreesWithBruteForce)
+TEST(TriangleTree, AgreesWithBruteForce)
 {
     const Mesh m = shapes::torus();
-    const TriangleGrid grid(m, 0.1);
+    const TriangleTree grid(m);
     for (int i = 0; i < 500; ++i) {
         const glm::dvec3 p(std::sin(i * 1.3) * 0.9, std::cos(i * 0.7) * 0.9, std::sin(i * 2.1) * 0.4);
         const double exact = brute_distance(m, p);
@@ -64,8 +64,6 @@ TEST(Cloud, CubePointsLieOnTheOffsetAndCoverIt)
         ASSERT_NEAR(brute_distance(cube, res.cloud.position[i]), d, 1e-6 * d + kTrimSlackOfTolerance * t);
     // Exact reference sampling of the true offset: faces, quarter cylinders, sphere octants,
     // written as the closest point of the cube plus d along the outward direction.
-    const TriangleGrid kept_grid(cube, 1); // only for its bounding box use below
-    (void)kept_grid;
     double worst = 0;
     for (int i = 0; i < 4000; ++i) {
         glm::dvec3 dir(std::sin(i * 12.9898) * 43758.5453, std::sin(i * 78.233) * 12543.2, std::sin(i * 3.71) * 9876.5);

@@ -6,7 +6,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "index/triangle_grid.h"
+#include "index/triangle_tree.h"
 #include "load_mesh.h"
 #include "pipeline.h"
 #include "shapes.h"
@@ -26,7 +26,7 @@ Profile profile(const Mesh& m, double d_rel, int views, const std::string& backe
 {
     const double diag = bounding_box(m).diagonal();
     const SheetCloud sc = make_sheet_cloud(m, {.distance = d_rel * diag, .tolerance = 1e-3 * diag});
-    const TriangleGrid grid(m, sc.distance);
+    const TriangleTree grid(m);
     const TrimResult truth =
         trim_exact(grid, sc.cloud, {}, {.distance = sc.distance, .slack = sc.trim_slack, .search = sc.spacing, .gather = sc.gather});
     const MeshTopology topo = build_topology(m);

@@ -18,7 +18,7 @@
 #include "cli_options.h"
 #include "pipeline.h"
 #include "repair_input.h"
-#include "index/triangle_grid.h"
+#include "index/triangle_tree.h"
 #include "render_command.h"
 #include "batch.h"
 #include "two_sided.h"
@@ -422,7 +422,7 @@ int run_profile(const Args& a)
     const auto limit = thread_limit(a.threads);
     if (o.distance < 0) throw InputError(ExitCode::usage, "profile-prefilter takes an outward (positive) distance");
     const SheetCloud sc = make_sheet_cloud(in.mesh, o);
-    const TriangleGrid grid(in.mesh, sc.distance);
+    const TriangleTree grid(in.mesh);
     const TrimOptions rule{.distance = sc.distance, .slack = sc.trim_slack, .search = sc.spacing, .gather = sc.gather};
     using clock = std::chrono::steady_clock;
     auto t0 = clock::now();

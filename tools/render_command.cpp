@@ -6,7 +6,7 @@
 
 #include "error.h"
 #include "image_io.h"
-#include "index/triangle_grid.h"
+#include "index/triangle_tree.h"
 #include "mesh_image.h"
 #include "write_mesh.h"
 
@@ -55,7 +55,7 @@ void render_png(const Mesh& mesh, const std::string& path, const RenderArgs& a)
     double scale = 0;
     if (a.reference) {
         // Error at each face centre: the vertices of a good offset lie on it, the chords do not.
-        const TriangleGrid grid(*a.reference, a.distance);
+        const TriangleTree grid(*a.reference);
         std::vector<double> err(mesh.triangles.size());
         for (size_t f = 0; f < mesh.triangles.size(); ++f) {
             const auto& t = mesh.triangles[f];

@@ -13,8 +13,6 @@
 namespace meshoffset {
 namespace {
 
-// The output's grid: cells of a few mean edges keep a query of radius t to a few cells.
-constexpr double kOutputCellOfMeanEdge = 2;
 // A component is judged by the winding number at this many of its vertices; they must agree.
 constexpr size_t kInsideProbes = 3;
 
@@ -46,7 +44,7 @@ std::vector<uint32_t> components_of(const Mesh& m, size_t& count)
 
 } // namespace
 
-CheckResult check_offset(const Mesh& input, const TriangleGrid& grid, const Mesh& m, const CheckOptions& o)
+CheckResult check_offset(const Mesh& input, const TriangleTree& grid, const Mesh& m, const CheckOptions& o)
 {
     CheckResult r;
     const double d = o.distance, t = o.tolerance;
@@ -112,10 +110,7 @@ CheckResult check_offset(const Mesh& input, const TriangleGrid& grid, const Mesh
         r.reference_deviation = 4 * d, r.reference_where = o.reference->front();
         r.failures.insert(r.failures.end(), o.reference->begin(), o.reference->end());
     } else if (o.reference && !o.reference->empty()) {
-        double mean_edge = 0;
-        for (const auto& tri : m.triangles) mean_edge += glm::length(m.positions[tri[1]] - m.positions[tri[0]]);
-        mean_edge /= double(nt);
-        const TriangleGrid out_grid(m, std::max(kOutputCellOfMeanEdge * mean_edge, 1e-12));
+        const TriangleTree out_grid(m);
         const auto& ref = *o.reference;
         std::vector<double> gap(ref.size(), 0);
         parallel_for(ref.size(), [&](size_t b, size_t e) {

@@ -11,7 +11,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "index/triangle_grid.h"
+#include "index/triangle_tree.h"
 #include "types/mesh.h"
 
 namespace meshoffset {
@@ -52,7 +52,7 @@ struct CheckResult {
 };
 
 //! \param grid over \p input with cell >= d (the pipeline's)
-CheckResult check_offset(const Mesh& input, const TriangleGrid& grid, const Mesh& mesh, const CheckOptions& options);
+CheckResult check_offset(const Mesh& input, const TriangleTree& grid, const Mesh& mesh, const CheckOptions& options);
 
 //! The mesh without the triangles of the given components (unreferenced vertices removed).
 Mesh without_components(const Mesh& mesh, const std::vector<uint32_t>& component_of, const std::vector<uint32_t>& drop);

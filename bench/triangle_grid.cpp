@@ -1,4 +1,4 @@
-#include "index/triangle_grid.h"
+#include "triangle_grid.h"
 
 #include <algorithm>
 #include <cmath>

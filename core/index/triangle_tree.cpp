@@ -1,0 +1,181 @@
+#include "index/triangle_tree.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
+
+namespace meshoffset {
+namespace {
+
+// Triangles per leaf: fewer makes a deeper tree, more tests triangles a box test would skip.
+constexpr uint32_t kLeaf = 4;
+// Median splits halve every range, so the depth stays below log2(2^32 / kLeaf) + 1.
+constexpr int kMaxDepth = 40;
+
+double box_distance2(const glm::dvec3& p, const glm::dvec3& lo, const glm::dvec3& hi)
+{
+    const glm::dvec3 q = glm::clamp(p, lo, hi) - p;
+    return glm::dot(q, q);
+}
+
+} // namespace
+
+TriangleTree::TriangleTree(const Mesh& mesh) : mesh_(mesh)
+{
+    const size_t nt = mesh.triangles.size();
+    if (nt == 0) return;
+    std::vector<glm::dvec3> lo(nt), hi(nt), mid(nt);
+    for (size_t t = 0; t < nt; ++t) {
+        const auto& tri = mesh.triangles[t];
+        const glm::dvec3 a = mesh.positions[tri[0]], b = mesh.positions[tri[1]], c = mesh.positions[tri[2]];
+        lo[t] = glm::min(a, glm::min(b, c));
+        hi[t] = glm::max(a, glm::max(b, c));
+        mid[t] = 0.5 * (lo[t] + hi[t]);
+    }
+    order_.resize(nt);
+    std::iota(order_.begin(), order_.end(), 0u);
+    nodes_.reserve(2 * (nt / kLeaf + 1));
+    nodes_.push_back({});
+    struct Task {
+        uint32_t node, b, e;
+    };
+    std::vector<Task> tasks{{0, 0, uint32_t(nt)}};
+    while (!tasks.empty()) {
+        const Task k = tasks.back();
+        tasks.pop_back();
+        glm::dvec3 blo(std::numeric_limits<double>::infinity()), bhi(-std::numeric_limits<double>::infinity());
+        glm::dvec3 clo = blo, chi = bhi;
+        for (uint32_t i = k.b; i < k.e; ++i) {
+            const uint32_t t = order_[i];
+            blo = glm::min(blo, lo[t]), bhi = glm::max(bhi, hi[t]);
+            clo = glm::min(clo, mid[t]), chi = glm::max(chi, mid[t]);
+        }
+        nodes_[k.node].lo = blo, nodes_[k.node].hi = bhi;
+        if (k.e - k.b <= kLeaf) {
+            nodes_[k.node].first = k.b, nodes_[k.node].count = k.e - k.b;
+            continue;
+        }
+        const glm::dvec3 ext = chi - clo;
+        const int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : ext.y >= ext.z ? 1 : 2;
+        const uint32_t m = k.b + (k.e - k.b) / 2;
+        std::nth_element(order_.begin() + k.b, order_.begin() + m, order_.begin() + k.e, [&](uint32_t s, uint32_t t) {
+            return mid[s][axis] < mid[t][axis] || (mid[s][axis] == mid[t][axis] && s < t);
+        });
+        const uint32_t left = uint32_t(nodes_.size());
+        nodes_.push_back({}), nodes_.push_back({});
+        nodes_[k.node].first = left;
+        tasks.push_back({left, k.b, m});
+        tasks.push_back({left + 1, m, k.e});
+    }
+    corners_.resize(3 * nt);
+    for (size_t i = 0; i < nt; ++i)
+        for (int j = 0; j < 3; ++j) corners_[3 * i + j] = mesh.positions[mesh.triangles[order_[i]][j]];
+}
+
+template <class F> bool TriangleTree::visit(const glm::dvec3& p, double& r2, F&& f) const
+{
+    if (nodes_.empty()) return false;
+    const double root2 = box_distance2(p, nodes_[0].lo, nodes_[0].hi);
+    if (root2 > r2) return false;
+    struct Entry {
+        uint32_t node;
+        double box2;
+    } stack[kMaxDepth + 2];
+    int top = 0;
+    stack[top++] = {0, root2};
+    while (top) {
+        const Entry at = stack[--top];
+        if (at.box2 > r2) continue; // r2 shrank since it was pushed
+        const Node& n = nodes_[at.node];
+        if (n.count) {
+            for (uint32_t k = n.first; k < n.first + n.count; ++k) {
+                const ClosestPoint cp = closest_point_on_triangle(p, corners_[3 * k], corners_[3 * k + 1], corners_[3 * k + 2]);
+                if (f(order_[k], cp)) return true;
+            }
+            continue;
+        }
+        const Node &l = nodes_[n.first], &r = nodes_[n.first + 1];
+        const double dl = box_distance2(p, l.lo, l.hi), dr = box_distance2(p, r.lo, r.hi);
+        // The nearer child on top: early exits and shrinking radii come sooner.
+        const Entry near = dl <= dr ? Entry{n.first, dl} : Entry{n.first + 1, dr};
+        const Entry far = dl <= dr ? Entry{n.first + 1, dr} : Entry{n.first, dl};
+        if (far.box2 <= r2) stack[top++] = far;
+        if (near.box2 <= r2) stack[top++] = near;
+    }
+    return false;
+}
+
+bool TriangleTree::any_closer(const glm::dvec3& p, double radius) const
+{
+    double r2 = radius * radius;
+    return visit(p, r2, [&](uint32_t, const ClosestPoint& cp) { return cp.distance2 < r2; });
+}
+
+double TriangleTree::distance2_within(const glm::dvec3& p, double radius) const
+{
+    double r2 = radius * radius, best = std::numeric_limits<double>::infinity();
+    visit(p, r2, [&](uint32_t, const ClosestPoint& cp) {
+        if (cp.distance2 <= r2) best = r2 = cp.distance2;
+        return false;
+    });
+    return best;
+}
+
+bool TriangleTree::clear_and_unopposed(const glm::dvec3& p, double limit, double radius, double cos_limit) const
+{
+    constexpr int kMax = 16;
+    glm::dvec3 dirs[kMax];
+    int n = 0;
+    const double l2 = limit * limit, r2 = radius * radius;
+    double reach2 = std::max(r2, l2);
+    const bool stopped = visit(p, reach2, [&](uint32_t, const ClosestPoint& cp) {
+        if (cp.distance2 < l2) return true;
+        if (cp.distance2 > r2 || cp.distance2 == 0) return false;
+        const glm::dvec3 u = (p - cp.point) / std::sqrt(cp.distance2);
+        for (int i = 0; i < n; ++i)
+            if (glm::dot(u, dirs[i]) < -cos_limit) return true;
+        if (n < kMax) dirs[n++] = u;
+        return false;
+    });
+    return !stopped;
+}
+
+int TriangleTree::trim_class(const glm::dvec3& p, double deep, double limit, double radius, double cos_limit) const
+{
+    constexpr int kMax = 16;
+    glm::dvec3 dirs[kMax];
+    int n = 0;
+    bool near = false;
+    const double d2 = deep * deep, l2 = limit * limit, r2 = radius * radius;
+    double reach2 = std::max(r2, l2);
+    // Once near, only a deeper triangle changes the answer: the search shrinks to deep.
+    const bool is_deep = visit(p, reach2, [&](uint32_t, const ClosestPoint& cp) {
+        if (cp.distance2 < d2) return true;
+        if (cp.distance2 < l2) near = true;
+        if (!near && cp.distance2 <= r2 && cp.distance2 > 0) {
+            const glm::dvec3 u = (p - cp.point) / std::sqrt(cp.distance2);
+            for (int i = 0; i < n; ++i)
+                if (glm::dot(u, dirs[i]) < -cos_limit) near = true;
+            if (n < kMax) dirs[n++] = u;
+        }
+        if (near) reach2 = d2;
+        return false;
+    });
+    return is_deep ? 0 : near ? 1 : 2;
+}
+
+void TriangleTree::for_each_within(const glm::dvec3& p, double radius,
+                                   const std::function<void(uint32_t, const ClosestPoint&)>& fn) const
+{
+    double r2 = radius * radius;
+    visit(p, r2, [&](uint32_t t, const ClosestPoint& cp) {
+        if (cp.distance2 <= r2) fn(t, cp);
+        return false;
+    });
+}
+
+} // namespace meshoffset

@@ -1,0 +1,57 @@
+#pragma once
+// Bounding-volume hierarchy over the triangles of a mesh, for distance queries within a radius.
+// Paper §3.3 uses a voxel grid of offset-distance resolution. A grid visits every triangle in
+// the 27 cells around a query: on a finely tessellated part that is thousands of triangles per
+// query when d is large against the faces (rocker arm at 5 %: 7.6 us per trimmed point), while
+// the tree visits only the boxes within the radius: a few triangles next to the foot point of a
+// sheet point. bench/results/triangle-index.md has the measurement that replaced the grid.
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "geom/point_triangle.h"
+#include "types/mesh.h"
+
+namespace meshoffset {
+
+class TriangleTree {
+public:
+    //! Keeps a reference to \p mesh, which must outlive the tree and not change.
+    explicit TriangleTree(const Mesh& mesh);
+
+    //! True if some triangle is strictly closer to \p p than \p radius (early exit).
+    bool any_closer(const glm::dvec3& p, double radius) const;
+    //! Squared distance to the nearest triangle within \p radius, or +inf when none is.
+    double distance2_within(const glm::dvec3& p, double radius) const;
+    //! One pass for the validity rule: false as soon as a triangle is closer than \p limit;
+    //! otherwise false if two triangles within \p radius (>= limit) are reached in nearly
+    //! opposite directions ((p - c1).(p - c2) < -cos_limit |p - c1| |p - c2|: p lies between
+    //! two facing walls); true else.
+    bool clear_and_unopposed(const glm::dvec3& p, double limit, double radius, double cos_limit) const;
+    //! The trim's three-way test in one pass: 0 if a triangle is closer than \p deep, else 1
+    //! if one is closer than \p limit or two within \p radius face each other, else 2.
+    int trim_class(const glm::dvec3& p, double deep, double limit, double radius, double cos_limit) const;
+    //! Calls fn(triangle, closest) for every triangle whose distance to \p p is <= radius.
+    void for_each_within(const glm::dvec3& p, double radius,
+                         const std::function<void(uint32_t, const ClosestPoint&)>& fn) const;
+
+    const Mesh& mesh() const { return mesh_; }
+
+private:
+    //! Calls f(triangle, closest) for triangles whose box is within sqrt(r2) of \p p, nearer
+    //! boxes first, until f returns true (then returns true); f may shrink r2 as it goes.
+    template <class F> bool visit(const glm::dvec3& p, double& r2, F&& f) const;
+
+    struct Node {
+        glm::dvec3 lo, hi;
+        uint32_t first = 0; // inner: index of the left child (the right one follows); leaf: first slot in order_
+        uint32_t count = 0; // 0: inner node; else triangles in the leaf
+    };
+    const Mesh& mesh_;
+    std::vector<Node> nodes_;
+    std::vector<uint32_t> order_;     // triangle ids, leaf by leaf
+    std::vector<glm::dvec3> corners_; // three per slot of order_, copied for locality
+};
+
+} // namespace meshoffset
