@@ -104,6 +104,7 @@ int main(int argc, char** argv)
     }
     const auto p3 = clock::now();
     const size_t point_disagree = (found_old != found_flat) + (found_old != found_kd);
+    if (point_disagree) std::fprintf(stderr, "neighbours found: hashmap %zu flat %zu kd-tree %zu\n", found_old, found_flat, found_kd);
     const double nq = double(queries);
     std::printf("{\"mesh\": \"%s\", \"faces\": %zu, \"d_of_diag\": %s, \"points\": %zu, \"grid_us\": %.3f, \"tree_us\": %.3f, "
                 "\"grid_build_ms\": %.1f, \"tree_build_ms\": %.1f, \"disagree\": %zu, \"cloud\": %zu, \"point_queries\": %zu, "

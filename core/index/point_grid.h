@@ -1,6 +1,6 @@
 #pragma once
 // Points binned into cubic cells, for neighbourhood and nearest-point queries within a reach.
-// Flat: the points' positions sorted by cell in one array, and an open-addressing table from
+// Flat: the points' positions grouped by cell in one array, and an open-addressing table from
 // cell to its run in that array, so a query reads contiguous memory (it replaced an
 // unordered_map of vectors: bench/results/triangle-index.md).
 
@@ -19,27 +19,37 @@ public:
     //! \param points copied (sorted by cell)   \param cell cell edge, world units, > 0
     PointGrid(const std::vector<glm::dvec3>& points, double cell) : cell_(cell)
     {
+        // Counting sort by cell through the table itself: count per slot, runs by prefix sum,
+        // scatter in index order (so a run lists its points by index, whatever the hashing).
         const size_t n = points.size();
-        std::vector<std::pair<uint64_t, uint32_t>> by_cell(n);
-        for (uint32_t i = 0; i < n; ++i) by_cell[i] = {key(cell_of(points[i])), i};
-        std::sort(by_cell.begin(), by_cell.end());
-        index_.resize(n), pos_.resize(n);
-        size_t cells = 0;
-        for (size_t i = 0; i < n; ++i) {
-            index_[i] = by_cell[i].second, pos_[i] = points[by_cell[i].second];
-            cells += i == 0 || by_cell[i].first != by_cell[i - 1].first;
-        }
-        size_t cap = 16;
-        while (cap < 2 * cells) cap *= 2;
-        mask_ = cap - 1;
+        std::vector<uint64_t> keys(n);
+        for (size_t i = 0; i < n; ++i) keys[i] = key(cell_of(points[i]));
+        size_t cap = 16, used = 0;
         slots_.assign(cap, Slot{});
-        for (size_t b = 0; b < n;) {
-            size_t e = b;
-            while (e < n && by_cell[e].first == by_cell[b].first) ++e;
-            size_t s = hash(by_cell[b].first);
-            while (slots_[s].key != kEmpty) s = (s + 1) & mask_;
-            slots_[s] = {by_cell[b].first, uint32_t(b), uint32_t(e)};
-            b = e;
+        mask_ = cap - 1;
+        for (size_t i = 0; i < n; ++i) {
+            if (2 * (used + 1) > cap) {
+                cap *= 2;
+                std::vector<Slot> old(cap, Slot{});
+                old.swap(slots_);
+                mask_ = cap - 1;
+                for (const Slot& s : old)
+                    if (s.key != kEmpty) slots_[probe(s.key)] = s;
+            }
+            const size_t s = probe(keys[i]);
+            if (slots_[s].key == kEmpty) slots_[s].key = keys[i], ++used;
+            ++slots_[s].end; // a count for now
+        }
+        uint32_t at = 0;
+        for (Slot& s : slots_) {
+            if (s.key == kEmpty) continue;
+            s.begin = at, at += s.end, s.end = s.begin;
+        }
+        index_.resize(n), pos_.resize(n);
+        for (size_t i = 0; i < n; ++i) {
+            Slot& s = slots_[probe(keys[i])];
+            index_[s.end] = uint32_t(i), pos_[s.end] = points[i];
+            ++s.end;
         }
     }
 
@@ -92,12 +102,17 @@ private:
                uint64_t(uint32_t(c.z) & 0x1fffff);
     }
     size_t hash(uint64_t k) const { return size_t((k * 0x9E3779B97F4A7C15ull) >> 20) & mask_; }
+    //! The slot holding key k, or the empty one where it would go.
+    size_t probe(uint64_t k) const
+    {
+        size_t s = hash(k);
+        while (slots_[s].key != k && slots_[s].key != kEmpty) s = (s + 1) & mask_;
+        return s;
+    }
     const Slot* find(uint64_t k) const
     {
-        for (size_t s = hash(k);; s = (s + 1) & mask_) {
-            if (slots_[s].key == k) return &slots_[s];
-            if (slots_[s].key == kEmpty) return nullptr;
-        }
+        const Slot& s = slots_[probe(k)];
+        return s.key == k ? &s : nullptr;
     }
     glm::ivec3 cell_of(const glm::dvec3& p) const
     {
