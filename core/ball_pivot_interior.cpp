@@ -8,10 +8,10 @@
 #include <cmath>
 #include <numbers>
 #include <optional>
-#include <unordered_map>
 
 #include <glm/geometric.hpp>
 
+#include "index/key_set.h"
 #include "error.h"
 #include "index/point_grid.h"
 #include "parallel.h"
@@ -122,7 +122,7 @@ private:
     };
 
     static uint64_t dkey(uint32_t a, uint32_t b) { return (uint64_t(a) << 32) | b; }
-    bool has(uint32_t a, uint32_t b) const { return directed_.count(dkey(a, b)) != 0; }
+    bool has(uint32_t a, uint32_t b) const { return directed_.count(dkey(a, b)); }
     bool is_boundary(uint32_t a, uint32_t b) const { return has(a, b) && !has(b, a); }
 
     bool compatible(uint32_t a, uint32_t b, uint32_t c) const
@@ -190,7 +190,7 @@ private:
         const uint32_t v[3] = {a, b, c};
         for (int i = 0; i < 3; ++i) {
             const uint32_t x = v[i], y = v[(i + 1) % 3];
-            directed_.emplace(dkey(x, y), 1);
+            directed_.insert(dkey(x, y));
             used_[x] = 1;
             if (has(y, x)) { // glued: the reverse was on the front
                 --boundary_count_[x];
@@ -291,7 +291,7 @@ private:
     double rho_ = 0;
     std::vector<uint8_t> used_;
     std::vector<int> boundary_count_;
-    std::unordered_map<uint64_t, uint8_t> directed_;
+    KeySet directed_;
     std::vector<std::array<uint32_t, 3>> tris_;
     std::vector<FrontEdge> front_, failed_;
     std::vector<uint32_t> order_; // the points this pivoter may seed from, in index order

@@ -2,6 +2,7 @@
 // classic O(n^3) minimal-area polygon triangulation (Barequet & Sharir style dynamic program).
 #include "patch_holes.h"
 
+#include "index/key_set.h"
 #include "geom/intersect.h"
 #include "types/topology.h"
 
@@ -23,7 +24,7 @@ uint64_t undirected(uint32_t a, uint32_t b) { return (uint64_t(std::min(a, b)) <
 //! Empty when no triangulation avoids the mesh's existing edges (which would make them
 //! non-manifold).
 std::vector<std::array<uint32_t, 3>> min_area_fill(const Mesh& m, const std::vector<uint32_t>& loop,
-                                                   const std::unordered_set<uint64_t>& edges, const glm::dvec3& facing)
+                                                   const KeySet& edges, const glm::dvec3& facing)
 {
     const size_t n = loop.size();
     // A chord between non-neighbours of the loop must be a new edge.
@@ -291,7 +292,7 @@ PatchResult patch_holes(const Mesh& mesh, const PatchOptions& o)
 {
     PatchResult res;
     res.mesh = mesh;
-    std::unordered_set<uint64_t> directed, edges;
+    KeySet directed, edges;
     auto key = [](uint32_t a, uint32_t b) { return (uint64_t(a) << 32) | b; };
     for (const auto& t : mesh.triangles)
         for (int i = 0; i < 3; ++i) {

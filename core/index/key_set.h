@@ -1,0 +1,51 @@
+#pragma once
+// A set of 64-bit keys (edge keys: two vertex ids) by open addressing in one array: ball pivoting
+// and hole patching ask it for every edge they make, and std::unordered_set's node per key was
+// 4-8 % of a small part's whole offset (perf on spool.off at 2 %).
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace meshoffset {
+
+class KeySet {
+public:
+    //! True if \p k was not in the set.
+    bool insert(uint64_t k)
+    {
+        if (k == kEmpty) return !has_empty_ && (has_empty_ = true);
+        if (2 * (size_ + 1) > slots_.size()) grow();
+        size_t s = slot(k);
+        if (slots_[s] == k) return false;
+        slots_[s] = k, ++size_;
+        return true;
+    }
+    bool count(uint64_t k) const
+    {
+        if (k == kEmpty) return has_empty_;
+        return !slots_.empty() && slots_[slot(k)] == k;
+    }
+
+private:
+    static constexpr uint64_t kEmpty = ~uint64_t(0);
+    size_t slot(uint64_t k) const
+    {
+        const size_t mask = slots_.size() - 1;
+        size_t s = size_t((k * 0x9E3779B97F4A7C15ull) >> 17) & mask;
+        while (slots_[s] != k && slots_[s] != kEmpty) s = (s + 1) & mask;
+        return s;
+    }
+    void grow()
+    {
+        std::vector<uint64_t> old(slots_.empty() ? 32 : 2 * slots_.size(), kEmpty);
+        old.swap(slots_);
+        for (uint64_t k : old)
+            if (k != kEmpty) slots_[slot(k)] = k;
+    }
+    std::vector<uint64_t> slots_;
+    size_t size_ = 0;
+    bool has_empty_ = false;
+};
+
+} // namespace meshoffset
