@@ -176,19 +176,14 @@ EvalResult evaluate_outward(const Mesh& input, const Mesh& offset, const EvalOpt
         if (trim.valid[i]) ref.push_back(sheets.position[i]);
     r.reference_samples = ref.size();
 
-    // Cells near the output's triangle size keep queries cheap; a near query first, the far one
-    // only where the output is missing (then the error is large anyway).
-    double mean_edge = 0;
-    for (const auto& tri : offset.triangles) mean_edge += glm::length(offset.positions[tri[1]] - offset.positions[tri[0]]);
-    mean_edge /= std::max<size_t>(1, offset.triangles.size());
-    const double near = std::min(2 * d, std::max(4 * s, 2 * mean_edge));
+    // The tree's search shrinks to the nearest triangle found, so one query of radius 2d costs
+    // what a near one does where the output is there.
     const TriangleTree out_grid(offset);
     auto dist_to_output = [&](const std::vector<glm::dvec3>& pts, glm::dvec3* where) {
         std::vector<double> dist(pts.size());
         parallel_for(pts.size(), [&](size_t b, size_t e) {
             for (size_t i = b; i < e; ++i) {
-                double d2 = out_grid.distance2_within(pts[i], near);
-                if (!std::isfinite(d2)) d2 = out_grid.distance2_within(pts[i], 2 * d);
+                const double d2 = out_grid.distance2_within(pts[i], 2 * d);
                 dist[i] = std::isfinite(d2) ? std::sqrt(d2) : 2 * d;
             }
         });

@@ -1,11 +1,11 @@
 // Paper §3 (offset point cloud), §3.1; deviation: a cylinder covers exactly the normal cone of
 // its convex edge (the arc between its faces' normals; the arc's ends are those faces' points
-// at the edge), a sphere the cap around its vertex's normals widened by one step, instead of
-// the paper's estimated, wider patches. A wider arc only adds points that the trim removes and
-// that each start a crease search for the junction, where the sheets are tangent and there is
-// no crease: on a finely tessellated part (golf-ball stand-in) that was 70 % of the sheet
-// points. Where the junction is a crease, the search along the arc from the face point finds it
-// (trim_points.cpp).
+// at the edge), a sphere the cone around its vertex's face normals, instead of the paper's
+// estimated, wider patches. A wider patch only adds points that the trim removes and that each
+// start a crease search for the junction, where the sheets are tangent and there is no crease:
+// on a finely tessellated part (golf-ball stand-in) that was 70 % of the sheet points. Where a
+// junction is a crease, the searches from the face and cylinder points there into the cylinder
+// or sphere find it (trim_points.cpp).
 #include "offset_sheets.h"
 
 #include <algorithm>
@@ -193,12 +193,7 @@ SheetResult make_offset_sheets(const Mesh& mesh, const MeshTopology& topo, const
         res.convex_edges += convex[e];
     }
     const std::vector<Cap> caps = vertex_caps(mesh, topo, normals, arcs);
-    std::vector<uint8_t> convex_vertex(mesh.positions.size(), 0);
-    for (uint32_t v = 0; v < mesh.positions.size(); ++v) {
-        convex_vertex[v] = caps[v].angle > 0;
-        res.convex_vertices += convex_vertex[v];
-    }
-    auto cap_angle = [&](uint32_t v) { return caps[v].angle; };
+    for (const Cap& cap : caps) res.convex_vertices += cap.angle > 0;
 
     // Each sample emits its points through `out(base, normal, sheet)`: once to count, once to
     // write at its own offset, so the parallel result is in sample order at any thread count.
@@ -230,7 +225,7 @@ SheetResult make_offset_sheets(const Mesh& mesh, const MeshTopology& topo, const
             const uint32_t v = ft.entity;
             for (uint32_t k = topo.vertex_offsets[v]; k < topo.vertex_offsets[v + 1]; ++k)
                 out(p, normals[topo.vertex_faces[k]], SheetRef{SheetKind::plane, topo.vertex_faces[k]});
-            if (!convex_vertex[v]) break;
+            if (!(caps[v].angle > 0)) break;
             // Each incident convex edge gets its ring at this end; edges are found through the
             // faces, and each is listed by two of them, so keep the first sighting only.
             std::vector<uint32_t> done;
@@ -243,12 +238,11 @@ SheetResult make_offset_sheets(const Mesh& mesh, const MeshTopology& topo, const
                     arc_at(p, e);
                 }
             const Cap& cap = caps[v];
-            const double angle = cap_angle(v);
-            const double area = 2 * std::numbers::pi * (1 - std::cos(angle)); // on the unit sphere
+            const double area = 2 * std::numbers::pi * (1 - std::cos(cap.angle)); // on the unit sphere
             const int n = std::max(1, int(std::ceil(area / (vertex_step(v) * vertex_step(v)))));
             const double golden = std::numbers::pi * (3 - std::sqrt(5.0));
             for (int k = 0; k < n; ++k) {
-                const double z = 1 - (1 - std::cos(angle)) * (k + 0.5) / n;
+                const double z = 1 - (1 - std::cos(cap.angle)) * (k + 0.5) / n;
                 const double rr = std::sqrt(std::max(0.0, 1 - z * z)), a = golden * k;
                 out(p, z * cap.axis + rr * (std::cos(a) * cap.e1 + std::sin(a) * cap.e2), SheetRef{SheetKind::sphere, v});
             }

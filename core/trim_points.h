@@ -22,7 +22,7 @@ struct TrimPointOptions {
 
 struct TrimPointResult {
     TrimPoints points;
-    size_t searched = 0;   // invalid points whose segments were tried (near, with a valid point of their sheet within reach)
+    size_t searched = 0;   // invalid points whose segments were tried (the near ones)
     size_t bisections = 0; // segments bisected
 };
 

@@ -51,7 +51,7 @@ struct CheckResult {
     }
 };
 
-//! \param grid over \p input with cell >= d (the pipeline's)
+//! \param grid the pipeline's tree over \p input
 CheckResult check_offset(const Mesh& input, const TriangleTree& grid, const Mesh& mesh, const CheckOptions& options);
 
 //! The mesh without the triangles of the given components (unreferenced vertices removed).
