@@ -2,6 +2,7 @@ add_library(meshoffset_core STATIC
     error.cpp
     types/topology.cpp
     validate_mesh.cpp
+    io/read_formats.cpp
     load_mesh.cpp
     write_mesh.cpp
     shapes.cpp

@@ -7,76 +7,10 @@
 #include <filesystem>
 #include <fstream>
 
-// OpenMesh stays in this file and write_mesh.cpp.
-#include <OpenMesh/Core/IO/MeshIO.hh>
-#include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
-
 #include "error.h"
+#include "io/read_formats.h"
 
 namespace meshoffset {
-namespace {
-
-struct DoubleTraits : OpenMesh::DefaultTraits {
-    using Point = OpenMesh::Vec3d;
-    using Normal = OpenMesh::Vec3d;
-};
-using OmMesh = OpenMesh::PolyMesh_ArrayKernelT<DoubleTraits>;
-
-} // namespace
-
-void silence_openmesh()
-{
-    // OpenMesh prints reader complaints on its own streams; we report through exceptions.
-    static const bool once = [] {
-        omerr().disable();
-        omout().disable();
-        omlog().disable();
-        return true;
-    }();
-    (void)once;
-}
-
-namespace {
-
-//! Coordinates that are NaN or Inf in the file itself. OpenMesh's readers silently drop faces
-//! with such corners (or refuse the file), which would be reported as an open or corrupt mesh;
-//! the user needs to hear the real cause.
-size_t count_nonfinite_in_file(const std::string& path, const std::string& ext)
-{
-    std::ifstream in(path, std::ios::binary);
-    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    size_t count = 0;
-    if (ext == "stl" && bytes.size() >= 84) {
-        uint32_t n = 0;
-        std::memcpy(&n, bytes.data() + 80, 4);
-        if (bytes.size() == 84 + 50 * size_t(n)) {
-            for (size_t t = 0; t < n; ++t)
-                for (int k = 3; k < 12; ++k) {
-                    float v;
-                    std::memcpy(&v, bytes.data() + 84 + 50 * t + 4 * k, 4);
-                    count += !std::isfinite(v);
-                }
-            return count;
-        }
-    }
-    if (ext == "ply" && bytes.find("format ascii") == std::string::npos) return 0; // binary PLY: checked after reading
-    const char* p = bytes.c_str();
-    const char* end = p + bytes.size();
-    while (p < end) {
-        while (p < end && std::isspace(static_cast<unsigned char>(*p))) ++p;
-        const char* tok = p;
-        while (p < end && !std::isspace(static_cast<unsigned char>(*p))) ++p;
-        if (p == tok) break;
-        const char c = *tok == '-' || *tok == '+' ? tok[1] : tok[0];
-        if (!(std::isdigit(static_cast<unsigned char>(c)) || c == '.' || c == 'n' || c == 'N' || c == 'i' || c == 'I')) continue;
-        char* stop = nullptr;
-        const double v = std::strtod(tok, &stop);
-        if (stop == p && !std::isfinite(v)) ++count;
-    }
-    return count;
-}
-
-} // namespace
 
 std::string file_extension(const std::string& path)
 {
@@ -141,7 +75,6 @@ size_t weld_exact(Mesh& mesh, size_t* dropped_faces)
 
 LoadResult load_mesh(const std::string& path)
 {
-    silence_openmesh();
     namespace fs = std::filesystem;
     std::error_code ec;
     if (!fs::exists(path, ec)) throw InputError(ExitCode::input_missing, "input file not found: " + path);
@@ -156,35 +89,17 @@ LoadResult load_mesh(const std::string& path)
                          "unknown mesh format '." + ext + "' of " + path + " (supported: .stl .obj .ply .off)");
     if (fs::file_size(path, ec) == 0) throw InputError(ExitCode::input_corrupt, "input file is empty: " + path);
 
-    if (const size_t bad = count_nonfinite_in_file(path, ext))
-        throw InputError(ExitCode::input_nonfinite,
-                         path + " has " + std::to_string(bad) + " NaN or Inf coordinates");
-
-    OmMesh om;
-    OpenMesh::IO::Options opt;
-    bool ok = false;
-    try {
-        ok = OpenMesh::IO::read_mesh(om, path, opt);
-    } catch (const std::exception&) {
-        ok = false;
+    std::string bytes;
+    {
+        std::ifstream in(path, std::ios::binary);
+        bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+        if (in.bad()) throw InputError(ExitCode::input_missing, "cannot read input file: " + path);
     }
-    if (!ok) throw InputError(ExitCode::input_corrupt, "cannot parse " + path + " as ." + ext + " (corrupt or truncated)");
-
     LoadResult res;
+    res.mesh = parse_mesh(bytes, ext, path);
     Mesh& mesh = res.mesh;
-    mesh.positions.reserve(om.n_vertices());
-    for (auto v : om.vertices()) {
-        const auto& p = om.point(v);
-        mesh.positions.emplace_back(p[0], p[1], p[2]);
-    }
-    for (auto f : om.faces()) {
-        std::vector<uint32_t> loop;
-        for (auto v : om.fv_range(f)) loop.push_back(static_cast<uint32_t>(v.idx()));
-        for (size_t i = 1; i + 1 < loop.size(); ++i) mesh.triangles.push_back({loop[0], loop[i], loop[i + 1]});
-    }
-    if (mesh.triangles.empty()) throw InputError(ExitCode::input_corrupt, "no triangles in " + path);
-    // OpenMesh splits faces it cannot attach manifoldly onto duplicated vertices; welding by
-    // exact position undoes that, so validation sees the file's real topology.
+    // STL lists every corner of every triangle, and other writers split vertices along seams:
+    // welding by exact position lets validation see the real topology.
     res.welded_vertices = weld_exact(mesh, &res.dropped_faces);
     if (mesh.triangles.empty()) throw InputError(ExitCode::input_corrupt, "all faces of " + path + " are degenerate");
     res.report = validate_mesh(mesh);

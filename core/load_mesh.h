@@ -1,5 +1,5 @@
 #pragma once
-// File -> Mesh through OpenMesh's readers (STL ascii/binary, OBJ, PLY, OFF).
+// File -> Mesh: reads STL (ASCII and binary), OBJ, PLY and OFF with io/read_formats, welds, validates.
 
 #include <string>
 
@@ -31,8 +31,5 @@ bool is_mesh_extension(const std::string& ext);
 //! Merge vertices with exactly equal coordinates and drop faces that collapse; returns the
 //! number of vertices merged. Unreferenced vertices are removed.
 size_t weld_exact(Mesh& mesh, size_t* dropped_faces = nullptr);
-
-//! OpenMesh reports on its own streams; we report through exceptions. Idempotent.
-void silence_openmesh();
 
 } // namespace meshoffset

@@ -24,6 +24,18 @@ struct DoubleTraits : OpenMesh::DefaultTraits {
 };
 using OmMesh = OpenMesh::PolyMesh_ArrayKernelT<DoubleTraits>;
 
+void silence_openmesh()
+{
+    // OpenMesh prints complaints on its own streams; we report through exceptions.
+    static const bool once = [] {
+        omerr().disable();
+        omout().disable();
+        omlog().disable();
+        return true;
+    }();
+    (void)once;
+}
+
 // Digits that make a double survive a text round trip.
 constexpr std::streamsize kTextPrecision = 17;
 

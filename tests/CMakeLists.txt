@@ -5,6 +5,7 @@ add_executable(meshoffset_tests
     validate_mesh_test.cpp
     cli_test.cpp
     mesh_io_test.cpp
+    read_formats_test.cpp
     cloud_test.cpp
     pipeline_test.cpp
     patch_holes_test.cpp
