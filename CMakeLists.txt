@@ -15,7 +15,8 @@ find_package(glm REQUIRED)
 find_package(TBB REQUIRED)
 find_package(OpenMesh REQUIRED)
 find_package(Vulkan REQUIRED)
-find_package(ZLIB REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(PNG REQUIRED)
 
 # Warnings are per target, never in the global flags.
 function(meshoffset_warnings target)

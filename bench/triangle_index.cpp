@@ -18,6 +18,8 @@
 
 #include <nanoflann.hpp>
 
+#include <nlohmann/json.hpp>
+
 #include "geom/meeting.h"
 #include "index/point_grid.h"
 #include "point_grid_hashmap.h"
@@ -106,12 +108,13 @@ int main(int argc, char** argv)
     const size_t point_disagree = (found_old != found_flat) + (found_old != found_kd);
     if (point_disagree) std::fprintf(stderr, "neighbours found: hashmap %zu flat %zu kd-tree %zu\n", found_old, found_flat, found_kd);
     const double nq = double(queries);
-    std::printf("{\"mesh\": \"%s\", \"faces\": %zu, \"d_of_diag\": %s, \"points\": %zu, \"grid_us\": %.3f, \"tree_us\": %.3f, "
-                "\"grid_build_ms\": %.1f, \"tree_build_ms\": %.1f, \"disagree\": %zu, \"cloud\": %zu, \"point_queries\": %zu, "
-                "\"neighbours\": %.1f, \"hashmap_us\": %.3f, \"flat_us\": %.3f, \"kdtree_us\": %.3f, \"hashmap_build_ms\": %.1f, "
-                "\"flat_build_ms\": %.1f, \"kdtree_build_ms\": %.1f, \"point_disagree\": %zu}\n",
-                argv[1], in.mesh.triangles.size(), argv[2], by_grid.size(), 1e3 * ms(q0, q1) / n, 1e3 * ms(q1, q2) / n,
-                ms(g0, g1), ms(g1, g2), disagree, pts.size(), queries, double(found_flat) / nq, 1e3 * ms(p0, p1) / nq,
-                1e3 * ms(p1, p2) / nq, 1e3 * ms(p2, p3) / nq, ms(b0, b1), ms(b1, b2), ms(b2, b3), point_disagree);
+    const nlohmann::ordered_json j = {
+        {"mesh", argv[1]}, {"faces", in.mesh.triangles.size()}, {"d_of_diag", argv[2]}, {"points", by_grid.size()},
+        {"grid_us", 1e3 * ms(q0, q1) / n}, {"tree_us", 1e3 * ms(q1, q2) / n}, {"grid_build_ms", ms(g0, g1)},
+        {"tree_build_ms", ms(g1, g2)}, {"disagree", disagree}, {"cloud", pts.size()}, {"point_queries", queries},
+        {"neighbours", double(found_flat) / nq}, {"hashmap_us", 1e3 * ms(p0, p1) / nq}, {"flat_us", 1e3 * ms(p1, p2) / nq},
+        {"kdtree_us", 1e3 * ms(p2, p3) / nq}, {"hashmap_build_ms", ms(b0, b1)}, {"flat_build_ms", ms(b1, b2)},
+        {"kdtree_build_ms", ms(b2, b3)}, {"point_disagree", point_disagree}};
+    std::printf("%s\n", j.dump().c_str());
     return disagree || point_disagree ? 1 : 0;
 }

@@ -9,6 +9,8 @@
 #include <openvdb/tools/MeshToVolume.h>
 #include <openvdb/tools/VolumeToMesh.h>
 
+#include <nlohmann/json.hpp>
+
 #include "error.h"
 #include "load_mesh.h"
 #include "write_mesh.h"
@@ -51,10 +53,10 @@ int main(int argc, char** argv)
         const auto t2 = std::chrono::steady_clock::now();
         write_mesh(out, argv[2]);
         using sec = std::chrono::duration<double>;
-        std::printf("{\"voxel\": %.9g, \"distance\": %.9g, \"to_volume_s\": %.4f, \"to_mesh_s\": %.4f, \"seconds\": %.4f, "
-                    "\"active_voxels\": %llu, \"triangles\": %zu}\n",
-                    voxel, d, sec(t1 - t0).count(), sec(t2 - t1).count(), sec(t2 - t0).count(),
-                    (unsigned long long)grid->activeVoxelCount(), out.num_triangles());
+        const nlohmann::ordered_json j = {{"voxel", voxel}, {"distance", d}, {"to_volume_s", sec(t1 - t0).count()},
+                                          {"to_mesh_s", sec(t2 - t1).count()}, {"seconds", sec(t2 - t0).count()},
+                                          {"active_voxels", grid->activeVoxelCount()}, {"triangles", out.num_triangles()}};
+        std::printf("%s\n", j.dump().c_str());
         return 0;
     } catch (const InputError& e) {
         std::fprintf(stderr, "vdb_offset: %s\n", e.what());

@@ -19,6 +19,8 @@
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
+#include <nlohmann/json.hpp>
+
 #include "load_mesh.h"
 #include "sample_surface.h"
 #include "types/topology.h"
@@ -113,8 +115,8 @@ int main(int argc, char** argv)
         seen += any, testable += tested;
     }
     const double n = double(std::max<size_t>(1, counted));
-    std::printf("{\"samples\": %zu, \"seen\": %.4f, \"seen_judged\": %.4f, \"per_view\": [", counted, seen / n, testable / n);
-    for (int k = 0; k < 6; ++k) std::printf("%s%.4f", k ? ", " : "", per[k] / n);
-    std::printf("]}\n");
+    nlohmann::ordered_json j = {{"samples", counted}, {"seen", seen / n}, {"seen_judged", testable / n}, {"per_view", nlohmann::ordered_json::array()}};
+    for (int k = 0; k < 6; ++k) j["per_view"].push_back(per[k] / n);
+    std::printf("%s\n", j.dump().c_str());
     return 0;
 }

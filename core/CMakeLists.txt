@@ -35,5 +35,5 @@ add_library(meshoffset_core STATIC
 target_include_directories(meshoffset_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(meshoffset_core
     PUBLIC glm::glm
-    PRIVATE TBB::tbb OpenMeshCore)
+    PRIVATE TBB::tbb OpenMeshCore nlohmann_json::nlohmann_json)
 meshoffset_warnings(meshoffset_core)

@@ -7,6 +7,8 @@
 
 #include <glm/geometric.hpp>
 
+
+#include <nlohmann/json.hpp>
 #include "assign_normals.h"
 #include "geom/intersect.h"
 #include "index/point_grid.h"
@@ -228,23 +230,19 @@ EvalResult evaluate_outward(const Mesh& input, const Mesh& offset, const EvalOpt
 
 std::string EvalResult::json() const
 {
-    std::ostringstream s;
-    s.precision(6);
     auto rel = [&](double x) { return diagonal > 0 ? x / diagonal : 0.0; };
-    s << "{\"hausdorff\": " << hausdorff() << ", \"hausdorff_rel\": " << rel(hausdorff())
-      << ", \"out_to_true\": " << out_to_true << ", \"true_to_out\": " << true_to_out
-      << ", \"crease_error\": " << crease_error << ", \"crease_error_rel\": " << rel(crease_error)
-      << ", \"mean_abs_error\": " << mean_abs_error << ", \"diagonal\": " << diagonal
-      << ", \"worst_output\": [" << worst_output.x << ", " << worst_output.y << ", " << worst_output.z << "]"
-      << ", \"worst_reference\": [" << worst_reference.x << ", " << worst_reference.y << ", " << worst_reference.z << "]"
-      << ", \"crease_samples\": " << crease_samples << ", \"reference_samples\": " << reference_samples
-      << ", \"output_samples\": " << output_samples << ", \"boundary_edges\": " << boundary_edges
-      << ", \"nonmanifold_edges\": " << nonmanifold_edges << ", \"nonmanifold_vertices\": " << nonmanifold_vertices
-      << ", \"inconsistent_edges\": " << inconsistent_edges << ", \"outward\": " << (volume > 0 ? "true" : "false")
-      << ", \"self_intersections\": " << self_intersections << ", \"min_angle_deg\": " << min_angle_deg
-      << ", \"slivers\": " << slivers << ", \"components\": " << components
-      << ", \"euler\": " << euler << ", \"genus\": " << genus << ", \"volume\": " << volume << "}";
-    return s.str();
+    auto vec = [](const glm::dvec3& p) { return nlohmann::ordered_json{p.x, p.y, p.z}; };
+    const nlohmann::ordered_json j = {
+        {"hausdorff", hausdorff()}, {"hausdorff_rel", rel(hausdorff())}, {"out_to_true", out_to_true},
+        {"true_to_out", true_to_out}, {"crease_error", crease_error}, {"crease_error_rel", rel(crease_error)},
+        {"mean_abs_error", mean_abs_error}, {"diagonal", diagonal}, {"worst_output", vec(worst_output)},
+        {"worst_reference", vec(worst_reference)}, {"crease_samples", crease_samples},
+        {"reference_samples", reference_samples}, {"output_samples", output_samples},
+        {"boundary_edges", boundary_edges}, {"nonmanifold_edges", nonmanifold_edges},
+        {"nonmanifold_vertices", nonmanifold_vertices}, {"inconsistent_edges", inconsistent_edges},
+        {"outward", volume > 0}, {"self_intersections", self_intersections}, {"min_angle_deg", min_angle_deg},
+        {"slivers", slivers}, {"components", components}, {"euler", euler}, {"genus", genus}, {"volume", volume}};
+    return j.dump();
 }
 
 } // namespace meshoffset

@@ -1,4 +1,6 @@
 // The stages in the order of the paper (DESIGN.md pipeline table).
+
+#include <nlohmann/json.hpp>
 #include "pipeline.h"
 
 #include <chrono>
@@ -81,34 +83,27 @@ private:
 
 std::string OffsetStats::json() const
 {
-    std::ostringstream s;
-    s.precision(9);
-    s << "{\n  \"distance\": " << distance << ",\n  \"tolerance\": " << tolerance << ",\n  \"spacing\": " << spacing
-      << ",\n  \"dense_spacing\": " << dense_spacing << ",\n  \"ball_radius\": " << ball_radius
-      << ",\n  \"spacing_capped\": " << (spacing_capped ? "true" : "false") << ",\n  \"refined_faces\": " << refined_faces
-      << ",\n  \"finest_spacing\": " << finest_spacing << ",\n  \"dense_points\": " << dense_points
-      << ",\n  \"valid_points\": " << valid_points << ",\n  \"near_points\": " << near_points
-      << ",\n  \"crease_points\": " << crease_points << ",\n  \"crease_seeds\": " << crease_seeds
-      << ",\n  \"crease_bisections\": " << crease_bisections << ",\n  \"dropped_opposed\": " << dropped_opposed
-      << ",\n  \"solid_faces_off\": " << solid_faces_off << ",\n  \"solid_faces_crossed\": " << solid_faces_crossed
-      << ",\n  \"inside_points\": " << inside_points << ",\n  \"cloud_points\": " << cloud_points << ",\n  \"prefilter\": \"" << prefilter
-      << "\",\n  \"prefilter_valid\": " << prefilter_valid << ",\n  \"triangles\": " << triangles
-      << ",\n  \"failed_edges\": " << failed_edges << ",\n  \"holes_patched\": " << holes_patched
-      << ",\n  \"largest_hole\": " << largest_hole << ",\n  \"patch_splits\": " << patch_splits << ",\n  \"vertices_split\": " << vertices_split << ",\n  \"boundary_edges\": " << boundary_edges
-      << ",\n  \"components\": " << components << ",\n  \"nonmanifold_edges\": " << nonmanifold_edges << ",\n  \"nonmanifold_vertices\": " << nonmanifold_vertices
-      << ",\n  \"checked\": " << (checked ? "true" : "false") << ",\n  \"check_passed\": " << (check_passed ? "true" : "false")
-      << ",\n  \"check_deviation\": " << check_deviation << ",\n  \"check_deviation_of_tolerance\": "
-      << (tolerance > 0 ? check_deviation / tolerance : 0) << ",\n  \"check_output_deviation\": " << check_output_deviation
-      << ",\n  \"check_reference_deviation\": " << check_reference_deviation << ",\n  \"check_where\": [" << check_where[0]
-      << ", " << check_where[1] << ", " << check_where[2] << "],\n  \"crossing_pairs\": " << crossing_pairs
-      << ",\n  \"inside_shells_dropped\": " << inside_shells_dropped << ",\n  \"repair_rounds\": " << repair_rounds << ",\n  \"kept_round\": " << kept_round
-      << ",\n  \"reference_points\": " << reference_points
-      << ",\n  \"seconds\": " << seconds << ",\n  \"stages\": [";
-    for (size_t i = 0; i < stages.size(); ++i)
-        s << (i ? "," : "") << "\n    {\"name\": \"" << stages[i].name << "\", \"seconds\": " << stages[i].seconds
-          << ", \"points\": " << stages[i].points << ", \"peak_rss_kb\": " << stages[i].peak_rss_kb << "}";
-    s << "\n  ]\n}\n";
-    return s.str();
+    nlohmann::ordered_json j = {
+        {"distance", distance}, {"tolerance", tolerance}, {"spacing", spacing}, {"dense_spacing", dense_spacing},
+        {"ball_radius", ball_radius}, {"spacing_capped", spacing_capped}, {"refined_faces", refined_faces},
+        {"finest_spacing", finest_spacing}, {"dense_points", dense_points}, {"valid_points", valid_points},
+        {"near_points", near_points}, {"crease_points", crease_points}, {"crease_seeds", crease_seeds},
+        {"crease_bisections", crease_bisections}, {"dropped_opposed", dropped_opposed},
+        {"solid_faces_off", solid_faces_off}, {"solid_faces_crossed", solid_faces_crossed},
+        {"inside_points", inside_points}, {"cloud_points", cloud_points}, {"prefilter", prefilter},
+        {"prefilter_valid", prefilter_valid}, {"triangles", triangles}, {"failed_edges", failed_edges},
+        {"holes_patched", holes_patched}, {"largest_hole", largest_hole}, {"patch_splits", patch_splits},
+        {"vertices_split", vertices_split}, {"boundary_edges", boundary_edges}, {"components", components},
+        {"nonmanifold_edges", nonmanifold_edges}, {"nonmanifold_vertices", nonmanifold_vertices},
+        {"checked", checked}, {"check_passed", check_passed}, {"check_deviation", check_deviation},
+        {"check_deviation_of_tolerance", tolerance > 0 ? check_deviation / tolerance : 0.0},
+        {"check_output_deviation", check_output_deviation}, {"check_reference_deviation", check_reference_deviation},
+        {"check_where", {check_where[0], check_where[1], check_where[2]}}, {"crossing_pairs", crossing_pairs},
+        {"inside_shells_dropped", inside_shells_dropped}, {"repair_rounds", repair_rounds}, {"kept_round", kept_round},
+        {"reference_points", reference_points}, {"seconds", seconds}, {"stages", nlohmann::ordered_json::array()}};
+    for (const auto& st : stages)
+        j["stages"].push_back({{"name", st.name}, {"seconds", st.seconds}, {"points", st.points}, {"peak_rss_kb", st.peak_rss_kb}});
+    return j.dump(2) + "\n";
 }
 
 SheetCloud make_sheet_cloud(const Mesh& mesh, const OffsetOptions& o)

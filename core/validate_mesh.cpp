@@ -6,6 +6,8 @@
 
 #include <glm/geometric.hpp>
 
+
+#include <nlohmann/json.hpp>
 #include "error.h"
 #include "parallel.h"
 #include "types/topology.h"
@@ -199,21 +201,21 @@ std::string format_report(const MeshReport& r)
 
 std::string report_json(const MeshReport& r)
 {
-    std::ostringstream s;
-    s.precision(17);
-    s << "{\"vertices\": " << r.vertices << ", \"unreferenced_vertices\": " << r.unreferenced_vertices
-      << ", \"faces\": " << r.faces << ", \"edges\": " << r.edges;
-    if (r.nonfinite_vertices == 0)
-        s << ", \"bbox_min\": [" << r.box.lo.x << ", " << r.box.lo.y << ", " << r.box.lo.z << "], \"bbox_max\": ["
-          << r.box.hi.x << ", " << r.box.hi.y << ", " << r.box.hi.z << "], \"diagonal\": " << r.box.diagonal();
-    s << ", \"boundary_edges\": " << r.boundary_edges << ", \"nonmanifold_edges\": " << r.nonmanifold_edges
-      << ", \"nonmanifold_vertices\": " << r.nonmanifold_vertices
-      << ", \"inconsistent_edges\": " << r.inconsistent_edges << ", \"degenerate_faces\": " << r.degenerate_faces
-      << ", \"nonfinite_vertices\": " << r.nonfinite_vertices << ", \"components\": " << r.components
-      << ", \"euler\": " << r.euler << ", \"genus\": " << r.genus << ", \"area\": " << r.area
-      << ", \"signed_volume\": " << r.signed_volume
-      << ", \"closed_manifold\": " << (r.closed() && r.manifold() && r.oriented() ? "true" : "false") << "}";
-    return s.str();
+    nlohmann::ordered_json j = {{"vertices", r.vertices}, {"unreferenced_vertices", r.unreferenced_vertices},
+                                {"faces", r.faces}, {"edges", r.edges}};
+    if (r.nonfinite_vertices == 0) {
+        j["bbox_min"] = {r.box.lo.x, r.box.lo.y, r.box.lo.z};
+        j["bbox_max"] = {r.box.hi.x, r.box.hi.y, r.box.hi.z};
+        j["diagonal"] = r.box.diagonal();
+    }
+    j.update(nlohmann::ordered_json{{"boundary_edges", r.boundary_edges}, {"nonmanifold_edges", r.nonmanifold_edges},
+                                    {"nonmanifold_vertices", r.nonmanifold_vertices},
+                                    {"inconsistent_edges", r.inconsistent_edges}, {"degenerate_faces", r.degenerate_faces},
+                                    {"nonfinite_vertices", r.nonfinite_vertices}, {"components", r.components},
+                                    {"euler", r.euler}, {"genus", r.genus}, {"area", r.area},
+                                    {"signed_volume", r.signed_volume},
+                                    {"closed_manifold", r.closed() && r.manifold() && r.oriented()}});
+    return j.dump();
 }
 
 namespace {

@@ -8,7 +8,7 @@ packages=(
     libopenmesh-dev libtbb-dev libglm-dev
     libvulkan-dev mesa-vulkan-drivers glslang-tools
     libgtest-dev libgmock-dev libcli11-dev
-    zlib1g-dev
+    libpng-dev nlohmann-json3-dev
 )
 
 missing=()

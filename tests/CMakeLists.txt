@@ -17,7 +17,7 @@ add_executable(meshoffset_tests
     real_world_test.cpp
 )
 target_include_directories(meshoffset_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(meshoffset_tests PRIVATE meshoffset_core GTest::gtest_main TBB::tbb)
+target_link_libraries(meshoffset_tests PRIVATE meshoffset_core GTest::gtest_main TBB::tbb nlohmann_json::nlohmann_json)
 target_compile_definitions(meshoffset_tests PRIVATE
     MESHOFFSET_CLI="$<TARGET_FILE:meshoffset>"
     MESHOFFSET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -30,7 +30,7 @@ target_include_directories(meshoffset_render_tests PRIVATE ${CMAKE_CURRENT_SOURC
 target_compile_definitions(meshoffset_render_tests PRIVATE MESHOFFSET_CLI="$<TARGET_FILE:meshoffset>"
     MESHOFFSET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(meshoffset_render_tests meshoffset)
-target_link_libraries(meshoffset_render_tests PRIVATE meshoffset_render GTest::gtest_main ZLIB::ZLIB)
+target_link_libraries(meshoffset_render_tests PRIVATE meshoffset_render GTest::gtest_main PNG::PNG)
 meshoffset_warnings(meshoffset_render_tests)
 gtest_discover_tests(meshoffset_render_tests DISCOVERY_TIMEOUT 60)
 

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -18,16 +19,23 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string summary_line(const std::string& summary_jsonl, const std::string& output)
+//! The summary line of the part written to \p output (null when there is none).
+nlohmann::json summary_line(const std::string& summary_jsonl, const std::string& output)
 {
     std::istringstream in(summary_jsonl);
-    for (std::string line; std::getline(in, line);)
-        if (line.find("\"output\": \"" + output + "\"") != std::string::npos) return line;
-    return "";
+    for (std::string line; std::getline(in, line);) {
+        const auto j = nlohmann::json::parse(line);
+        if (j.value("output", "") == output) return j;
+    }
+    return nullptr;
 }
 
-//! A summary line without the fields that measure time.
-std::string timeless(const std::string& line) { return std::regex_replace(line, std::regex(", \"seconds\": [0-9.e+-]+"), ""); }
+//! A summary line without the field that measures time.
+nlohmann::json timeless(nlohmann::json line)
+{
+    if (line.is_object()) line.erase("seconds");
+    return line;
+}
 
 void write_parts(const TempDir& dir)
 {
@@ -54,15 +62,15 @@ TEST(Batch, BadPartsAreRecordedAndTheRestSucceed)
     const CliRun r = run_cli("batch " + dir.path("m.csv") + " --out-dir " + dir.path("out") + " --part-timeout 8");
     EXPECT_EQ(r.exit_code, 10) << r.err;
     const std::string s = read_file(dir.path("out/summary.jsonl"));
-    EXPECT_NE(summary_line(s, "cube-offset.ply").find("\"status\": \"ok\""), std::string::npos) << s;
-    EXPECT_NE(summary_line(s, "l.stl").find("\"status\": \"ok\""), std::string::npos) << s;
+    EXPECT_EQ(summary_line(s, "cube-offset.ply").value("status", ""), "ok") << s;
+    EXPECT_EQ(summary_line(s, "l.stl").value("status", ""), "ok") << s;
     EXPECT_TRUE(fs::file_size(dir.path("out/cube-offset.ply")) > 0);
     EXPECT_TRUE(fs::file_size(dir.path("out/l.stl")) > 0);
-    EXPECT_NE(summary_line(s, "missing-offset.ply").find("not found"), std::string::npos) << s;
-    EXPECT_NE(summary_line(s, "corrupt-offset.ply").find("\"exit_code\": 4"), std::string::npos) << s;
-    EXPECT_NE(summary_line(s, "open-offset.ply").find("bounds no solid"), std::string::npos) << s;
-    EXPECT_NE(summary_line(s, "zero.ply").find("\"exit_code\": 7"), std::string::npos) << s;
-    EXPECT_NE(summary_line(s, "slow.ply").find("time limit of 8 s exceeded"), std::string::npos) << s;
+    EXPECT_NE(summary_line(s, "missing-offset.ply").value("reason", "").find("not found"), std::string::npos) << s;
+    EXPECT_EQ(summary_line(s, "corrupt-offset.ply").value("exit_code", 0), 4) << s;
+    EXPECT_NE(summary_line(s, "open-offset.ply").value("reason", "").find("bounds no solid"), std::string::npos) << s;
+    EXPECT_EQ(summary_line(s, "zero.ply").value("exit_code", 0), 7) << s;
+    EXPECT_NE(summary_line(s, "slow.ply").value("reason", "").find("time limit of 8 s exceeded"), std::string::npos) << s;
     for (const char* failed : {"missing-offset.ply", "corrupt-offset.ply", "open-offset.ply", "zero.ply", "slow.ply"})
         EXPECT_FALSE(fs::exists(dir.path(std::string("out/") + failed))) << failed;
     // Nothing half-written is left behind, the killed slow part's temporaries included.
@@ -120,8 +128,8 @@ TEST(Batch, KilledBatchResumesToTheCleanRunsFilesAndShardsAddUp)
         ASSERT_FALSE(want.empty()) << name;
         EXPECT_EQ(read_file(out + "/" + name), want) << name;
         EXPECT_EQ(read_file(dir.path(std::string("sharded/") + name)), want) << name;
-        const std::string line = timeless(summary_line(clean, name));
-        EXPECT_NE(line.find("\"hausdorff\""), std::string::npos) << line;
+        const nlohmann::json line = timeless(summary_line(clean, name));
+        EXPECT_TRUE(line.contains("eval") && line["eval"].contains("hausdorff")) << line;
         EXPECT_EQ(timeless(summary_line(again, name)), line);
         EXPECT_EQ(timeless(summary_line(sharded, name)), line);
     }

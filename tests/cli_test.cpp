@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "error.h"
 #include "shapes.h"
@@ -134,8 +135,9 @@ TEST(Cli, InfoReportsTheTestShapes)
         ASSERT_EQ(test::run_cli("shape " + name + " " + dir.path(name + ".ply")).exit_code, 0);
         const test::CliRun r = test::run_cli("info --json " + dir.path(name + ".ply"));
         ASSERT_EQ(r.exit_code, 0) << r.err;
-        EXPECT_NE(r.out.find("\"closed_manifold\": true"), std::string::npos) << r.out;
-        EXPECT_NE(r.out.find(name == "torus" ? "\"genus\": 1" : "\"components\": 2"), std::string::npos) << r.out;
+        const auto j = nlohmann::json::parse(r.out);
+        EXPECT_TRUE(j.at("closed_manifold").get<bool>()) << r.out;
+        EXPECT_EQ(j.at(name == "torus" ? "genus" : "components").get<int>(), name == "torus" ? 1 : 2) << r.out;
     }
 }
 

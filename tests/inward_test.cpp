@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "error.h"
 
@@ -145,7 +146,8 @@ TEST(Thicken, BentSheetThroughTheCli)
     const test::CliRun e = test::run_cli("eval " + dir.path("bent.off") + " " + dir.path("t.ply") + " -d 0.08 --json");
     ASSERT_EQ(e.exit_code, 0) << e.err;
     const double t = 1e-3 * std::sqrt(1.6 * 1.6 + 1 + 0.8 * 0.8);
-    const auto value = [&](const std::string& key) { return std::stod(e.out.substr(e.out.find("\"" + key + "\": ") + key.size() + 4)); };
+    const auto j = nlohmann::json::parse(e.out);
+    const auto value = [&](const std::string& key) { return j.at(key).get<double>(); };
     EXPECT_LE(value("hausdorff"), t) << e.out;
     EXPECT_LE(value("crease_error"), t) << e.out;
     EXPECT_EQ(value("self_intersections"), 0) << e.out;

@@ -3,7 +3,7 @@
 #include <cstring>
 
 #include <gtest/gtest.h>
-#include <zlib.h>
+#include <png.h>
 
 #include "mesh_image.h"
 #include "pipeline.h"
@@ -17,25 +17,16 @@ namespace {
 
 bool is_background(const uint8_t* p) { return p[0] > 250 && p[1] > 250 && p[2] > 250; }
 
-//! Decode the PNGs meshoffset writes (8-bit RGBA, filter 0, one IDAT).
+//! Decode a PNG file's bytes to RGBA8 with libpng.
 std::vector<uint8_t> decode_png(const std::string& bytes, uint32_t& w, uint32_t& h)
 {
-    auto be32 = [&](size_t at) {
-        return uint32_t(uint8_t(bytes[at])) << 24 | uint32_t(uint8_t(bytes[at + 1])) << 16 |
-               uint32_t(uint8_t(bytes[at + 2])) << 8 | uint32_t(uint8_t(bytes[at + 3]));
-    };
-    w = be32(16), h = be32(20);
-    std::string z;
-    for (size_t at = 8; at + 8 <= bytes.size();) {
-        const uint32_t len = be32(at);
-        if (bytes.compare(at + 4, 4, "IDAT") == 0) z += bytes.substr(at + 8, len);
-        at += 12 + len;
-    }
-    std::vector<uint8_t> raw(size_t(h) * (1 + 4 * size_t(w)));
-    uLongf n = raw.size();
-    EXPECT_EQ(uncompress(raw.data(), &n, reinterpret_cast<const Bytef*>(z.data()), uLong(z.size())), Z_OK);
-    std::vector<uint8_t> rgba;
-    for (uint32_t y = 0; y < h; ++y) rgba.insert(rgba.end(), raw.begin() + y * (1 + 4 * w) + 1, raw.begin() + (y + 1) * (1 + 4 * w));
+    png_image image{};
+    image.version = PNG_IMAGE_VERSION;
+    EXPECT_TRUE(png_image_begin_read_from_memory(&image, bytes.data(), bytes.size())) << image.message;
+    image.format = PNG_FORMAT_RGBA;
+    std::vector<uint8_t> rgba(PNG_IMAGE_SIZE(image));
+    EXPECT_TRUE(png_image_finish_read(&image, nullptr, rgba.data(), 0, nullptr)) << image.message;
+    w = image.width, h = image.height;
     return rgba;
 }
 

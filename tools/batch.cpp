@@ -24,6 +24,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
+
 #include "error.h"
 #include "write_mesh.h"
 
@@ -74,21 +76,6 @@ bool is_mesh_extension(std::string ext)
     return ext == ".stl" || ext == ".obj" || ext == ".ply" || ext == ".off";
 }
 
-std::string json_string(const std::string& s)
-{
-    std::string o = "\"";
-    for (unsigned char c : s) {
-        if (c == '"' || c == '\\') o += '\\', o += char(c);
-        else if (c == '\n') o += "\\n";
-        else if (c < 0x20) {
-            char buf[8];
-            std::snprintf(buf, sizeof buf, "\\u%04x", c);
-            o += buf;
-        } else o += char(c);
-    }
-    return o + "\"";
-}
-
 std::string read_all(const std::string& path)
 {
     std::ifstream f(path, std::ios::binary);
@@ -126,12 +113,11 @@ std::string last_error_line(const std::string& log)
     return last;
 }
 
-//! The number after `"key": ` in our own flat stats JSON, or -1.
+//! A number of a JSON object, or -1 where the text is no JSON or lacks the key.
 double json_number(const std::string& json, const std::string& key)
 {
-    const size_t at = json.find("\"" + key + "\":");
-    if (at == std::string::npos) return -1;
-    return std::atof(json.c_str() + at + key.size() + 3);
+    const auto j = nlohmann::json::parse(json, nullptr, false);
+    return j.is_object() && j.contains(key) && j[key].is_number() ? j[key].get<double>() : -1;
 }
 
 bool is_header(const std::vector<std::string>& fields)
@@ -139,20 +125,6 @@ bool is_header(const std::vector<std::string>& fields)
     std::string f = fields.empty() ? "" : fields[0];
     for (auto& c : f) c = char(std::tolower((unsigned char)c));
     return f == "input";
-}
-
-//! The "reason" string of a summary line, unescaped enough for the table.
-std::string last_reason(const std::string& summary)
-{
-    const std::string tag = "\"reason\": \"";
-    size_t at = summary.find(tag);
-    if (at == std::string::npos) return "";
-    std::string r;
-    for (at += tag.size(); at < summary.size() && summary[at] != '"'; ++at) {
-        if (summary[at] == '\\' && at + 1 < summary.size()) ++at;
-        r += summary[at];
-    }
-    return r;
 }
 
 struct Files {
@@ -297,7 +269,8 @@ int run(const Options& o)
         if (o.resume && fs::exists(f.output, ec) && fs::exists(f.summary, ec)) {
             std::string s = read_all(f.summary);
             while (!s.empty() && s.back() == '\n') s.pop_back();
-            if (s.find("\"key\": \"" + keys[i] + "\"") != std::string::npos && s.find("\"status\": \"ok\"") != std::string::npos) {
+            const auto j = nlohmann::json::parse(s, nullptr, false);
+            if (j.is_object() && j.value("key", "") == keys[i] && j.value("status", "") == "ok") {
                 summary[i] = s, ok[i] = 1, ++resumed;
                 if (!o.quiet) std::printf("%s\n", s.c_str()), std::fflush(stdout);
                 continue;
@@ -375,16 +348,13 @@ int run(const Options& o)
             fs::rename(f.eval + ".part", f.eval, ec);
         }
         fs::remove(f.eval + ".part", ec);
-        std::ostringstream js;
-        js << "{\"line\": " << p.line << ", \"input\": " << json_string(p.input) << ", \"distance\": " << json_string(p.distance)
-           << ", \"tolerance\": " << json_string(p.tolerance) << ", \"output\": " << json_string(p.output)
-           << ", \"status\": \"" << (good ? "ok" : "failed") << "\", \"exit_code\": " << code
-           << ", \"reason\": " << json_string(reason) << ", \"key\": \"" << keys[i] << "\"";
-        if (good) js << ", \"triangles\": " << (long long)json_number(stats, "triangles");
-        js << ", \"seconds\": " << s;
-        if (!eval.empty()) js << ", \"eval\": " << eval;
-        js << "}";
-        summary[i] = js.str(), ok[i] = good;
+        nlohmann::ordered_json js = {{"line", p.line}, {"input", p.input}, {"distance", p.distance},
+                                     {"tolerance", p.tolerance}, {"output", p.output}, {"status", good ? "ok" : "failed"},
+                                     {"exit_code", code}, {"reason", reason}, {"key", keys[i]}};
+        if (good) js["triangles"] = (long long)json_number(stats, "triangles");
+        js["seconds"] = s;
+        if (!eval.empty()) js["eval"] = nlohmann::ordered_json::parse(eval, nullptr, false);
+        summary[i] = js.dump(), ok[i] = good;
         write_text_atomic(f.summary, summary[i] + "\n");
         if (!o.quiet) std::printf("%s\n", summary[i].c_str()), std::fflush(stdout);
     };
@@ -430,7 +400,7 @@ int run(const Options& o)
             const std::string& s = summary[i];
             std::fprintf(stderr, "%-6d %-32s %-7s %9.2f %10lld  %s\n", all[i].line, all[i].output.c_str(),
                          ok[i] ? "ok" : "FAILED", json_number(s, "seconds"), (long long)json_number(s, "triangles"),
-                         ok[i] ? "" : last_reason(s).c_str());
+                         ok[i] ? "" : nlohmann::json::parse(s).value("reason", "").c_str());
         }
         std::fprintf(stderr, "%zu parts: %zu ok (%zu resumed), %zu failed; summary in %s\n", mine.size(),
                      mine.size() - failed, resumed, failed, (fs::path(o.out_dir) / name).c_str());

@@ -1,25 +1,11 @@
 #include "image_io.h"
 
-#include <zlib.h>
+#include <png.h>
 
 #include "error.h"
 
 namespace meshoffset::cli {
 namespace {
-
-void put32(std::vector<uint8_t>& v, uint32_t x)
-{
-    for (int s = 24; s >= 0; s -= 8) v.push_back(uint8_t(x >> s));
-}
-
-void chunk(std::vector<uint8_t>& png, const char* type, const std::vector<uint8_t>& data)
-{
-    put32(png, uint32_t(data.size()));
-    const size_t start = png.size();
-    png.insert(png.end(), type, type + 4);
-    png.insert(png.end(), data.begin(), data.end());
-    put32(png, uint32_t(crc32(0, png.data() + start, uInt(png.size() - start))));
-}
 
 // 5x7 glyphs, one byte per row, bit 4 = leftmost column.
 struct Glyph {
@@ -41,25 +27,19 @@ constexpr Glyph kGlyphs[] = {
 
 std::vector<uint8_t> encode_png(const std::vector<uint8_t>& rgba, uint32_t width, uint32_t height)
 {
-    std::vector<uint8_t> raw;
-    raw.reserve(size_t(height) * (1 + 4 * size_t(width)));
-    for (uint32_t y = 0; y < height; ++y) {
-        raw.push_back(0); // filter: none
-        raw.insert(raw.end(), rgba.begin() + size_t(y) * width * 4, rgba.begin() + size_t(y + 1) * width * 4);
-    }
-    uLongf len = compressBound(uLong(raw.size()));
-    std::vector<uint8_t> z(len);
-    if (compress2(z.data(), &len, raw.data(), uLong(raw.size()), 6) != Z_OK)
-        throw InputError(ExitCode::internal, "PNG compression failed");
-    z.resize(len);
-    std::vector<uint8_t> png = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-    std::vector<uint8_t> ihdr;
-    put32(ihdr, width);
-    put32(ihdr, height);
-    ihdr.insert(ihdr.end(), {8, 6, 0, 0, 0}); // 8-bit RGBA
-    chunk(png, "IHDR", ihdr);
-    chunk(png, "IDAT", z);
-    chunk(png, "IEND", {});
+    png_image image{};
+    image.version = PNG_IMAGE_VERSION;
+    image.width = width;
+    image.height = height;
+    image.format = PNG_FORMAT_RGBA;
+    png_alloc_size_t size = 0;
+    // The first call measures, the second writes.
+    if (!png_image_write_to_memory(&image, nullptr, &size, 0, rgba.data(), 0, nullptr))
+        throw InputError(ExitCode::internal, std::string("PNG encoding failed: ") + image.message);
+    std::vector<uint8_t> png(size);
+    if (!png_image_write_to_memory(&image, png.data(), &size, 0, rgba.data(), 0, nullptr))
+        throw InputError(ExitCode::internal, std::string("PNG encoding failed: ") + image.message);
+    png.resize(size);
     return png;
 }
 

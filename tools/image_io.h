@@ -7,7 +7,7 @@
 
 namespace meshoffset::cli {
 
-//! Encode RGBA8 (top row first) as PNG bytes (zlib deflate, no filtering).
+//! Encode RGBA8 (top row first) as PNG bytes, with libpng.
 std::vector<uint8_t> encode_png(const std::vector<uint8_t>& rgba, uint32_t width, uint32_t height);
 
 //! Draw \p text (digits, '.', '-', 'e', '+', ' ') at (x, y) with 5x7 glyphs scaled by \p scale.

@@ -10,6 +10,7 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <unistd.h>
 
@@ -211,15 +212,11 @@ int run_info(const Args& a)
                                                         : "the winding number's solid, after the repairs below";
     }
     if (a.json) {
-        std::string j = report_json(in.report);
-        j.pop_back();
-        j += ", \"welded_vertices\": " + std::to_string(in.welded_vertices) +
-             ", \"dropped_faces\": " + std::to_string(in.dropped_faces) +
-             ", \"flipped\": " + (in.flipped ? "true" : "false") + ", \"read_as\": \"" + verdict +
-             "\", \"ambiguous_area\": " + std::to_string(ambiguous) + ", \"repairs\": [";
-        for (size_t i = 0; i < reading.size(); ++i) j += (i ? ", \"" : "\"") + reading[i] + "\"";
-        j += "]}";
-        std::printf("%s\n", j.c_str());
+        auto j = nlohmann::ordered_json::parse(report_json(in.report));
+        j.update(nlohmann::ordered_json{{"welded_vertices", in.welded_vertices}, {"dropped_faces", in.dropped_faces},
+                                        {"flipped", in.flipped}, {"read_as", verdict}, {"ambiguous_area", ambiguous},
+                                        {"repairs", reading}});
+        std::printf("%s\n", j.dump().c_str());
     } else {
         std::printf("file:                  %s\n%s", a.input.c_str(), format_report(in.report).c_str());
         if (in.welded_vertices) std::printf("welded vertices:       %zu\n", in.welded_vertices);
@@ -447,17 +444,16 @@ int run_profile(const Args& a)
     const double saving = exact_s - (pf.seconds + rest_s);
     const size_t left = sc.cloud.size() - found - false_pos;
     if (a.json) {
-        std::printf("{\"backend\": \"%s\", \"views\": %d, \"points\": %zu, \"valid_points\": %zu, \"recall\": %.6f, "
-                    "\"false_positives\": %zu, \"points_left_for_exact_trim\": %zu, \"render_s\": %.4f, \"readback_s\": %.4f, "
-                    "\"exact_trim_s\": %.4f, \"exact_trim_rest_s\": %.4f, \"net_saving_s\": %.4f, \"per_view\": [",
-                    pf.outcome.backend.c_str(), a.views, sc.cloud.size(), truth.valid_count, recall, false_pos, left,
-                    pf.seconds - pf.readback_seconds, pf.readback_seconds, exact_s, rest_s, saving);
-        for (size_t k = 0; k < pf.views.size(); ++k)
-            std::printf("%s{\"direction\": \"%s\", \"tested\": %zu, \"accepted\": %zu, \"seconds\": %.4f, "
-                        "\"readback_s\": %.4f}",
-                        k ? ", " : "", pf.views[k].direction.c_str(), pf.views[k].tested, pf.views[k].accepted,
-                        pf.views[k].seconds, pf.views[k].readback_seconds);
-        std::printf("]}\n");
+        nlohmann::ordered_json j = {{"backend", pf.outcome.backend}, {"views", a.views}, {"points", sc.cloud.size()},
+                                    {"valid_points", truth.valid_count}, {"recall", recall}, {"false_positives", false_pos},
+                                    {"points_left_for_exact_trim", left}, {"render_s", pf.seconds - pf.readback_seconds},
+                                    {"readback_s", pf.readback_seconds}, {"exact_trim_s", exact_s},
+                                    {"exact_trim_rest_s", rest_s}, {"net_saving_s", saving},
+                                    {"per_view", nlohmann::ordered_json::array()}};
+        for (const auto& v : pf.views)
+            j["per_view"].push_back({{"direction", v.direction}, {"tested", v.tested}, {"accepted", v.accepted},
+                                     {"seconds", v.seconds}, {"readback_s", v.readback_seconds}});
+        std::printf("%s\n", j.dump().c_str());
     } else {
         std::printf("backend %s, %d views, %zu points, %zu valid\n", pf.outcome.backend.c_str(), a.views, sc.cloud.size(),
                     truth.valid_count);
@@ -483,9 +479,11 @@ int run_device(const Args& a)
     const auto probe = render::probe_vulkan();
     if (!probe.ok) throw InputError(ExitCode::internal, "Vulkan: " + probe.error);
     if (a.json)
-        std::printf("{\"name\": \"%s\", \"type\": \"%s\", \"api\": \"%s\", \"gpu\": %s, \"float64\": %s}\n",
-                    probe.device.name.c_str(), probe.device.type.c_str(), probe.device.api_version.c_str(),
-                    probe.device.is_gpu ? "true" : "false", probe.device.float64 ? "true" : "false");
+        std::printf("%s\n", nlohmann::ordered_json{{"name", probe.device.name}, {"type", probe.device.type},
+                                                  {"api", probe.device.api_version}, {"gpu", probe.device.is_gpu},
+                                                  {"float64", probe.device.float64}}
+                                 .dump()
+                                 .c_str());
     else
         std::printf("%s (%s, Vulkan %s%s)\n", probe.device.name.c_str(), probe.device.type.c_str(),
                     probe.device.api_version.c_str(), probe.device.float64 ? "" : ", no shaderFloat64");
