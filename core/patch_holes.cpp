@@ -197,7 +197,8 @@ size_t refine_patches(Mesh& m, size_t first, const PatchOptions& o)
             for (int k = 0; k < 3; ++k) face_of[key(m.triangles[t][k], m.triangles[t][(k + 1) % 3])] = t;
         std::unordered_set<uint32_t> touched;
         todo.clear();
-        for (const auto& [u, v] : edges) {
+        for (const auto& e : edges) {
+            const uint32_t u = e.first, v = e.second; // named, not bound: lambdas below capture them
             const auto f1 = face_of.find(key(u, v)), f2 = face_of.find(key(v, u));
             if (f1 == face_of.end() || f2 == face_of.end()) continue;
             const uint32_t t1 = f1->second, t2 = f2->second;

@@ -17,6 +17,7 @@
 #include <fstream>
 #include <sstream>
 #include <thread>
+#include <unordered_map>
 
 #include <fcntl.h>
 #include <sys/prctl.h>
@@ -207,14 +208,12 @@ void parse_shard(const std::string& text, int& shard, int& shards)
     shard = i, shards = n;
 }
 
-std::vector<Part> read_manifest(const std::string& path)
+std::vector<Part> parse_manifest(std::string_view text, const std::string& base_dir, const std::string& name)
 {
-    std::error_code ec;
-    if (!fs::is_regular_file(path, ec)) throw InputError(ExitCode::input_missing, "manifest " + path + " not found");
-    std::ifstream in(path);
-    if (!in) throw InputError(ExitCode::input_missing, "cannot read manifest " + path);
-    const fs::path base = fs::path(path).parent_path();
+    const fs::path base(base_dir);
     std::vector<Part> parts;
+    std::unordered_map<std::string, int> output_line;
+    std::istringstream in{std::string(text)};
     std::string line;
     for (int number = 1; std::getline(in, line); ++number) {
         if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -235,14 +234,22 @@ std::vector<Part> read_manifest(const std::string& path)
         if (p.output.find('/') != std::string::npos || p.output[0] == '.' || !is_mesh_extension(fs::path(p.output).extension()))
             throw InputError(ExitCode::usage, where + "output name '" + p.output +
                                                   "' must be a plain file name ending in .stl, .obj, .ply or .off");
-        for (const Part& q : parts)
-            if (q.output == p.output)
-                throw InputError(ExitCode::usage, where + "output " + p.output + " repeats line " + std::to_string(q.line) +
-                                                      "; give the part an output name");
+        if (const auto [it, fresh] = output_line.emplace(p.output, number); !fresh)
+            throw InputError(ExitCode::usage, where + "output " + p.output + " repeats line " + std::to_string(it->second) +
+                                                  "; give the part an output name");
         parts.push_back(p);
     }
-    if (parts.empty()) throw InputError(ExitCode::input_corrupt, "manifest " + path + " lists no parts");
+    if (parts.empty()) throw InputError(ExitCode::input_corrupt, "manifest " + name + " lists no parts");
     return parts;
+}
+
+std::vector<Part> read_manifest(const std::string& path)
+{
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec)) throw InputError(ExitCode::input_missing, "manifest " + path + " not found");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(ExitCode::input_missing, "cannot read manifest " + path);
+    return parse_manifest(read_all(path), fs::path(path).parent_path().string(), path);
 }
 
 int run(const Options& o)

@@ -4,6 +4,7 @@
 // and shardable for job arrays.
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace meshoffset::batch {
@@ -20,6 +21,8 @@ struct Part {
 //! skipped, and a first line whose first field is `input` is a header.
 //! \throw InputError(usage) naming the line, for a malformed line or a repeated output name
 std::vector<Part> read_manifest(const std::string& path);
+//! The same from the manifest's text; inputs are resolved against \p base_dir (fuzzed).
+std::vector<Part> parse_manifest(std::string_view text, const std::string& base_dir, const std::string& name);
 
 struct Options {
     std::string manifest, out_dir;

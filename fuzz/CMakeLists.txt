@@ -1,0 +1,11 @@
+# libFuzzer targets, built only with -DMESHOFFSET_FUZZ=ON and clang (scripts/fuzz.sh).
+foreach(format stl obj ply off)
+    add_executable(fuzz_${format} fuzz_mesh.cpp)
+    target_compile_definitions(fuzz_${format} PRIVATE MESHOFFSET_FUZZ_FORMAT="${format}")
+    target_link_libraries(fuzz_${format} PRIVATE meshoffset_core)
+    target_link_options(fuzz_${format} PRIVATE -fsanitize=fuzzer)
+endforeach()
+add_executable(fuzz_manifest fuzz_manifest.cpp ${PROJECT_SOURCE_DIR}/tools/batch.cpp)
+target_include_directories(fuzz_manifest PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+target_link_libraries(fuzz_manifest PRIVATE meshoffset_core nlohmann_json::nlohmann_json)
+target_link_options(fuzz_manifest PRIVATE -fsanitize=fuzzer)
