@@ -24,6 +24,7 @@ add_library(meshoffset_core STATIC
     solid.cpp
     repair_input.cpp
     pipeline.cpp
+    operations.cpp
     write_cloud.cpp
     evaluate.cpp
     geom/predicates.cpp
@@ -32,7 +33,7 @@ add_library(meshoffset_core STATIC
     check/crossing_pairs.cpp
     check/check_offset.cpp
 )
-target_include_directories(meshoffset_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(meshoffset_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(meshoffset_core
     PUBLIC glm::glm
     PRIVATE TBB::tbb OpenMeshCore nlohmann_json::nlohmann_json)

@@ -77,7 +77,9 @@ TEST_P(OffsetsPassAtAGap, BothBodiesStaySeparateOrCloseWithinTolerance)
     EXPECT_EQ(e.boundary_edges, 0u);
     EXPECT_EQ(e.self_intersections, 0u);
     EXPECT_LE(e.hausdorff(), t) << e.json();
-    if (GetParam() >= 1) EXPECT_EQ(e.components, 2u) << "a gap of " << GetParam() << " t was bridged";
+    if (GetParam() >= 1) {
+        EXPECT_EQ(e.components, 2u) << "a gap of " << GetParam() << " t was bridged";
+    }
 }
 
 INSTANTIATE_TEST_SUITE_P(OfTolerance, OffsetsPassAtAGap, ::testing::Values(0.5, 2.0, 10.0));

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "error.h"
+#include "operations.h"
 
 namespace meshoffset::cli {
 
@@ -41,20 +42,7 @@ DistanceArg parse_distance(const std::string& text, const char* name)
 
 double resolve_distance(const DistanceArg& arg, double diagonal, bool force, const char* name, bool allow_negative)
 {
-    const double d = arg.relative ? arg.value * diagonal : arg.value;
-    std::ostringstream v;
-    v << d;
-    if (!std::isfinite(d)) throw InputError(ExitCode::bad_distance, std::string(name) + " is not finite");
-    if (d == 0 || (d < 0 && !allow_negative))
-        throw InputError(ExitCode::bad_distance, std::string(name) + (allow_negative ? " must not be 0" : " must be > 0, got ") +
-                                                     (allow_negative ? "" : v.str()));
-    if (std::abs(d) > kMaxRelativeDistance * diagonal && !force) {
-        std::ostringstream dg;
-        dg << diagonal;
-        throw InputError(ExitCode::bad_distance, std::string(name) + " " + v.str() + " is more than 10x the bbox diagonal " +
-                                                     dg.str() + "; pass --force if that is intended");
-    }
-    return d;
+    return resolve_length(arg.value, arg.relative, diagonal, force, name, allow_negative);
 }
 
 } // namespace meshoffset::cli

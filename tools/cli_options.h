@@ -18,10 +18,7 @@ struct DistanceArg {
 DistanceArg parse_distance(const std::string& text, const char* name);
 
 //! Resolve against the diagonal and check: > 0 (or != 0 with \p allow_negative), finite, and
-//! |d| at most kMaxRelativeDistance times the diagonal unless \p force. \throw InputError(bad_distance).
+//! |d| at most kMaxRelativeDistance (operations.h) times the diagonal unless \p force. \throw InputError(bad_distance).
 double resolve_distance(const DistanceArg& arg, double diagonal, bool force, const char* name, bool allow_negative = false);
-
-//! Above this multiple of the bbox diagonal a distance is almost surely a unit mistake.
-inline constexpr double kMaxRelativeDistance = 10.0;
 
 } // namespace meshoffset::cli

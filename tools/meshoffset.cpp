@@ -17,6 +17,7 @@
 #include <tbb/global_control.h>
 
 #include "cli_options.h"
+#include "operations.h"
 #include "pipeline.h"
 #include "repair_input.h"
 #include "index/triangle_tree.h"
@@ -79,23 +80,13 @@ struct Prepared {
     OffsetOptions options;
 };
 
-//! The input as the solid it bounds: a clean closed mesh as it is; anything else repaired and
-//! read generously (one warning per kind of repair), unless it bounds no solid; --strict
-//! refuses all but clean closed 2-manifolds.
+//! The input as the solid it bounds (operations.h), one warning line per kind of repair.
 void read_solid(LoadResult& in, const Args& a, bool warn = true)
 {
-    const MeshReport& r = in.report;
-    const bool clean = r.closed() && r.manifold() && r.oriented() && r.degenerate_faces == 0;
-    if (a.strict || r.nonfinite_vertices || r.faces == 0 || clean) {
-        require_closed_manifold(r);
-        return;
-    }
-    const RepairResult rr = repair_input(in.mesh);
-    require_inside(rr);
+    std::vector<std::string> warnings;
+    read_as_solid(in.mesh, in.report, a.strict, warnings);
     if (warn)
-        for (const std::string& w : rr.warnings()) print_warning(w);
-    in.mesh = rr.mesh;
-    in.report = validate_mesh(in.mesh);
+        for (const std::string& w : warnings) print_warning(w);
 }
 
 //! --distance and --tolerance as given: parsed before the mesh is loaded, so that a malformed
@@ -129,9 +120,8 @@ Prepared prepare_offset(const Args& a, const std::string& out_ext, bool sheet = 
     const Targets targets = parse_targets(a);
     Prepared p{load_mesh(a.input), {}};
     if (sheet) {
-        require_sheet(p.in.report);
         if (targets.distance.value < 0) throw InputError(ExitCode::bad_distance, "thicken takes a positive --distance");
-        p.in.mesh = make_two_sided(p.in.mesh);
+        read_as_sheet(p.in.mesh, p.in.report);
     } else {
         read_solid(p.in, a);
     }
@@ -142,13 +132,7 @@ Prepared prepare_offset(const Args& a, const std::string& out_ext, bool sheet = 
     p.options.resolution = a.resolution;
     p.options.seed = a.seed;
     p.options.check = !a.no_check;
-    const glm::dvec3 size = p.in.report.box.hi - p.in.report.box.lo;
-    if (p.options.distance < 0 && -2 * p.options.distance >= std::min({size.x, size.y, size.z})) {
-        std::ostringstream s;
-        s << "nothing is left: the part is nowhere thicker than its smallest box side " << std::min({size.x, size.y, size.z})
-          << " <= 2 x " << -p.options.distance;
-        throw InputError(ExitCode::bad_distance, s.str());
-    }
+    require_something_left(p.in.report.box, p.options.distance);
     check_output_path(a.output, a.input, out_ext);
     if (!a.render.empty()) {
         check_output_path(a.render, a.input, "png");
@@ -231,27 +215,9 @@ int run_info(const Args& a)
 //! An empty inward offset means the part vanished; a defective one is written only with --keep-defective.
 void require_result(const OffsetResult& r, double distance, const char* what_option, const Args& a)
 {
-    if (r.mesh.num_triangles() == 0) {
-        std::ostringstream s;
-        s << "nothing is left: the part is nowhere thicker than 2 x " << -distance << " (" << what_option << ")";
-        throw InputError(ExitCode::bad_distance, s.str());
-    }
-    if (r.ok()) return;
-    const OffsetStats& st = r.stats;
-    std::string what;
-    if (!r.watertight()) {
-        what = "result is not watertight: " + std::to_string(st.boundary_edges) + " boundary edges, " +
-               std::to_string(st.nonmanifold_edges) + " non-manifold edges, " + std::to_string(st.nonmanifold_vertices) +
-               " non-manifold vertices";
-    } else {
-        char line[320];
-        std::snprintf(line, sizeof line,
-                      "result misses its tolerance after %zu repair round%s: deviation %.3g = %.2f t at (%.6g, %.6g, %.6g), "
-                      "%zu crossing triangle pairs",
-                      st.repair_rounds, st.repair_rounds == 1 ? "" : "s", st.check_deviation, st.check_deviation / st.tolerance, st.check_where[0],
-                      st.check_where[1], st.check_where[2], st.crossing_pairs);
-        what = line;
-    }
+    const std::string what = defect_of(r, distance, what_option);
+    if (what.empty()) return;
+    if (r.mesh.num_triangles() == 0) throw InputError(ExitCode::bad_distance, what);
     if (!a.keep_defective) throw InputError(ExitCode::defective_result, what + " (not written; --keep-defective writes it)");
     write_mesh(r.mesh, a.output);
     throw InputError(ExitCode::defective_result, what + " (written anyway: --keep-defective)");
@@ -313,11 +279,7 @@ int run_hollow(const Args& a)
     const OffsetResult inner = offset_mesh(outer, p.options, hooks);
     if (!a.stats.empty()) write_text_atomic(a.stats, inner.stats.json());
     require_result(inner, p.options.distance, "--wall", a);
-    // One mesh, two shells: the outer surface facing out, the cavity's facing into the cavity.
-    Mesh shell = outer;
-    const uint32_t base = uint32_t(shell.positions.size());
-    shell.positions.insert(shell.positions.end(), inner.mesh.positions.begin(), inner.mesh.positions.end());
-    for (auto t : reversed(inner.mesh).triangles) shell.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+    const Mesh shell = hollow_shell(outer, inner.mesh);
     write_mesh(shell, a.output);
     if (!a.quiet)
         std::fprintf(stderr, "meshoffset: wrote %s (%zu triangles; cavity of %zu component%s)\n", a.output.c_str(),
@@ -345,11 +307,8 @@ int run_eval(const Args& a)
     // A sheet with no inside was thickened: distances to S are distances to its two-sided
     // surface. A mesh with boundary edges that bounds a solid (cracks, holes) is read as offset
     // reads it.
-    const bool sheet = in.report.boundary_edges && in.report.manifold() &&
-                       (a.strict || repair_input(in.mesh).ambiguous_area > kMaxAmbiguousArea);
-    if (sheet) {
-        require_sheet(in.report);
-        in.mesh = make_two_sided(in.mesh);
+    if (is_sheet_to_thicken(in.mesh, in.report, a.strict)) {
+        read_as_sheet(in.mesh, in.report);
     } else {
         read_solid(in, a, false);
     }

@@ -1,0 +1,100 @@
+#include "operations.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "error.h"
+#include "repair_input.h"
+#include "two_sided.h"
+
+namespace meshoffset {
+
+double resolve_length(double value, bool relative, double diagonal, bool force, const std::string& name, bool allow_negative)
+{
+    const double d = relative ? value * diagonal : value;
+    std::ostringstream v;
+    v << d;
+    if (!std::isfinite(d)) throw InputError(ExitCode::bad_distance, name + " is not finite");
+    if (d == 0 || (d < 0 && !allow_negative))
+        throw InputError(ExitCode::bad_distance, name + (allow_negative ? " must not be 0" : " must be > 0, got " + v.str()));
+    if (std::abs(d) > kMaxRelativeDistance * diagonal && !force) {
+        std::ostringstream dg;
+        dg << diagonal;
+        throw InputError(ExitCode::bad_distance, name + " " + v.str() + " is more than 10x the bbox diagonal " + dg.str() +
+                                                     "; pass --force if that is intended");
+    }
+    return d;
+}
+
+void read_as_solid(Mesh& mesh, MeshReport& report, bool strict, std::vector<std::string>& warnings)
+{
+    const bool clean = report.closed() && report.manifold() && report.oriented() && report.degenerate_faces == 0;
+    if (strict || report.nonfinite_vertices || report.faces == 0 || clean) {
+        require_closed_manifold(report);
+        return;
+    }
+    RepairResult rr = repair_input(mesh);
+    require_inside(rr);
+    for (const std::string& w : rr.warnings()) warnings.push_back(w);
+    mesh = std::move(rr.mesh);
+    report = validate_mesh(mesh);
+}
+
+void read_as_sheet(Mesh& mesh, MeshReport& report)
+{
+    require_sheet(report);
+    mesh = make_two_sided(mesh);
+    report = validate_mesh(mesh);
+}
+
+bool is_sheet_to_thicken(const Mesh& mesh, const MeshReport& report, bool strict)
+{
+    return report.boundary_edges && report.manifold() &&
+           (strict || repair_input(mesh).ambiguous_area > kMaxAmbiguousArea);
+}
+
+void require_something_left(const Box& box, double distance)
+{
+    const glm::dvec3 size = box.hi - box.lo;
+    const double thinnest = std::min({size.x, size.y, size.z});
+    if (distance < 0 && -2 * distance >= thinnest) {
+        std::ostringstream s;
+        s << "nothing is left: the part is nowhere thicker than its smallest box side " << thinnest << " <= 2 x " << -distance;
+        throw InputError(ExitCode::bad_distance, s.str());
+    }
+}
+
+std::string defect_of(const OffsetResult& r, double distance, const std::string& option)
+{
+    if (r.mesh.num_triangles() == 0) {
+        std::ostringstream s;
+        s << "nothing is left: the part is nowhere thicker than 2 x " << -distance << " (" << option << ")";
+        return s.str();
+    }
+    if (r.ok()) return "";
+    const OffsetStats& st = r.stats;
+    if (!r.watertight())
+        return "result is not watertight: " + std::to_string(st.boundary_edges) + " boundary edges, " +
+               std::to_string(st.nonmanifold_edges) + " non-manifold edges, " + std::to_string(st.nonmanifold_vertices) +
+               " non-manifold vertices";
+    char line[320];
+    std::snprintf(line, sizeof line,
+                  "result misses its tolerance after %zu repair round%s: deviation %.3g = %.2f t at (%.6g, %.6g, %.6g), "
+                  "%zu crossing triangle pairs",
+                  st.repair_rounds, st.repair_rounds == 1 ? "" : "s", st.check_deviation, st.check_deviation / st.tolerance,
+                  st.check_where[0], st.check_where[1], st.check_where[2], st.crossing_pairs);
+    return line;
+}
+
+Mesh hollow_shell(const Mesh& outer, const Mesh& inner)
+{
+    Mesh shell = outer;
+    const uint32_t base = uint32_t(shell.positions.size());
+    shell.positions.insert(shell.positions.end(), inner.positions.begin(), inner.positions.end());
+    for (auto t : reversed(inner).triangles) shell.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+    return shell;
+}
+
+} // namespace meshoffset
