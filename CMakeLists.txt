@@ -9,6 +9,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(MESHOFFSET_TESTS "Build the GoogleTest suite" ON)
+option(MESHOFFSET_PYTHON "Build the Python module (pybind11, numpy)" ON)
 option(MESHOFFSET_BENCH "Build the benchmarks (extra dependencies)" OFF)
 option(MESHOFFSET_FUZZ "Build only core/ and the libFuzzer targets, with ASan and UBSan (clang)" OFF)
 option(MESHOFFSET_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
@@ -20,6 +21,7 @@ if(MESHOFFSET_FUZZ)
     add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
+include(GNUInstallDirs)
 find_package(glm REQUIRED)
 find_package(TBB REQUIRED)
 find_package(OpenMesh REQUIRED)
@@ -40,6 +42,24 @@ endif()
 add_subdirectory(shaders)
 add_subdirectory(render)
 add_subdirectory(tools)
+if(MESHOFFSET_PYTHON)
+    add_subdirectory(python)
+endif()
+
+# cmake --install: the library, its two public headers, the CLI, and a package config for
+# find_package(meshoffset) -> meshoffset::meshoffset.
+include(CMakePackageConfigHelpers)
+install(TARGETS meshoffset_lib EXPORT meshoffsetTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS meshoffset RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/meshoffset DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT meshoffsetTargets NAMESPACE meshoffset:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/meshoffset)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/meshoffsetConfig.cmake
+     "include(\"\${CMAKE_CURRENT_LIST_DIR}/meshoffsetTargets.cmake\")\n")
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/meshoffsetConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/meshoffsetConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/meshoffsetConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/meshoffset)
 if(MESHOFFSET_TESTS)
     enable_testing()
     add_subdirectory(tests)

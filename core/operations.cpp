@@ -42,6 +42,21 @@ void read_as_solid(Mesh& mesh, MeshReport& report, bool strict, std::vector<std:
     report = validate_mesh(mesh);
 }
 
+Reading how_read(const Mesh& mesh, const MeshReport& r)
+{
+    Reading out;
+    const bool clean = r.closed() && r.manifold() && r.oriented() && r.degenerate_faces == 0;
+    if (clean) out.verdict = "a clean closed 2-manifold";
+    if (!clean && r.nonfinite_vertices == 0 && r.faces > 0) {
+        const RepairResult rr = repair_input(mesh);
+        out.repairs = rr.warnings();
+        out.ambiguous_area = rr.ambiguous_area;
+        out.verdict = rr.ambiguous_area > kMaxAmbiguousArea ? "no solid (an open sheet: meshoffset thicken)"
+                                                            : "the winding number's solid, after the repairs below";
+    }
+    return out;
+}
+
 void read_as_sheet(Mesh& mesh, MeshReport& report)
 {
     require_sheet(report);

@@ -15,6 +15,9 @@ namespace meshoffset {
 //! Above this multiple of the bbox diagonal a distance is almost surely a unit mistake.
 inline constexpr double kMaxRelativeDistance = 10.0;
 
+//! The default accuracy promise, as a fraction of the bbox diagonal.
+inline constexpr double kDefaultToleranceOfDiagonal = 1e-3;
+
 //! \p value as world units (\p relative: a fraction of \p diagonal), checked: finite, > 0 (or
 //! != 0 with \p allow_negative), and at most kMaxRelativeDistance diagonals unless \p force.
 //! \param name  how the user gave it ("--distance"), for the message.
@@ -27,6 +30,14 @@ double resolve_length(double value, bool relative, double diagonal, bool force, 
 //! \param strict refuse all but clean closed 2-manifolds.
 //! \throw InputError(input_topology) for a mesh without inside (an open sheet: thicken it)
 void read_as_solid(Mesh& mesh, MeshReport& report, bool strict, std::vector<std::string>& warnings);
+
+//! How read_as_solid will read a mesh, without reading it (info).
+struct Reading {
+    std::string verdict;              // "a clean closed 2-manifold", "the winding number's solid, ...", "no solid ..."
+    std::vector<std::string> repairs; // what it would repair
+    double ambiguous_area = 0;        // fraction of the area where the winding number is near 1/2
+};
+Reading how_read(const Mesh& mesh, const MeshReport& report);
 
 //! An open sheet for thicken, replaced by its two-sided closed surface (two_sided.h).
 //! \throw InputError(input_topology) unless it is a consistently oriented 2-manifold with a boundary

@@ -9,6 +9,7 @@ packages=(
     libvulkan-dev mesa-vulkan-drivers glslang-tools
     libgtest-dev libgmock-dev libcli11-dev
     libpng-dev nlohmann-json3-dev
+    python3-dev python3-numpy python3-pybind11 pybind11-dev python3-pytest
 )
 
 missing=()

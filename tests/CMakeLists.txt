@@ -37,3 +37,13 @@ gtest_discover_tests(meshoffset_render_tests DISCOVERY_TIMEOUT 60)
 # core/ must never include Vulkan: only render/ -> core/ is allowed.
 add_test(NAME core_does_not_include_vulkan
          COMMAND sh -c "! grep -rniE '#[[:space:]]*include[[:space:]]*[<\"](vulkan|render/)' '${PROJECT_SOURCE_DIR}/core'")
+
+# The Python module, from the build tree, with the interpreter it was built for.
+if(MESHOFFSET_PYTHON)
+    add_test(NAME python_module COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
+    set_tests_properties(python_module PROPERTIES
+        ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MESHOFFSET_CLI=$<TARGET_FILE:meshoffset>")
+endif()
+
+# The installed package: headers, library and CMake config are enough to build and run examples/.
+add_test(NAME installed_package_example COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})

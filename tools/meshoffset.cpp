@@ -95,8 +95,6 @@ struct Targets {
     cli::DistanceArg distance, tolerance;
 };
 
-// The default accuracy promise, as a fraction of the bbox diagonal (offset-cloud issue §1).
-constexpr double kDefaultToleranceOfDiagonal = 1e-3;
 
 Targets parse_targets(const Args& a)
 {
@@ -183,18 +181,10 @@ int run_info(const Args& a)
 {
     LoadResult in = load_mesh(a.input);
     // How offset will read it: the repairs it makes and whether a solid is left.
-    const MeshReport& r = in.report;
-    const bool clean = r.closed() && r.manifold() && r.oriented() && r.degenerate_faces == 0;
-    std::vector<std::string> reading;
-    std::string verdict = clean ? "a clean closed 2-manifold" : "";
-    double ambiguous = 0;
-    if (!clean && r.nonfinite_vertices == 0 && r.faces > 0) {
-        const RepairResult rr = repair_input(in.mesh);
-        reading = rr.warnings();
-        ambiguous = rr.ambiguous_area;
-        verdict = rr.ambiguous_area > kMaxAmbiguousArea ? "no solid (an open sheet: meshoffset thicken)"
-                                                        : "the winding number's solid, after the repairs below";
-    }
+    const Reading how = how_read(in.mesh, in.report);
+    const std::vector<std::string>& reading = how.repairs;
+    const std::string& verdict = how.verdict;
+    const double ambiguous = how.ambiguous_area;
     if (a.json) {
         auto j = nlohmann::ordered_json::parse(report_json(in.report));
         j.update(nlohmann::ordered_json{{"welded_vertices", in.welded_vertices}, {"dropped_faces", in.dropped_faces},

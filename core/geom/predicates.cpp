@@ -44,7 +44,8 @@ Expansion add(const Expansion& e, const Expansion& f)
     Expansion h;
     if (e.n == 0) return f;
     if (f.n == 0) return e;
-    double g[192]; // e.n + f.n >= 2 entries are written before g[0] is read
+    double g[192];
+    g[0] = 0; // always overwritten (e.n, f.n > 0); said for the compiler's flow analysis
     int i = 0, j = 0, k = 0;
     while (i < e.n && j < f.n) g[k++] = std::abs(e.v[i]) < std::abs(f.v[j]) ? e.v[i++] : f.v[j++];
     while (i < e.n) g[k++] = e.v[i++];
