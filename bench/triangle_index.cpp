@@ -25,9 +25,9 @@
 #include "point_grid_hashmap.h"
 #include "triangle_grid.h"
 #include "index/triangle_tree.h"
-#include "load_mesh.h"
+#include "io/load_mesh.h"
 #include "pipeline.h"
-#include "spacing.h"
+#include "cloud/spacing.h"
 
 using namespace meshoffset;
 

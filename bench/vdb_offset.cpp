@@ -12,8 +12,8 @@
 #include <nlohmann/json.hpp>
 
 #include "error.h"
-#include "load_mesh.h"
-#include "write_mesh.h"
+#include "io/load_mesh.h"
+#include "io/write_mesh.h"
 
 using namespace meshoffset;
 

@@ -21,8 +21,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "load_mesh.h"
-#include "sample_surface.h"
+#include "io/load_mesh.h"
+#include "cloud/sample_surface.h"
 #include "types/topology.h"
 
 using namespace meshoffset;

@@ -1,37 +1,39 @@
+# Grouped as the pipeline runs: read the input (io, input), make the offset cloud (cloud),
+# mesh it (mesh), check it (check); geom, index and types serve them all.
 add_library(meshoffset_core STATIC
     error.cpp
-    types/topology.cpp
-    validate_mesh.cpp
-    io/read_formats.cpp
-    load_mesh.cpp
-    write_mesh.cpp
-    shapes.cpp
     parallel.cpp
+    shapes.cpp
+    types/topology.cpp
     geom/point_triangle.cpp
     geom/intersect.cpp
-    index/triangle_tree.cpp
-    spacing.cpp
-    local_spacing.cpp
-    sample_surface.cpp
-    offset_sheets.cpp
-    trim_exact.cpp
-    trim_points.cpp
-    assign_normals.cpp
-    poisson_decimate.cpp
-    ball_pivot_interior.cpp
-    patch_holes.cpp
-    two_sided.cpp
-    solid.cpp
-    repair_input.cpp
-    pipeline.cpp
-    operations.cpp
-    write_cloud.cpp
-    evaluate.cpp
     geom/predicates.cpp
     geom/winding.cpp
     geom/fast_winding.cpp
+    index/triangle_tree.cpp
+    io/read_formats.cpp
+    io/load_mesh.cpp
+    io/write_mesh.cpp
+    io/write_cloud.cpp
+    input/validate_mesh.cpp
+    input/solid.cpp
+    input/repair_input.cpp
+    input/two_sided.cpp
+    cloud/spacing.cpp
+    cloud/local_spacing.cpp
+    cloud/sample_surface.cpp
+    cloud/offset_sheets.cpp
+    cloud/trim_exact.cpp
+    cloud/trim_points.cpp
+    cloud/assign_normals.cpp
+    cloud/poisson_decimate.cpp
+    mesh/ball_pivot_interior.cpp
+    mesh/patch_holes.cpp
     check/crossing_pairs.cpp
     check/check_offset.cpp
+    check/evaluate.cpp
+    pipeline.cpp
+    operations.cpp
 )
 target_include_directories(meshoffset_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(meshoffset_core

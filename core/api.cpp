@@ -8,13 +8,13 @@
 #include <tbb/global_control.h>
 
 #include "error.h"
-#include "evaluate.h"
-#include "load_mesh.h"
+#include "check/evaluate.h"
+#include "io/load_mesh.h"
 #include "operations.h"
 #include "pipeline.h"
 #include "progress.h"
-#include "validate_mesh.h"
-#include "write_mesh.h"
+#include "input/validate_mesh.h"
+#include "io/write_mesh.h"
 
 namespace meshoffset {
 namespace {

@@ -6,8 +6,8 @@
 #include <sstream>
 
 #include "error.h"
-#include "repair_input.h"
-#include "two_sided.h"
+#include "input/repair_input.h"
+#include "input/two_sided.h"
 
 namespace meshoffset {
 

@@ -8,7 +8,7 @@
 
 #include "pipeline.h"
 #include "types/mesh.h"
-#include "validate_mesh.h"
+#include "input/validate_mesh.h"
 
 namespace meshoffset {
 

@@ -9,22 +9,22 @@
 #include <tuple>
 #include <sstream>
 
-#include "assign_normals.h"
+#include "cloud/assign_normals.h"
 #include "check/check_offset.h"
 #include "index/point_grid.h"
-#include "ball_pivot_interior.h"
+#include "mesh/ball_pivot_interior.h"
 #include "index/triangle_tree.h"
-#include "local_spacing.h"
-#include "offset_sheets.h"
-#include "patch_holes.h"
-#include "poisson_decimate.h"
-#include "sample_surface.h"
-#include "solid.h"
-#include "spacing.h"
-#include "trim_exact.h"
-#include "trim_points.h"
+#include "cloud/local_spacing.h"
+#include "cloud/offset_sheets.h"
+#include "mesh/patch_holes.h"
+#include "cloud/poisson_decimate.h"
+#include "cloud/sample_surface.h"
+#include "input/solid.h"
+#include "cloud/spacing.h"
+#include "cloud/trim_exact.h"
+#include "cloud/trim_points.h"
 #include "types/topology.h"
-#include "validate_mesh.h"
+#include "input/validate_mesh.h"
 
 namespace meshoffset {
 namespace {

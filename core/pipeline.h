@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "prefilter.h"
+#include "cloud/prefilter.h"
 #include "progress.h"
 #include "types/clouds.h"
 #include "types/mesh.h"

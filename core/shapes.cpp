@@ -9,7 +9,7 @@
 #include <glm/geometric.hpp>
 
 #include "error.h"
-#include "load_mesh.h"
+#include "io/load_mesh.h"
 
 namespace meshoffset::shapes {
 namespace {

@@ -9,8 +9,8 @@
 
 #include "error.h"
 #include "io/read_formats.h"
-#include "load_mesh.h"
-#include "validate_mesh.h"
+#include "io/load_mesh.h"
+#include "input/validate_mesh.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
 {

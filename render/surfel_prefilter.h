@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "prefilter.h"
+#include "cloud/prefilter.h"
 #include "types/clouds.h"
 
 namespace meshoffset::render {

@@ -6,9 +6,9 @@
 
 #include <gtest/gtest.h>
 
-#include "ball_pivot_interior.h"
+#include "mesh/ball_pivot_interior.h"
 #include "random.h"
-#include "validate_mesh.h"
+#include "input/validate_mesh.h"
 
 using namespace meshoffset;
 

@@ -10,7 +10,7 @@
 #include "error.h"
 #include "shapes.h"
 #include "support/test_util.h"
-#include "write_mesh.h"
+#include "io/write_mesh.h"
 
 using namespace meshoffset;
 

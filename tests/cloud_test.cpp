@@ -11,7 +11,7 @@
 #include "index/triangle_tree.h"
 #include "pipeline.h"
 #include "shapes.h"
-#include "spacing.h"
+#include "cloud/spacing.h"
 
 using namespace meshoffset;
 

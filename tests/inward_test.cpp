@@ -9,14 +9,14 @@
 
 #include "error.h"
 
-#include "evaluate.h"
-#include "load_mesh.h"
+#include "check/evaluate.h"
+#include "io/load_mesh.h"
 #include "pipeline.h"
 #include "shapes.h"
 #include "support/test_util.h"
-#include "two_sided.h"
-#include "validate_mesh.h"
-#include "write_mesh.h"
+#include "input/two_sided.h"
+#include "input/validate_mesh.h"
+#include "io/write_mesh.h"
 
 using namespace meshoffset;
 

@@ -4,10 +4,10 @@
 #include <gtest/gtest.h>
 
 #include "error.h"
-#include "load_mesh.h"
+#include "io/load_mesh.h"
 #include "shapes.h"
 #include "support/test_util.h"
-#include "write_mesh.h"
+#include "io/write_mesh.h"
 
 using namespace meshoffset;
 

@@ -1,9 +1,9 @@
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
-#include "patch_holes.h"
+#include "mesh/patch_holes.h"
 #include "shapes.h"
-#include "validate_mesh.h"
+#include "input/validate_mesh.h"
 
 using namespace meshoffset;
 

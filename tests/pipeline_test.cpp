@@ -10,10 +10,10 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
-#include "evaluate.h"
+#include "check/evaluate.h"
 #include "pipeline.h"
 #include "shapes.h"
-#include "validate_mesh.h"
+#include "input/validate_mesh.h"
 
 using namespace meshoffset;
 

@@ -8,8 +8,8 @@
 
 #include "error.h"
 #include "io/read_formats.h"
-#include "load_mesh.h"
-#include "validate_mesh.h"
+#include "io/load_mesh.h"
+#include "input/validate_mesh.h"
 
 using namespace meshoffset;
 

@@ -10,13 +10,13 @@
 #include <gtest/gtest.h>
 
 #include "error.h"
-#include "evaluate.h"
+#include "check/evaluate.h"
 #include "pipeline.h"
-#include "repair_input.h"
+#include "input/repair_input.h"
 #include "shapes.h"
 #include "support/test_util.h"
-#include "validate_mesh.h"
-#include "write_mesh.h"
+#include "input/validate_mesh.h"
+#include "io/write_mesh.h"
 
 using namespace meshoffset;
 

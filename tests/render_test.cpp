@@ -9,7 +9,7 @@
 #include "pipeline.h"
 #include "shapes.h"
 #include "support/test_util.h"
-#include "write_mesh.h"
+#include "io/write_mesh.h"
 
 using namespace meshoffset;
 

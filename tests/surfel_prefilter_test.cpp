@@ -7,11 +7,11 @@
 #include <glm/geometric.hpp>
 
 #include "index/triangle_tree.h"
-#include "load_mesh.h"
+#include "io/load_mesh.h"
 #include "pipeline.h"
 #include "shapes.h"
 #include "surfel_prefilter.h"
-#include "trim_exact.h"
+#include "cloud/trim_exact.h"
 
 using namespace meshoffset;
 

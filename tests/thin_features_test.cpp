@@ -9,7 +9,7 @@
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
-#include "evaluate.h"
+#include "check/evaluate.h"
 #include "pipeline.h"
 #include "shapes.h"
 

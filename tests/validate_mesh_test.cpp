@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "shapes.h"
-#include "validate_mesh.h"
+#include "input/validate_mesh.h"
 
 using namespace meshoffset;
 

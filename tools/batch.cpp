@@ -28,7 +28,7 @@
 #include <nlohmann/json.hpp>
 
 #include "error.h"
-#include "write_mesh.h"
+#include "io/write_mesh.h"
 
 namespace fs = std::filesystem;
 

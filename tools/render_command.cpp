@@ -8,7 +8,7 @@
 #include "image_io.h"
 #include "index/triangle_tree.h"
 #include "mesh_image.h"
-#include "write_mesh.h"
+#include "io/write_mesh.h"
 
 namespace meshoffset::cli {
 namespace {

@@ -1,5 +1,5 @@
 // Paper §3.1; R2 sequence from Roberts (paper ref. [29]), folded into the triangle.
-#include "sample_surface.h"
+#include "cloud/sample_surface.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "two_sided.h"
+#include "input/two_sided.h"
 
 #include <algorithm>
 #include <unordered_map>

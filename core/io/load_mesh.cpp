@@ -1,4 +1,4 @@
-#include "load_mesh.h"
+#include "io/load_mesh.h"
 
 #include <algorithm>
 #include <cctype>

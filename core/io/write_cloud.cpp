@@ -1,4 +1,4 @@
-#include "write_cloud.h"
+#include "io/write_cloud.h"
 
 #include <sstream>
 

@@ -1,4 +1,4 @@
-#include "evaluate.h"
+#include "check/evaluate.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,20 +9,20 @@
 
 
 #include <nlohmann/json.hpp>
-#include "assign_normals.h"
+#include "cloud/assign_normals.h"
 #include "geom/intersect.h"
 #include "index/point_grid.h"
 #include "index/triangle_tree.h"
-#include "offset_sheets.h"
+#include "cloud/offset_sheets.h"
 #include "parallel.h"
 #include "random.h"
-#include "sample_surface.h"
-#include "solid.h"
-#include "spacing.h"
-#include "trim_exact.h"
-#include "trim_points.h"
+#include "cloud/sample_surface.h"
+#include "input/solid.h"
+#include "cloud/spacing.h"
+#include "cloud/trim_exact.h"
+#include "cloud/trim_points.h"
 #include "types/topology.h"
-#include "validate_mesh.h"
+#include "input/validate_mesh.h"
 
 namespace meshoffset {
 namespace {

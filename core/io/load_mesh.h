@@ -4,7 +4,7 @@
 #include <string>
 
 #include "types/mesh.h"
-#include "validate_mesh.h"
+#include "input/validate_mesh.h"
 
 namespace meshoffset {
 

@@ -1,4 +1,4 @@
-#include "write_mesh.h"
+#include "io/write_mesh.h"
 
 #include <atomic>
 #include <cstdio>
@@ -11,7 +11,7 @@
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 
 #include "error.h"
-#include "load_mesh.h"
+#include "io/load_mesh.h"
 
 namespace meshoffset {
 namespace {

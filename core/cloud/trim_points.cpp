@@ -4,7 +4,7 @@
 // normal cones (offset_sheets.cpp), a face point at a convex edge or vertex also searches into
 // that cylinder or sphere, and a cylinder point at a vertex into its sphere, for creases that
 // lie on the junction.
-#include "trim_points.h"
+#include "cloud/trim_points.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,8 +12,8 @@
 
 #include <glm/geometric.hpp>
 
-#include "assign_normals.h"
-#include "offset_sheets.h"
+#include "cloud/assign_normals.h"
+#include "cloud/offset_sheets.h"
 #include "parallel.h"
 
 namespace meshoffset {

@@ -1,5 +1,5 @@
 // DESIGN.md "Beyond the paper": exact crease normals from closest features.
-#include "assign_normals.h"
+#include "cloud/assign_normals.h"
 
 #include <cmath>
 

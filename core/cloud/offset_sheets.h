@@ -6,7 +6,7 @@
 
 #include <vector>
 
-#include "sample_surface.h"
+#include "cloud/sample_surface.h"
 #include "types/clouds.h"
 #include "types/mesh.h"
 #include "types/topology.h"

@@ -1,4 +1,4 @@
-#include "local_spacing.h"
+#include "cloud/local_spacing.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,8 +6,8 @@
 
 #include <glm/geometric.hpp>
 
-#include "offset_sheets.h"
-#include "spacing.h"
+#include "cloud/offset_sheets.h"
+#include "cloud/spacing.h"
 
 namespace meshoffset {
 namespace {

@@ -2,7 +2,7 @@
 // [10]). The cloud's normals are negated internally, so that the textbook rule "the ball lies
 // on the side the normals point to" rolls it inside; triangles are reversed on output.
 // Parallel as in §4.4: slabs, then a seam pass over the whole cloud.
-#include "ball_pivot_interior.h"
+#include "mesh/ball_pivot_interior.h"
 
 #include <algorithm>
 #include <cmath>

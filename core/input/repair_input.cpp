@@ -1,4 +1,4 @@
-#include "repair_input.h"
+#include "input/repair_input.h"
 
 #include <algorithm>
 #include <cmath>
@@ -14,7 +14,7 @@
 #include "geom/winding.h"
 #include "parallel.h"
 #include "types/topology.h"
-#include "validate_mesh.h"
+#include "input/validate_mesh.h"
 
 namespace meshoffset {
 namespace {

@@ -1,6 +1,6 @@
 // Boundary loops traced over directed half-edges whose twin is missing; each closed by the
 // classic O(n^3) minimal-area polygon triangulation (Barequet & Sharir style dynamic program).
-#include "patch_holes.h"
+#include "mesh/patch_holes.h"
 
 #include "index/key_set.h"
 #include "geom/intersect.h"

@@ -5,7 +5,7 @@
 // bisected to the valid/invalid boundary.
 
 #include "index/triangle_tree.h"
-#include "trim_exact.h"
+#include "cloud/trim_exact.h"
 #include "types/clouds.h"
 #include "types/mesh.h"
 #include "types/topology.h"

@@ -6,7 +6,7 @@
 // on a finely tessellated part (golf-ball stand-in) that was 70 % of the sheet points. Where a
 // junction is a crease, the searches from the face and cylinder points there into the cylinder
 // or sphere find it (trim_points.cpp).
-#include "offset_sheets.h"
+#include "cloud/offset_sheets.h"
 
 #include <algorithm>
 #include <cmath>

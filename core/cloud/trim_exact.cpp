@@ -1,5 +1,5 @@
 // Paper §3.3, Algorithm 2, with an early exit as soon as one triangle is too close.
-#include "trim_exact.h"
+#include "cloud/trim_exact.h"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "spacing.h"
+#include "cloud/spacing.h"
 
 #include <cmath>
 #include <sstream>

@@ -4,7 +4,7 @@
 // neighbours, which no other task of that phase writes. Phases, and priority classes
 // (corners, creases, sheet points), run one after another; inside a cell points go in a seeded
 // random order. The result depends on the seed only, never on the thread count.
-#include "poisson_decimate.h"
+#include "cloud/poisson_decimate.h"
 
 #include <algorithm>
 #include <cmath>

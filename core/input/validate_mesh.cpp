@@ -1,4 +1,4 @@
-#include "validate_mesh.h"
+#include "input/validate_mesh.h"
 
 #include <cmath>
 #include <numeric>

@@ -1,4 +1,4 @@
-#include "solid.h"
+#include "input/solid.h"
 
 #include <algorithm>
 #include <cmath>
