@@ -41,9 +41,20 @@ add_test(NAME core_does_not_include_vulkan
 # The Python module, from the build tree, with the interpreter it was built for.
 if(MESHOFFSET_PYTHON)
     add_test(NAME python_module COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
-    set_tests_properties(python_module PROPERTIES
-        ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MESHOFFSET_CLI=$<TARGET_FILE:meshoffset>")
+    set(python_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MESHOFFSET_CLI=$<TARGET_FILE:meshoffset>")
+    if(MESHOFFSET_SANITIZE)
+        # The interpreter is not instrumented: the sanitizer runtime must be loaded first.
+        execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan OUTPUT_STRIP_TRAILING_WHITESPACE)
+        execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so OUTPUT_VARIABLE ubsan OUTPUT_STRIP_TRAILING_WHITESPACE)
+        list(APPEND python_env "LD_PRELOAD=${asan}:${ubsan}" "ASAN_OPTIONS=detect_leaks=0")
+    endif()
+    set_tests_properties(python_module PROPERTIES ENVIRONMENT "${python_env}")
 endif()
 
 # The installed package: headers, library and CMake config are enough to build and run examples/.
-add_test(NAME installed_package_example COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set(example_flags "")
+if(MESHOFFSET_SANITIZE)
+    set(example_flags "-fsanitize=address,undefined")
+endif()
+add_test(NAME installed_package_example
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} "${example_flags}")
