@@ -38,7 +38,7 @@ add_library(meshoffset_core STATIC
 target_include_directories(meshoffset_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(meshoffset_core
     PUBLIC glm::glm
-    PRIVATE TBB::tbb OpenMeshCore nlohmann_json::nlohmann_json)
+    PRIVATE TBB::tbb nlohmann_json::nlohmann_json)
 # Linked into the shared library below.
 set_target_properties(meshoffset_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 meshoffset_warnings(meshoffset_core)

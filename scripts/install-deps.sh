@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
     build-essential cmake pkg-config
-    libopenmesh-dev libtbb-dev libglm-dev
+    libtbb-dev libglm-dev
     libvulkan-dev mesa-vulkan-drivers glslang-tools
     libgtest-dev libgmock-dev libcli11-dev
     libpng-dev nlohmann-json3-dev

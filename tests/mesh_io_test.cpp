@@ -1,3 +1,4 @@
+#include <cmath>
 #include <filesystem>
 
 #include <glm/geometric.hpp>
@@ -28,7 +29,7 @@ double vertex_hausdorff(const Mesh& a, const Mesh& b)
 struct Format {
     const char* ext;
     bool binary;
-    double precision; // OpenMesh's readers keep float precision (24 bits) in every format
+    double precision; // binary STL holds floats; every other format doubles
 };
 
 void PrintTo(const Format& f, std::ostream* os) { *os << f.ext << (f.binary ? " binary" : " ascii"); }
@@ -56,9 +57,9 @@ TEST_P(RoundTrip, PreservesGeometryAndTopology)
 }
 
 INSTANTIATE_TEST_SUITE_P(Formats, RoundTrip,
-                         ::testing::Values(Format{"off", false, 2e-6}, Format{"obj", false, 2e-6},
-                                           Format{"ply", true, 1e-5}, Format{"ply", false, 1e-5},
-                                           Format{"stl", true, 1e-5}, Format{"stl", false, 1e-5}),
+                         ::testing::Values(Format{"off", false, 0}, Format{"obj", false, 0},
+                                           Format{"ply", true, 0}, Format{"ply", false, 0},
+                                           Format{"stl", true, 1e-5}, Format{"stl", false, 0}),
                          [](const auto& param_info) {
                              return std::string(param_info.param.ext) + (param_info.param.binary ? "_binary" : "_ascii");
                          });
@@ -136,6 +137,32 @@ TEST(WriteMesh, RefusesBadOutputPaths)
     EXPECT_EQ(code_of(dir.path("nodir/out.off"), dir.path("in.off")), ExitCode::output_path);
     EXPECT_EQ(code_of(dir.path("out.txt"), dir.path("in.off")), ExitCode::output_path);
     EXPECT_EQ(code_of(dir.path("out.stl"), dir.path("in.off")), ExitCode::ok);
+}
+
+} // namespace
+
+namespace {
+
+TEST(WriteMesh, NonManifoldFacesKeepTheirCorners)
+{
+    // A fan of fins on one edge (non-manifold) is written as it is, each face on its corners
+    // (OpenMesh's writer, used before, put such faces on copies of their vertices, read freed
+    // memory doing it, and rounded every coordinate to a float).
+    Mesh m;
+    m.positions = {{0, 0, 0}, {1, 0, 0}};
+    for (int i = 0; i < 200; ++i) {
+        const double a = 0.03 * i;
+        m.positions.push_back({0.5, std::cos(a), std::sin(a)});
+        m.triangles.push_back({0, 1, uint32_t(m.positions.size() - 1)});
+    }
+    test::TempDir dir;
+    write_mesh(m, dir.path("fins.off"));
+    const LoadResult back = load_mesh(dir.path("fins.off"));
+    ASSERT_EQ(back.mesh.num_triangles(), m.num_triangles());
+    for (size_t t = 0; t < m.num_triangles(); ++t)
+        for (int k = 0; k < 3; ++k)
+            EXPECT_EQ(back.mesh.positions[back.mesh.triangles[t][k]], m.positions[m.triangles[t][k]])
+                << "triangle " << t;
 }
 
 } // namespace

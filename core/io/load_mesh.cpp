@@ -101,6 +101,7 @@ LoadResult load_mesh(const std::string& path)
     // STL lists every corner of every triangle, and other writers split vertices along seams:
     // welding by exact position lets validation see the real topology.
     res.welded_vertices = weld_exact(mesh, &res.dropped_faces);
+    if (ext == "stl") res.welded_vertices = 0; // STL shares no corners: welding them is reading it, not a repair
     if (mesh.triangles.empty()) throw InputError(ExitCode::input_corrupt, "all faces of " + path + " are degenerate");
     res.report = validate_mesh(mesh);
     const MeshReport& r = res.report;

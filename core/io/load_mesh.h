@@ -11,7 +11,7 @@ namespace meshoffset {
 struct LoadResult {
     Mesh mesh;
     MeshReport report;          // of the mesh as returned (after welding and any flip)
-    size_t welded_vertices = 0; // exact duplicates merged
+    size_t welded_vertices = 0; // exact duplicates merged (not counted for STL, which shares none)
     size_t dropped_faces = 0;   // faces that collapsed to fewer than three distinct vertices
     bool flipped = false;       // the input was consistently inverted and has been turned outward
 };

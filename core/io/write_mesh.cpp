@@ -1,14 +1,16 @@
 #include "io/write_mesh.h"
 
+#include <algorithm>
 #include <atomic>
+#include <bit>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 
 #include <unistd.h>
 
-#include <OpenMesh/Core/IO/MeshIO.hh>
-#include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
+#include <glm/geometric.hpp>
 
 #include "error.h"
 #include "io/load_mesh.h"
@@ -18,28 +20,95 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct DoubleTraits : OpenMesh::DefaultTraits {
-    using Point = OpenMesh::Vec3d;
-    using Normal = OpenMesh::Vec3d;
-};
-using OmMesh = OpenMesh::PolyMesh_ArrayKernelT<DoubleTraits>;
-
-void silence_openmesh()
+void put(std::string& out, const char* fmt, double a, double b, double c)
 {
-    // OpenMesh prints complaints on its own streams; we report through exceptions.
-    static const bool once = [] {
-        omerr().disable();
-        omout().disable();
-        omlog().disable();
-        return true;
-    }();
-    (void)once;
+    char buf[96];
+    out.append(buf, size_t(std::snprintf(buf, sizeof buf, fmt, a, b, c)));
 }
 
-// Digits that make a double survive a text round trip.
-constexpr std::streamsize kTextPrecision = 17;
+template <typename T> void put_binary(std::string& out, T v)
+{
+    if constexpr (std::endian::native == std::endian::big) {
+        char b[sizeof v];
+        std::memcpy(b, &v, sizeof v);
+        std::reverse(b, b + sizeof v);
+        out.append(b, sizeof v);
+    } else {
+        out.append(reinterpret_cast<const char*>(&v), sizeof v);
+    }
+}
 
-//! A sibling of \p path that keeps its extension (OpenMesh picks the writer by extension).
+//! The file's bytes. Text formats and PLY carry doubles (17 significant digits round-trip);
+//! binary STL can hold only floats. Faces are written as they are, shared or not: a defective
+//! mesh written on request keeps its topology.
+std::string encode(const Mesh& m, const std::string& ext, bool binary)
+{
+    std::string out;
+    const char* xyz = "%.17g %.17g %.17g";
+    if (ext == "off" || ext == "obj") {
+        if (ext == "off") out += "OFF\n" + std::to_string(m.positions.size()) + " " + std::to_string(m.triangles.size()) + " 0\n";
+        for (const auto& p : m.positions) {
+            if (ext == "obj") out += "v ";
+            put(out, xyz, p.x, p.y, p.z);
+            out += '\n';
+        }
+        for (const auto& t : m.triangles)
+            out += ext == "off" ? "3 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) + "\n"
+                                : "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " + std::to_string(t[2] + 1) + "\n";
+        return out;
+    }
+    if (ext == "ply") {
+        out = std::string("ply\nformat ") + (binary ? "binary_little_endian" : "ascii") +
+              " 1.0\ncomment meshoffset\nelement vertex " + std::to_string(m.positions.size()) +
+              "\nproperty double x\nproperty double y\nproperty double z\nelement face " + std::to_string(m.triangles.size()) +
+              "\nproperty list uchar uint vertex_indices\nend_header\n";
+        for (const auto& p : m.positions) {
+            if (binary) {
+                put_binary(out, p.x), put_binary(out, p.y), put_binary(out, p.z);
+            } else {
+                put(out, xyz, p.x, p.y, p.z);
+                out += '\n';
+            }
+        }
+        for (const auto& t : m.triangles) {
+            if (binary) {
+                put_binary(out, uint8_t(3)), put_binary(out, t[0]), put_binary(out, t[1]), put_binary(out, t[2]);
+            } else {
+                out += "3 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) + "\n";
+            }
+        }
+        return out;
+    }
+    // STL: every triangle with its facet normal and its own three corners.
+    auto normal = [&](const std::array<uint32_t, 3>& t) {
+        const glm::dvec3 n = glm::cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]]);
+        const double l = glm::length(n);
+        return l > 0 ? n / l : glm::dvec3(0);
+    };
+    if (binary) {
+        const std::string header = "binary STL, meshoffset"; // never "solid ...": that is ASCII STL's start
+        out = header + std::string(80 - header.size(), ' ');
+        put_binary(out, uint32_t(m.triangles.size()));
+        for (const auto& t : m.triangles) {
+            const glm::dvec3 n = normal(t);
+            put_binary(out, float(n.x)), put_binary(out, float(n.y)), put_binary(out, float(n.z));
+            for (const uint32_t v : t)
+                put_binary(out, float(m.positions[v].x)), put_binary(out, float(m.positions[v].y)), put_binary(out, float(m.positions[v].z));
+            put_binary(out, uint16_t(0));
+        }
+        return out;
+    }
+    out = "solid meshoffset\n";
+    for (const auto& t : m.triangles) {
+        const glm::dvec3 n = normal(t);
+        put(out, "facet normal %.9g %.9g %.9g\n  outer loop\n", n.x, n.y, n.z);
+        for (const uint32_t v : t) put(out, "    vertex %.17g %.17g %.17g\n", m.positions[v].x, m.positions[v].y, m.positions[v].z);
+        out += "  endloop\nendfacet\n";
+    }
+    return out + "endsolid meshoffset\n";
+}
+
+//! A hidden sibling of \p path in the same folder (so that the rename is atomic).
 std::string temporary_sibling(const std::string& path)
 {
     static std::atomic<unsigned> counter{0};
@@ -87,35 +156,8 @@ void write_mesh(const Mesh& mesh, const std::string& path, const WriteOptions& o
 {
     const std::string ext = file_extension(path);
     if (!is_mesh_extension(ext)) throw InputError(ExitCode::output_path, "unknown output format: " + path);
-    silence_openmesh();
-    OmMesh om;
-    std::vector<OmMesh::VertexHandle> vh;
-    vh.reserve(mesh.positions.size());
-    for (const auto& p : mesh.positions) vh.push_back(om.add_vertex({p.x, p.y, p.z}));
-    for (const auto& t : mesh.triangles) {
-        auto f = om.add_face(vh[t[0]], vh[t[1]], vh[t[2]]);
-        if (!f.is_valid()) {
-            // Only a defective mesh (written on request) gets here: keep its face on its own
-            // vertices rather than lose it, as OpenMesh's own reader does.
-            om.add_face(om.add_vertex(om.point(vh[t[0]])), om.add_vertex(om.point(vh[t[1]])),
-                        om.add_vertex(om.point(vh[t[2]])));
-        }
-    }
-    OpenMesh::IO::Options opt;
-    if (options.binary && (ext == "stl" || ext == "ply")) opt += OpenMesh::IO::Options::Binary;
-    const std::string tmp = temporary_sibling(path);
-    bool ok = false;
-    try {
-        ok = OpenMesh::IO::write_mesh(om, tmp, opt, kTextPrecision);
-    } catch (const std::exception&) {
-        ok = false;
-    }
-    std::error_code ec;
-    if (!ok) {
-        fs::remove(tmp, ec);
-        throw InputError(ExitCode::output_path, "cannot write " + path);
-    }
-    commit(tmp, path);
+    const std::string bytes = encode(mesh, ext, options.binary);
+    write_bytes_atomic(path, bytes.data(), bytes.size());
 }
 
 void write_bytes_atomic(const std::string& path, const void* data, size_t size)

@@ -1,5 +1,5 @@
 #pragma once
-// Mesh -> file through OpenMesh's writers, atomically: a temporary file in the target folder is
+// Mesh -> STL, OBJ, PLY or OFF bytes (doubles wherever the format allows), atomically: a temporary file in the target folder is
 // written completely and then renamed over the target, so a failure never leaves a partial file.
 
 #include <string>
