@@ -194,6 +194,7 @@ Buffer::~Buffer()
 
 void Buffer::upload(const void* data, size_t bytes)
 {
+    if (bytes == 0) return; // vkMapMemory takes no empty range, memcpy no null (UBSan: an empty scan)
     void* p = nullptr;
     VK_CHECK(vkMapMemory(ctx->device(), memory, 0, bytes, 0, &p));
     std::memcpy(p, data, bytes);
@@ -202,6 +203,7 @@ void Buffer::upload(const void* data, size_t bytes)
 
 void Buffer::download(void* data, size_t bytes) const
 {
+    if (bytes == 0) return;
     void* p = nullptr;
     VK_CHECK(vkMapMemory(ctx->device(), memory, 0, bytes, 0, &p));
     std::memcpy(data, p, bytes);

@@ -32,7 +32,14 @@ target_compile_definitions(meshoffset_render_tests PRIVATE MESHOFFSET_CLI="$<TAR
 add_dependencies(meshoffset_render_tests meshoffset)
 target_link_libraries(meshoffset_render_tests PRIVATE meshoffset_render GTest::gtest_main PNG::PNG)
 meshoffset_warnings(meshoffset_render_tests)
-gtest_discover_tests(meshoffset_render_tests DISCOVERY_TIMEOUT 60)
+if(MESHOFFSET_SANITIZE)
+    # Lavapipe's JIT-compiled shaders keep allocations that LeakSanitizer cannot attribute to a
+    # library (frames of an unknown module), so leaks are not looked for where Vulkan runs;
+    # addresses and undefined behaviour still are.
+    gtest_discover_tests(meshoffset_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+else()
+    gtest_discover_tests(meshoffset_render_tests DISCOVERY_TIMEOUT 60)
+endif()
 
 # core/ must never include Vulkan: only render/ -> core/ is allowed.
 add_test(NAME core_does_not_include_vulkan
