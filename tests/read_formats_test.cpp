@@ -84,6 +84,7 @@ TEST(ReadOff, SaysWhatIsWrong)
     EXPECT_EQ(error_of("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n", "off"), "4 f: header says 1 faces, the file holds 0 (truncated)");
     EXPECT_EQ(error_of("4OFF\n", "off"), "4 f: header '4OFF': only 3-D OFF is supported");
     EXPECT_EQ(error_of("OFF BINARY\n", "off"), "4 f: binary OFF is not supported");
+    EXPECT_EQ(error_of("OFF\n99999999999999999999 1 0\n", "off"), "4 f: line 2: count '99999999999999999999' is too large");
     // A header claiming a billion vertices is answered from the bytes, not by allocating them.
     EXPECT_EQ(error_of("OFF\n1000000000 1000000000 0\n0 0 0\n", "off"),
               "4 f: header says 1000000000 vertices, the file holds 1 (truncated)");

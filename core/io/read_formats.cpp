@@ -370,7 +370,8 @@ Mesh read_off(std::string_view bytes, Builder& b)
         }
         if (iequals(t, "BINARY")) b.fail("binary OFF is not supported");
         if (!parse_int(t, c) || c < 0)
-            b.fail_at(lines.line, "expected the vertex and face counts, found " + quoted(t));
+            b.fail_at(lines.line, (t.find_first_not_of("0123456789") == std::string_view::npos ? "count " + quoted(t) + " is too large"
+                                                                                              : "expected the vertex and face counts, found " + quoted(t)));
     }
     const auto [nv, nf] = counts;
     // A vertex line takes at least 6 bytes ("0 0 0\n"), a face line 8: never reserve more than fits.
