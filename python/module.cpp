@@ -89,6 +89,24 @@ const char* kind_name(ExitCode c)
     }
 }
 
+using Progress = std::function<void(const std::string&)>;
+
+//! offset and thicken: the same arguments, the same result.
+auto offset_like(Result (*call)(const TriangleMesh&, const Settings&))
+{
+    return [call](const Vertices& v, const Faces& f, double distance, bool relative, double tolerance, uint64_t seed,
+                  int threads, bool check, bool strict, bool keep_defective, bool force, const Progress& progress) {
+        const TriangleMesh in = from_numpy(v, f);
+        const Settings s = settings(distance, relative, tolerance, seed, threads, check, strict, keep_defective, force, progress);
+        Result r;
+        {
+            py::gil_scoped_release nogil;
+            r = call(in, s);
+        }
+        return to_python(std::move(r));
+    };
+}
+
 #define MESHOFFSET_SETTINGS_ARGS                                                                                       \
     py::arg("relative") = false, py::arg("tolerance") = 0.0, py::arg("seed") = 1, py::arg("threads") = 0,              \
         py::arg("check") = true, py::arg("strict") = false, py::arg("keep_defective") = false, py::arg("force") = false, \
@@ -112,42 +130,16 @@ PYBIND11_MODULE(meshoffset, m)
         }
     });
 
-    m.def(
-        "offset",
-        [](const Vertices& v, const Faces& f, double distance, bool relative, double tolerance, uint64_t seed, int threads,
-           bool check, bool strict, bool keep_defective, bool force, const std::function<void(const std::string&)>& progress) {
-            const TriangleMesh in = from_numpy(v, f);
-            const Settings s = settings(distance, relative, tolerance, seed, threads, check, strict, keep_defective, force, progress);
-            Result r;
-            {
-                py::gil_scoped_release nogil;
-                r = offset(in, s);
-            }
-            return to_python(std::move(r));
-        },
-        py::arg("vertices"), py::arg("faces"), py::arg("distance"), MESHOFFSET_SETTINGS_ARGS,
-        "Offset by distance (> 0 outward, < 0 inward); relative: distance and tolerance are fractions of the "
-        "bbox diagonal. Returns (vertices, faces, stats).");
-    m.def(
-        "thicken",
-        [](const Vertices& v, const Faces& f, double distance, bool relative, double tolerance, uint64_t seed, int threads,
-           bool check, bool strict, bool keep_defective, bool force, const std::function<void(const std::string&)>& progress) {
-            const TriangleMesh in = from_numpy(v, f);
-            const Settings s = settings(distance, relative, tolerance, seed, threads, check, strict, keep_defective, force, progress);
-            Result r;
-            {
-                py::gil_scoped_release nogil;
-                r = thicken(in, s);
-            }
-            return to_python(std::move(r));
-        },
-        py::arg("vertices"), py::arg("faces"), py::arg("distance"), MESHOFFSET_SETTINGS_ARGS,
-        "Thicken an open sheet by distance on both sides. Returns (vertices, faces, stats).");
+    m.def("offset", offset_like(&meshoffset::offset), py::arg("vertices"), py::arg("faces"), py::arg("distance"),
+          MESHOFFSET_SETTINGS_ARGS,
+          "Offset by distance (> 0 outward, < 0 inward); relative: distance and tolerance are fractions of the "
+          "bbox diagonal. Returns (vertices, faces, stats).");
+    m.def("thicken", offset_like(&meshoffset::thicken), py::arg("vertices"), py::arg("faces"), py::arg("distance"),
+          MESHOFFSET_SETTINGS_ARGS, "Thicken an open sheet by distance on both sides. Returns (vertices, faces, stats).");
     m.def(
         "hollow",
         [](const Vertices& v, const Faces& f, double wall, double distance, bool relative, double tolerance, uint64_t seed,
-           int threads, bool check, bool strict, bool keep_defective, bool force,
-           const std::function<void(const std::string&)>& progress) {
+           int threads, bool check, bool strict, bool keep_defective, bool force, const Progress& progress) {
             const TriangleMesh in = from_numpy(v, f);
             const Settings s = settings(distance, relative, tolerance, seed, threads, check, strict, keep_defective, force, progress);
             Result r;
