@@ -194,6 +194,30 @@ EvalResult evaluate_outward(const Mesh& input, const Mesh& offset, const EvalOpt
         if (where) *where = pts[size_t(it - dist.begin())];
         return *it;
     };
+    //! The shortest step h <= limit (tried doubling from |dist - d|) after which p, moved away from
+    //! its nearest point of M, is at least d from M: then the offset passes within h of p.
+    //! \p limit when there is none below min(limit, d), or p is inside the solid.
+    auto offset_within = [&](const glm::dvec3& p, double limit) {
+        if (solid.inside(p)) return limit;
+        double d2 = in_grid.distance2_within(p, 2 * d);
+        if (!std::isfinite(d2)) return limit;
+        const double dist = std::sqrt(d2);
+        glm::dvec3 nearest{0};
+        double best = 1e300;
+        in_grid.for_each_within(p, dist * (1 + 1e-9) + 1e-300, [&](uint32_t, const ClosestPoint& c) {
+            if (c.distance2 < best) best = c.distance2, nearest = c.point;
+        });
+        const glm::dvec3 away = p - nearest;
+        if (dist <= 0 || glm::length(away) <= 0) return limit;
+        const glm::dvec3 u = away / glm::length(away);
+        // h < d: a step that crossed M (dist 0 there) could not reach dist >= d, so the whole
+        // step stays outside the solid, whose boundary lies on M.
+        for (double h = std::max(d - dist, 0.0) * (1 + 1e-9) + 1e-12 * d; h < std::min(limit, d); h *= 2) {
+            const double q2 = in_grid.distance2_within(p + h * u, 2 * d);
+            if (!std::isfinite(q2) || q2 >= d * d) return h;
+        }
+        return limit;
+    };
     // Output -> true, second bound: |dist(p, M) - d| is only a lower bound of p's distance to
     // the offset surface; a triangle bridging through the solid between two sheets (a hole
     // patch across a tunnel of the offset) is far from every reference sample while its
@@ -212,8 +236,15 @@ EvalResult evaluate_outward(const Mesh& input, const Mesh& offset, const EvalOpt
         const double reach = std::min(2 * d, 16 * s);
         std::vector<double> far(out_samples.size());
         parallel_for(out_samples.size(), [&](size_t b, size_t e) {
-            for (size_t i = b; i < e; ++i)
+            for (size_t i = b; i < e; ++i) {
                 far[i] = bins.nearest_within(out_samples.position[i], reach) - kReferenceCover * s;
+                // The bound's premise (a reference sample near every point of the offset) fails
+                // where the reference has gaps. An exact certificate overrides it: a point p
+                // outside the solid whose step of length h away from its nearest point of M
+                // reaches dist >= d has a point of the offset within h (dist is continuous, and
+                // a point at distance d > 0 from the solid is on its offset).
+                if (far[i] > err[i]) far[i] = std::min(far[i], offset_within(out_samples.position[i], far[i]));
+            }
         });
         for (size_t i = 0; i < far.size(); ++i) {
             if (far[i] > r.out_to_true) r.out_to_true = far[i], r.worst_output = out_samples.position[i];
