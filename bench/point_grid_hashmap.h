@@ -2,7 +2,6 @@
 // The point grid the pipeline used before issue 16 (an unordered_map of vectors), kept for the
 // micro-benchmark bench/triangle_index.cpp only.
 
-#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <unordered_map>
@@ -36,20 +35,6 @@ public:
                         if (glm::dot(v, v) <= r2) f(i);
                     }
                 }
-    }
-
-    //! Distance to the nearest point, or \p reach when none is within it. Balls of doubling
-    //! radius: a point found within one is the nearest, as every nearer one lies in it too.
-    double nearest_within(const glm::dvec3& q, double reach) const
-    {
-        for (double r = std::min(cell_, reach);; r = std::min(2 * r, reach)) {
-            double best2 = r * r;
-            within(q, r, [&](uint32_t i) {
-                const glm::dvec3 v = (*pts_)[i] - q;
-                best2 = std::min(best2, glm::dot(v, v));
-            });
-            if (best2 < r * r || r >= reach) return std::sqrt(best2);
-        }
     }
 
 private:

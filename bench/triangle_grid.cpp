@@ -90,41 +90,6 @@ template <class F> bool TriangleGrid::visit(const glm::dvec3& p, double radius, 
     return false;
 }
 
-bool TriangleGrid::any_closer(const glm::dvec3& p, double radius) const
-{
-    const double r2 = radius * radius;
-    return visit(p, radius, [&](uint32_t, const ClosestPoint& cp) { return cp.distance2 < r2; });
-}
-
-double TriangleGrid::distance2_within(const glm::dvec3& p, double radius) const
-{
-    double best = std::numeric_limits<double>::infinity();
-    const double r2 = radius * radius;
-    visit(p, radius, [&](uint32_t, const ClosestPoint& cp) {
-        if (cp.distance2 <= r2) best = std::min(best, cp.distance2);
-        return false;
-    });
-    return best;
-}
-
-bool TriangleGrid::clear_and_unopposed(const glm::dvec3& p, double limit, double radius, double cos_limit) const
-{
-    constexpr int kMax = 16;
-    glm::dvec3 dirs[kMax];
-    int n = 0;
-    const double l2 = limit * limit, r2 = radius * radius;
-    const bool stopped = visit(p, radius, [&](uint32_t, const ClosestPoint& cp) {
-        if (cp.distance2 < l2) return true;
-        if (cp.distance2 > r2 || cp.distance2 == 0) return false;
-        const glm::dvec3 u = (p - cp.point) / std::sqrt(cp.distance2);
-        for (int i = 0; i < n; ++i)
-            if (glm::dot(u, dirs[i]) < -cos_limit) return true;
-        if (n < kMax) dirs[n++] = u;
-        return false;
-    });
-    return !stopped;
-}
-
 int TriangleGrid::trim_class(const glm::dvec3& p, double deep, double limit, double radius, double cos_limit) const
 {
     constexpr int kMax = 16;
@@ -143,16 +108,6 @@ int TriangleGrid::trim_class(const glm::dvec3& p, double deep, double limit, dou
         return false;
     });
     return is_deep ? 0 : near ? 1 : 2;
-}
-
-void TriangleGrid::for_each_within(const glm::dvec3& p, double radius,
-                                   const std::function<void(uint32_t, const ClosestPoint&)>& fn) const
-{
-    const double r2 = radius * radius;
-    visit(p, radius, [&](uint32_t t, const ClosestPoint& cp) {
-        if (cp.distance2 <= r2) fn(t, cp);
-        return false;
-    });
 }
 
 } // namespace meshoffset

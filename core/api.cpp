@@ -5,12 +5,12 @@
 #include <memory>
 
 #include <nlohmann/json.hpp>
-#include <tbb/global_control.h>
 
 #include "error.h"
 #include "check/evaluate.h"
 #include "io/load_mesh.h"
 #include "operations.h"
+#include "parallel.h"
 #include "pipeline.h"
 #include "progress.h"
 #include "input/validate_mesh.h"
@@ -56,7 +56,7 @@ private:
 
 //! What every call does first: the thread limit, and the input as the pipeline takes it.
 struct Prepared {
-    std::unique_ptr<tbb::global_control> threads;
+    std::unique_ptr<ThreadLimit> threads;
     Mesh mesh;
     MeshReport report;
     std::vector<std::string> warnings;
@@ -64,13 +64,6 @@ struct Prepared {
 };
 
 enum class Read { solid, sheet };
-
-std::unique_ptr<tbb::global_control> thread_limit(int threads)
-{
-    if (threads < 0) throw InputError(ExitCode::usage, "threads must be >= 0");
-    if (threads == 0) return nullptr;
-    return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(threads));
-}
 
 //! Distance and tolerance of \p o in world units.
 void resolve(const Settings& s, double diagonal, bool allow_negative, OffsetOptions& o)
@@ -83,22 +76,14 @@ void resolve(const Settings& s, double diagonal, bool allow_negative, OffsetOpti
 Prepared prepare(const TriangleMesh& input, const Settings& s, Read how)
 {
     Prepared p;
-    p.threads = thread_limit(s.threads);
-    p.mesh = to_core(input);
-    if (weld_exact(p.mesh) && p.mesh.triangles.empty())
-        throw InputError(ExitCode::input_corrupt, "all triangles of the mesh are degenerate");
-    p.report = validate_mesh(p.mesh);
-    const MeshReport& r = p.report;
-    if (how == Read::sheet) {
+    p.threads = std::make_unique<ThreadLimit>(s.threads, "threads");
+    LoadResult in = prepare_mesh(to_core(input), "the mesh");
+    p.mesh = std::move(in.mesh), p.report = in.report;
+    if (in.flipped) p.warnings.push_back("input was inverted (negative volume); flipped it outward");
+    if (how == Read::sheet)
         read_as_sheet(p.mesh, p.report);
-    } else {
-        if (r.nonfinite_vertices == 0 && r.closed() && r.manifold() && r.oriented() && r.signed_volume < 0) {
-            p.mesh = reversed(p.mesh);
-            p.report = validate_mesh(p.mesh);
-            p.warnings.push_back("input was inverted (negative volume); flipped it outward");
-        }
+    else
         read_as_solid(p.mesh, p.report, s.strict, p.warnings);
-    }
     resolve(s, p.report.box.diagonal(), how == Read::solid, p.options);
     p.options.seed = s.seed;
     p.options.check = s.check;
@@ -173,20 +158,14 @@ Result hollow(const TriangleMesh& input, double wall, const Settings& settings)
 
 Evaluation evaluate(const TriangleMesh& input, const TriangleMesh& output, const Settings& settings)
 {
-    const auto threads = thread_limit(settings.threads);
-    Mesh in = to_core(input);
-    weld_exact(in);
-    MeshReport report = validate_mesh(in);
-    std::vector<std::string> ignored;
-    if (is_sheet_to_thicken(in, report, settings.strict))
-        read_as_sheet(in, report);
-    else
-        read_as_solid(in, report, settings.strict, ignored);
+    const ThreadLimit threads(settings.threads, "threads");
+    LoadResult in = prepare_mesh(to_core(input), "the input");
+    read_as_evaluated(in.mesh, in.report, settings.strict);
     OffsetOptions o;
-    resolve(settings, report.box.diagonal(), true, o);
+    resolve(settings, in.report.box.diagonal(), true, o);
     Mesh out = to_core(output);
     weld_exact(out);
-    const EvalResult e = evaluate_offset(in, out, {.distance = o.distance, .tolerance = o.tolerance});
+    const EvalResult e = evaluate_offset(in.mesh, out, {.distance = o.distance, .tolerance = o.tolerance});
     Evaluation r;
     r.hausdorff = e.hausdorff(), r.out_to_true = e.out_to_true, r.true_to_out = e.true_to_out;
     r.crease_error = e.crease_error, r.mean_abs_error = e.mean_abs_error;
@@ -198,10 +177,9 @@ Evaluation evaluate(const TriangleMesh& input, const TriangleMesh& output, const
 
 MeshInfo info(const TriangleMesh& mesh)
 {
-    Mesh m = to_core(mesh);
-    weld_exact(m);
-    const MeshReport r = validate_mesh(m);
-    const Reading how = how_read(m, r);
+    const LoadResult in = prepare_mesh(to_core(mesh), "the mesh");
+    const MeshReport& r = in.report;
+    const Reading how = how_read(in.mesh, r);
     MeshInfo out;
     out.vertices = r.vertices, out.faces = r.faces, out.boundary_edges = r.boundary_edges;
     out.nonmanifold_edges = r.nonmanifold_edges, out.nonmanifold_vertices = r.nonmanifold_vertices;

@@ -64,10 +64,26 @@ void read_as_sheet(Mesh& mesh, MeshReport& report)
     report = validate_mesh(mesh);
 }
 
-bool is_sheet_to_thicken(const Mesh& mesh, const MeshReport& report, bool strict)
+void read_as_evaluated(Mesh& mesh, MeshReport& report, bool strict)
 {
-    return report.boundary_edges && report.manifold() &&
-           (strict || repair_input(mesh).ambiguous_area > kMaxAmbiguousArea);
+    std::vector<std::string> ignored;
+    if (!report.boundary_edges || !report.manifold() || report.nonfinite_vertices) {
+        read_as_solid(mesh, report, strict, ignored);
+        return;
+    }
+    if (strict) {
+        read_as_sheet(mesh, report);
+        return;
+    }
+    // One repair decides both whether it is a sheet and, if not, the solid (as read_as_solid
+    // would make it from the same repair: its inside is not ambiguous).
+    RepairResult rr = repair_input(mesh);
+    if (rr.ambiguous_area > kMaxAmbiguousArea) {
+        read_as_sheet(mesh, report);
+        return;
+    }
+    mesh = std::move(rr.mesh);
+    report = validate_mesh(mesh);
 }
 
 void require_something_left(const Box& box, double distance)

@@ -43,8 +43,10 @@ Reading how_read(const Mesh& mesh, const MeshReport& report);
 //! \throw InputError(input_topology) unless it is a consistently oriented 2-manifold with a boundary
 void read_as_sheet(Mesh& mesh, MeshReport& report);
 
-//! Whether eval reads \p mesh as a sheet that was thickened (open, and without an inside).
-bool is_sheet_to_thicken(const Mesh& mesh, const MeshReport& report, bool strict);
+//! The input as eval reads it: a sheet without an inside (open, and --strict or its winding
+//! number ambiguous) as the two-sided surface that thicken offset; anything else as read_as_solid
+//! does, without its warnings.
+void read_as_evaluated(Mesh& mesh, MeshReport& report, bool strict);
 
 //! \throw InputError(bad_distance) when an inward offset by \p distance (< 0) leaves nothing of
 //! a part with bounding box \p box.

@@ -1,8 +1,11 @@
 #include "parallel.h"
 
 #include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
+
+#include "error.h"
 
 namespace meshoffset {
 
@@ -17,5 +20,19 @@ void parallel_for(size_t n, const std::function<void(size_t, size_t)>& body, siz
 }
 
 void parallel_sort_pairs(std::vector<std::pair<uint64_t, uint64_t>>& v) { tbb::parallel_sort(v.begin(), v.end()); }
+
+struct ThreadLimit::Control {
+    explicit Control(size_t threads) : control(tbb::global_control::max_allowed_parallelism, threads) {}
+    tbb::global_control control;
+};
+
+ThreadLimit::ThreadLimit(int threads, const std::string& name)
+{
+    if (threads < 0) throw InputError(ExitCode::usage, name + " must be >= 0");
+    if (threads > 0)
+        control_ = std::make_unique<Control>(size_t(threads));
+}
+
+ThreadLimit::~ThreadLimit() = default;
 
 } // namespace meshoffset

@@ -14,10 +14,10 @@
 
 #include <unistd.h>
 
-#include <tbb/global_control.h>
 
 #include "cli_options.h"
 #include "operations.h"
+#include "parallel.h"
 #include "pipeline.h"
 #include "input/repair_input.h"
 #include "index/triangle_tree.h"
@@ -170,13 +170,6 @@ Hooks terminal_hooks(const Args& a, TerminalProgress& progress)
     return hooks;
 }
 
-std::unique_ptr<tbb::global_control> thread_limit(int threads)
-{
-    if (threads < 0) throw InputError(ExitCode::usage, "--threads must be >= 0");
-    if (threads == 0) return nullptr;
-    return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, size_t(threads));
-}
-
 int run_info(const Args& a)
 {
     LoadResult in = load_mesh(a.input);
@@ -216,7 +209,7 @@ void require_result(const OffsetResult& r, double distance, const char* what_opt
 int run_offset(const Args& a, bool sheet = false)
 {
     Prepared p = prepare_offset(a, "", sheet);
-    const auto limit = thread_limit(a.threads);
+    const ThreadLimit limit(a.threads, "--threads");
     TerminalProgress progress;
     const Hooks hooks = terminal_hooks(a, progress);
     const OffsetResult r = offset_mesh(p.in.mesh, p.options, hooks);
@@ -254,7 +247,7 @@ int run_hollow(const Args& a)
     Args inner_args = a;
     inner_args.distance = "-" + a.wall; // the inner wall is the inward offset of the outer surface
     Prepared p = prepare_offset(inner_args, "");
-    const auto limit = thread_limit(a.threads);
+    const ThreadLimit limit(a.threads, "--threads");
     TerminalProgress progress;
     const Hooks hooks = terminal_hooks(a, progress);
     Mesh outer = p.in.mesh;
@@ -280,7 +273,7 @@ int run_hollow(const Args& a)
 int run_cloud(const Args& a)
 {
     Prepared p = prepare_offset(a, "ply");
-    const auto limit = thread_limit(a.threads);
+    const ThreadLimit limit(a.threads, "--threads");
     TerminalProgress progress;
     const Hooks hooks = terminal_hooks(a, progress);
     p.options.check = false; // no mesh to check: the check's reference points are not wanted
@@ -297,15 +290,11 @@ int run_eval(const Args& a)
     // A sheet with no inside was thickened: distances to S are distances to its two-sided
     // surface. A mesh with boundary edges that bounds a solid (cracks, holes) is read as offset
     // reads it.
-    if (is_sheet_to_thicken(in.mesh, in.report, a.strict)) {
-        read_as_sheet(in.mesh, in.report);
-    } else {
-        read_solid(in, a, false);
-    }
+    read_as_evaluated(in.mesh, in.report, a.strict);
     LoadResult off = load_mesh(a.output);
     OffsetOptions o;
     resolve_targets(targets, a, in.report.box.diagonal(), o);
-    const auto limit = thread_limit(a.threads);
+    const ThreadLimit limit(a.threads, "--threads");
     const EvalResult r =
         evaluate_offset(in.mesh, off.mesh, {.distance = o.distance, .spacing = a.resolution, .tolerance = o.tolerance});
     if (a.json) {
@@ -365,7 +354,7 @@ int run_profile(const Args& a)
     OffsetOptions o;
     resolve_targets(targets, a, in.report.box.diagonal(), o);
     o.seed = a.seed;
-    const auto limit = thread_limit(a.threads);
+    const ThreadLimit limit(a.threads, "--threads");
     if (o.distance < 0) throw InputError(ExitCode::usage, "profile-prefilter takes an outward (positive) distance");
     const SheetCloud sc = make_sheet_cloud(in.mesh, o);
     const TriangleTree grid(in.mesh);

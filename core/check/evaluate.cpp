@@ -134,11 +134,11 @@ EvalResult evaluate_outward(const Mesh& input, const Mesh& offset, const EvalOpt
     const MeshTopology out_topo = build_topology(offset);
     const Samples out_samples = sample_surface(offset, out_topo, {.spacing = s, .seed = o.seed});
     r.output_samples = out_samples.size();
-    std::vector<double> err(out_samples.size());
+    std::vector<double> err(out_samples.size()), dist_in(out_samples.size()); // dist_in: +inf beyond 2d
     parallel_for(out_samples.size(), [&](size_t b, size_t e) {
         for (size_t i = b; i < e; ++i) {
-            const double d2 = in_grid.distance2_within(out_samples.position[i], 2 * d);
-            err[i] = std::isfinite(d2) ? std::abs(std::sqrt(d2) - d) : d;
+            dist_in[i] = std::sqrt(in_grid.distance2_within(out_samples.position[i], 2 * d));
+            err[i] = std::isfinite(dist_in[i]) ? std::abs(dist_in[i] - d) : d;
         }
     });
     for (size_t i = 0; i < err.size(); ++i) {
@@ -197,18 +197,15 @@ EvalResult evaluate_outward(const Mesh& input, const Mesh& offset, const EvalOpt
     //! The shortest step h <= limit (tried doubling from |dist - d|) after which p, moved away from
     //! its nearest point of M, is at least d from M: then the offset passes within h of p.
     //! \p limit when there is none below min(limit, d), or p is inside the solid.
-    auto offset_within = [&](const glm::dvec3& p, double limit) {
-        if (solid.inside(p)) return limit;
-        double d2 = in_grid.distance2_within(p, 2 * d);
-        if (!std::isfinite(d2)) return limit;
-        const double dist = std::sqrt(d2);
+    auto offset_within = [&](const glm::dvec3& p, double dist, double limit) {
+        if (!std::isfinite(dist) || dist <= 0 || solid.inside(p)) return limit;
         glm::dvec3 nearest{0};
         double best = 1e300;
         in_grid.for_each_within(p, dist * (1 + 1e-9) + 1e-300, [&](uint32_t, const ClosestPoint& c) {
             if (c.distance2 < best) best = c.distance2, nearest = c.point;
         });
         const glm::dvec3 away = p - nearest;
-        if (dist <= 0 || glm::length(away) <= 0) return limit;
+        if (glm::length(away) <= 0) return limit;
         const glm::dvec3 u = away / glm::length(away);
         // h < d: a step that crossed M (dist 0 there) could not reach dist >= d, so the whole
         // step stays outside the solid, whose boundary lies on M.
@@ -243,7 +240,7 @@ EvalResult evaluate_outward(const Mesh& input, const Mesh& offset, const EvalOpt
                 // outside the solid whose step of length h away from its nearest point of M
                 // reaches dist >= d has a point of the offset within h (dist is continuous, and
                 // a point at distance d > 0 from the solid is on its offset).
-                if (far[i] > err[i]) far[i] = std::min(far[i], offset_within(out_samples.position[i], far[i]));
+                if (far[i] > err[i]) far[i] = std::min(far[i], offset_within(out_samples.position[i], dist_in[i], far[i]));
             }
         });
         for (size_t i = 0; i < far.size(); ++i) {

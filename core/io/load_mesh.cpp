@@ -95,20 +95,25 @@ LoadResult load_mesh(const std::string& path)
         bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
         if (in.bad()) throw InputError(ExitCode::input_missing, "cannot read input file: " + path);
     }
+    LoadResult res = prepare_mesh(parse_mesh(bytes, ext, path), path);
+    if (ext == "stl") res.welded_vertices = 0; // STL shares no corners: welding them is reading it, not a repair
+    return res;
+}
+
+LoadResult prepare_mesh(Mesh mesh, const std::string& name)
+{
     LoadResult res;
-    res.mesh = parse_mesh(bytes, ext, path);
-    Mesh& mesh = res.mesh;
+    res.mesh = std::move(mesh);
     // STL lists every corner of every triangle, and other writers split vertices along seams:
     // welding by exact position lets validation see the real topology.
-    res.welded_vertices = weld_exact(mesh, &res.dropped_faces);
-    if (ext == "stl") res.welded_vertices = 0; // STL shares no corners: welding them is reading it, not a repair
-    if (mesh.triangles.empty()) throw InputError(ExitCode::input_corrupt, "all faces of " + path + " are degenerate");
-    res.report = validate_mesh(mesh);
+    res.welded_vertices = weld_exact(res.mesh, &res.dropped_faces);
+    if (res.mesh.triangles.empty()) throw InputError(ExitCode::input_corrupt, "all faces of " + name + " are degenerate");
+    res.report = validate_mesh(res.mesh);
     const MeshReport& r = res.report;
     if (r.nonfinite_vertices == 0 && r.closed() && r.manifold() && r.oriented() && r.signed_volume < 0) {
-        for (auto& t : mesh.triangles) std::swap(t[1], t[2]);
+        res.mesh = reversed(std::move(res.mesh));
         res.flipped = true;
-        res.report = validate_mesh(mesh);
+        res.report = validate_mesh(res.mesh);
     }
     return res;
 }

@@ -23,6 +23,10 @@ struct LoadResult {
 //!        Topology problems are not thrown here; see require_closed_manifold().
 LoadResult load_mesh(const std::string& path);
 
+//! What load_mesh does with the triangles it parsed: weld, validate, turn an inverted mesh outward.
+//! \param name  the mesh's name in the message. \throw InputError(input_corrupt) when every face collapses
+LoadResult prepare_mesh(Mesh mesh, const std::string& name);
+
 //! Lower-case extension without the dot, or "" when there is none.
 std::string file_extension(const std::string& path);
 //! True for the formats read and written: stl, obj, ply, off.
