@@ -25,6 +25,7 @@
 #include "cloud/trim_points.h"
 #include "types/topology.h"
 #include "input/validate_mesh.h"
+#include "parallel.h"
 
 namespace meshoffset {
 namespace {
@@ -90,7 +91,7 @@ std::string OffsetStats::json() const
         {"near_points", near_points}, {"crease_points", crease_points}, {"crease_seeds", crease_seeds},
         {"crease_bisections", crease_bisections}, {"dropped_opposed", dropped_opposed},
         {"solid_faces_off", solid_faces_off}, {"solid_faces_crossed", solid_faces_crossed},
-        {"inside_points", inside_points}, {"cloud_points", cloud_points}, {"prefilter", prefilter},
+        {"closer_points", closer_points}, {"inside_points", inside_points}, {"cloud_points", cloud_points}, {"prefilter", prefilter},
         {"prefilter_valid", prefilter_valid}, {"triangles", triangles}, {"failed_edges", failed_edges},
         {"holes_patched", holes_patched}, {"largest_hole", largest_hole}, {"patch_splits", patch_splits},
         {"vertices_split", vertices_split}, {"boundary_edges", boundary_edges}, {"components", components},
@@ -196,13 +197,14 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
     // Valid by distance is not enough where shells overlap or nest: outside the solid too.
     const Solid solid(mesh, topo, {.complement = complement});
     st.solid_faces_off = solid.faces_off, st.solid_faces_crossed = solid.faces_crossed;
-    st.inside_points = keep_outside(solid, cloud.position, cloud.sheet, trim.valid);
+    st.inside_points = keep_outside(solid, cloud.position, cloud.sheet, trim.valid, &trim.closer);
     if (st.inside_points) {
         for (size_t i = 0; i < trim.valid.size(); ++i)
             if (!trim.valid[i] && trim.state[i] == TrimState::valid) trim.state[i] = TrimState::deep;
         trim.valid_count -= st.inside_points;
     }
     st.valid_points = trim.valid_count, st.near_points = trim.near_count;
+    for (uint8_t c : trim.closer) st.closer_points += c;
     timer.end(trim.valid_count, std::to_string(trim.valid_count) + " valid points" +
                                     (st.inside_points ? ", " + std::to_string(st.inside_points) + " inside the solid" : ""));
 
@@ -220,9 +222,15 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
     crease_points.sheet.insert(crease_points.sheet.end(), corners.sheet.begin(), corners.sheet.end());
     crease_points.meet_sum.insert(crease_points.meet_sum.end(), corners.meet_sum.begin(), corners.meet_sum.end());
     crease_points.meet_count.insert(crease_points.meet_count.end(), corners.meet_count.begin(), corners.meet_count.end());
-    if (!solid.trivial()) {
-        std::vector<uint8_t> keep(crease_points.size(), 1);
-        keep_outside(solid, crease_points.position, crease_points.sheet, keep);
+    {
+        // A crease point lies within the slack of M's distance d, so M may lie between it and
+        // its base as for TrimResult::closer.
+        std::vector<uint8_t> keep(crease_points.size(), 1), closer(crease_points.size(), 0);
+        parallel_for(closer.size(), [&](size_t b, size_t e) {
+            for (size_t i = b; i < e; ++i)
+                closer[i] = grid.behind_within(crease_points.position[i], TrimResult::closer_than(s.distance));
+        });
+        keep_outside(solid, crease_points.position, crease_points.sheet, keep, &closer);
         size_t at = 0;
         for (size_t i = 0; i < keep.size(); ++i)
             if (keep[i]) {

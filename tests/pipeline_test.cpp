@@ -11,6 +11,7 @@
 #include <tbb/global_control.h>
 
 #include "check/evaluate.h"
+#include "geom/winding.h"
 #include "pipeline.h"
 #include "shapes.h"
 #include "input/validate_mesh.h"
@@ -185,6 +186,33 @@ TEST(Pipeline, SlotAHairWiderThanTwoDKeepsItsSlit)
         EXPECT_LE(e.hausdorff(), t) << d << " " << e.json();
         EXPECT_LE(e.crease_error, t) << d << " " << e.json();
     }
+}
+
+TEST(Pipeline, SlitNarrowerThanTheTrimSlackLeavesNoPointInsideTheSolid)
+{
+    // A slit of width 1.5e-4 cut 0.5 deep, with t = 0.02: each wall's sheet crosses the other
+    // wall within the trim slack (t/100 = 2e-4) and runs d deep into the other prong, where its
+    // points are valid by distance (d - 1.5e-4 from M) but inside the solid. The slit is wider
+    // than the solid's probe in front of each face (1e-4 of its longest edge), so every face is
+    // on the boundary and only a per-point test finds them; before it, they made a shell inside
+    // the solid, the check dropped it and failed on its missing reference points (cheburashka.obj
+    // at 1 %: 40 t). The slit is thinner than t, so the offset is the block's.
+    const Mesh in = shapes::slot_block(1.5e-4);
+    const double d = 0.1, t = 0.02;
+    const CloudResult c = make_offset_cloud(in, {.distance = d, .tolerance = t});
+    EXPECT_GT(c.stats.inside_points, 0u) << c.stats.json();
+    for (const auto* pts : {&c.cloud.position, &c.reference}) {
+        size_t inside = 0;
+        for (const auto& p : *pts) inside += winding_number(in, p) >= 0.5;
+        EXPECT_EQ(inside, 0u);
+    }
+    const OffsetResult r = offset_mesh(in, {.distance = d, .tolerance = t});
+    ASSERT_TRUE(r.ok()) << r.stats.json();
+    EXPECT_EQ(r.stats.inside_shells_dropped, 0u);
+    EXPECT_EQ(r.stats.components, 1u);
+    const EvalResult e = evaluate_offset(in, r.mesh, {.distance = d, .tolerance = t});
+    EXPECT_LE(e.hausdorff(), t) << e.json();
+    EXPECT_EQ(e.self_intersections, 0u);
 }
 
 TEST(Pipeline, NarrowerSlotMergesWithCreasePointsAlongTheMeetingLine)

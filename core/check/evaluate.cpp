@@ -160,7 +160,7 @@ EvalResult evaluate_outward(const Mesh& input, const Mesh& offset, const EvalOpt
     TrimResult trim = trim_exact(in_grid, sheets, {}, {.distance = d, .slack = slack, .search = 2 * s, .gather = gather});
     // The same solid as the pipeline's: outside the winding number's, not only far from M.
     const Solid solid(input, in_topo, {.complement = complement});
-    keep_outside(solid, sheets.position, sheets.sheet, trim.valid);
+    keep_outside(solid, sheets.position, sheets.sheet, trim.valid, &trim.closer);
     const TrimPointResult creases = find_trim_points(input, in_topo, in_grid, sheets, trim,
                                                      {.distance = d, .slack = slack, .search = 2 * s,
                                                       .precision = kReferencePrecision * s, .gather = gather});
@@ -225,7 +225,7 @@ EvalResult evaluate_outward(const Mesh& input, const Mesh& offset, const EvalOpt
     // without a sample, each point a hair (7e-8) inside a neighbour's sheet.
     {
         TrimResult loose = trim_exact(in_grid, sheets, {}, {.distance = d, .slack = kTrimSlackOfTolerance * t, .search = 2 * s, .gather = gather});
-        keep_outside(solid, sheets.position, sheets.sheet, loose.valid);
+        keep_outside(solid, sheets.position, sheets.sheet, loose.valid, &loose.closer);
         std::vector<glm::dvec3> all = crease_ref;
         for (size_t i = 0; i < sheets.size(); ++i)
             if (loose.valid[i]) all.push_back(sheets.position[i]);

@@ -7,6 +7,17 @@
 #include "parallel.h"
 
 namespace meshoffset {
+namespace {
+
+constexpr double kCloserOfDistance = 1e-9;
+
+} // namespace
+
+double TrimResult::closer_than(double d)
+{
+    // Every sheet point lies at d from its base up to rounding, far below this.
+    return d * (1 - kCloserOfDistance);
+}
 
 bool on_offset(const TriangleTree& grid, const glm::dvec3& x, const TrimOptions& o)
 {
@@ -21,9 +32,11 @@ TrimResult trim_exact(const TriangleTree& grid, const OffsetCloud& cloud, const 
     TrimResult r;
     r.valid.assign(n, 0);
     r.state.assign(n, TrimState::deep);
+    r.closer.assign(n, 0);
     const double limit = o.distance - o.slack;
     const double deep = std::max(0.0, limit - o.search);
     const double cos_opposed = std::cos(kMinCreaseAngle);
+    const double closer = TrimResult::closer_than(o.distance);
     parallel_for(n, [&](size_t b, size_t e) {
         for (size_t i = b; i < e; ++i) {
             if (!surely_valid.empty() && surely_valid[i]) {
@@ -31,9 +44,11 @@ TrimResult trim_exact(const TriangleTree& grid, const OffsetCloud& cloud, const 
                 r.state[i] = TrimState::valid;
                 continue;
             }
-            const int c = grid.trim_class(cloud.position[i], deep, limit, o.distance + o.gather, cos_opposed);
+            bool behind = false;
+            const int c = grid.trim_class(cloud.position[i], deep, limit, o.distance + o.gather, cos_opposed, closer, &behind);
             r.state[i] = c == 0 ? TrimState::deep : c == 1 ? TrimState::near : TrimState::valid;
             r.valid[i] = c == 2;
+            r.closer[i] = c == 2 && behind;
         }
     });
     for (size_t i = 0; i < n; ++i) {

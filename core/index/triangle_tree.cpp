@@ -144,7 +144,25 @@ bool TriangleTree::clear_and_unopposed(const glm::dvec3& p, double limit, double
     return !stopped;
 }
 
-int TriangleTree::trim_class(const glm::dvec3& p, double deep, double limit, double radius, double cos_limit) const
+namespace {
+
+bool is_behind(const Mesh& m, uint32_t t, const glm::dvec3& p, const ClosestPoint& cp)
+{
+    const auto& tri = m.triangles[t];
+    const glm::dvec3 a = m.positions[tri[0]];
+    return glm::dot(p - cp.point, glm::cross(m.positions[tri[1]] - a, m.positions[tri[2]] - a)) < 0;
+}
+
+} // namespace
+
+bool TriangleTree::behind_within(const glm::dvec3& p, double radius) const
+{
+    double r2 = radius * radius;
+    return visit(p, r2, [&](uint32_t t, const ClosestPoint& cp) { return cp.distance2 < r2 && is_behind(mesh_, t, p, cp); });
+}
+
+int TriangleTree::trim_class(const glm::dvec3& p, double deep, double limit, double radius, double cos_limit,
+                             double behind, bool* behind_found) const
 {
     constexpr int kMax = 16;
     glm::dvec3 dirs[kMax];
@@ -152,10 +170,13 @@ int TriangleTree::trim_class(const glm::dvec3& p, double deep, double limit, dou
     bool near = false;
     const double d2 = deep * deep, l2 = limit * limit, r2 = radius * radius;
     double reach2 = std::max(r2, l2);
+    const double b2 = behind * behind;
+    bool found = false;
     // Once near, only a deeper triangle changes the answer: the search shrinks to deep.
-    const bool is_deep = visit(p, reach2, [&](uint32_t, const ClosestPoint& cp) {
+    const bool is_deep = visit(p, reach2, [&](uint32_t t, const ClosestPoint& cp) {
         if (cp.distance2 < d2) return true;
         if (cp.distance2 < l2) near = true;
+        if (!found && behind_found && cp.distance2 < b2) found = is_behind(mesh_, t, p, cp);
         if (!near && cp.distance2 <= r2 && cp.distance2 > 0) {
             const glm::dvec3 u = (p - cp.point) / std::sqrt(cp.distance2);
             for (int i = 0; i < n; ++i)
@@ -165,6 +186,7 @@ int TriangleTree::trim_class(const glm::dvec3& p, double deep, double limit, dou
         if (near) reach2 = d2;
         return false;
     });
+    if (behind_found) *behind_found = found;
     return is_deep ? 0 : near ? 1 : 2;
 }
 

@@ -30,8 +30,15 @@ public:
     //! two facing walls); true else.
     bool clear_and_unopposed(const glm::dvec3& p, double limit, double radius, double cos_limit) const;
     //! The trim's three-way test in one pass: 0 if a triangle is closer than \p deep, else 1
-    //! if one is closer than \p limit or two within \p radius face each other, else 2.
-    int trim_class(const glm::dvec3& p, double deep, double limit, double radius, double cos_limit) const;
+    //! if one is closer than \p limit or two within \p radius face each other, else 2. With 2,
+    //! \p is_behind (if given) says behind_within(p, behind).
+    int trim_class(const glm::dvec3& p, double deep, double limit, double radius, double cos_limit,
+                   double behind = 0, bool* is_behind = nullptr) const;
+    //! True if a triangle strictly closer than \p radius has \p p behind its plane (on the side
+    //! its normal turns away from): the nearest triangle does so for every point inside a
+    //! consistently oriented solid, and none within the distance of the nearest point of M does
+    //! for a point outside it.
+    bool behind_within(const glm::dvec3& p, double radius) const;
     //! Calls fn(triangle, closest) for every triangle whose distance to \p p is <= radius.
     void for_each_within(const glm::dvec3& p, double radius,
                          const std::function<void(uint32_t, const ClosestPoint&)>& fn) const;

@@ -85,14 +85,15 @@ OnBoundary Solid::sheet(SheetRef ref) const
 }
 
 size_t keep_outside(const Solid& solid, const std::vector<glm::dvec3>& position, const std::vector<SheetRef>& sheet,
-                    std::vector<uint8_t>& valid)
+                    std::vector<uint8_t>& valid, const std::vector<uint8_t>* closer)
 {
-    if (solid.trivial()) return 0;
+    if (solid.trivial() && !closer) return 0;
     std::vector<uint8_t> cleared(valid.size(), 0);
     parallel_for(valid.size(), [&](size_t b, size_t e) {
         for (size_t i = b; i < e; ++i) {
             if (!valid[i]) continue;
-            const OnBoundary s = solid.sheet(sheet[i]);
+            OnBoundary s = solid.sheet(sheet[i]);
+            if (s == OnBoundary::yes && closer && (*closer)[i]) s = OnBoundary::unsure;
             if (s == OnBoundary::no || (s == OnBoundary::unsure && solid.inside(position[i]))) valid[i] = 0, cleared[i] = 1;
         }
     });

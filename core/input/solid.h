@@ -52,8 +52,9 @@ private:
     std::vector<OnBoundary> face_, edge_, vertex_;
 };
 
-//! Clears the \p valid bits of points inside S (and counts what it cleared).
+//! Clears the \p valid bits of points inside S (and counts what it cleared). A point flagged in
+//! \p closer (TrimResult::closer; may be null) is asked whatever its sheet says.
 size_t keep_outside(const Solid& solid, const std::vector<glm::dvec3>& position, const std::vector<SheetRef>& sheet,
-                    std::vector<uint8_t>& valid);
+                    std::vector<uint8_t>& valid, const std::vector<uint8_t>* closer = nullptr);
 
 } // namespace meshoffset
