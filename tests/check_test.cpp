@@ -11,6 +11,7 @@
 
 #include "check/check_offset.h"
 #include "check/crossing_pairs.h"
+#include "check/evaluate.h"
 #include "geom/predicates.h"
 #include "geom/fast_winding.h"
 #include "geom/winding.h"
@@ -100,14 +101,19 @@ TEST(CrossingPairs, FindsTwoCrossingTrianglesAndOnesSharingAVertex)
     m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0.2, 0.2, -0.5}, {0.3, 0.2, 0.5}, {0.2, 0.3, 0.5}};
     m.triangles = {{0, 1, 2}, {3, 4, 5}};
     EXPECT_EQ(crossing_pairs(m).size(), 1u);
+    EXPECT_EQ(count_self_intersections(m), 1u);
     // Sharing vertex 0: a fin through the middle of the first triangle, and one that only
     // touches it along a line from the shared corner.
     Mesh v;
     v.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0.3, 0.3, -0.5}, {0.3, 0.3, 0.5}};
     v.triangles = {{0, 1, 2}, {0, 3, 4}};
     EXPECT_EQ(crossing_pairs(v).size(), 1u);
+    // eval counts with its own candidates and the same rule (it skipped shared-vertex pairs,
+    // and so missed a hole patch folded back over its neighbour: cheburashka at 2 %).
+    EXPECT_EQ(count_self_intersections(v), 1u);
     v.positions[3] = {0.3, 0.3, 0}, v.positions[4] = {0.3, 0.3, 0.5}; // touches, in the plane
     EXPECT_EQ(crossing_pairs(v).size(), 0u);
+    EXPECT_EQ(count_self_intersections(v), 0u);
 }
 
 TEST(WindingNumber, InsideOutsideAndNestedShells)

@@ -122,22 +122,23 @@ TEST(PatchHoles, LeavesAWideLongLoopOpenWhateverTheThinLimit)
 
 TEST(PatchHoles, RefinesAStrayingFillOntoTheSurface)
 {
-    // A hole of an icosphere (radius 0.5, edges ~0.07): one vertex's fan, a pentagon whose flat
-    // fill lies up to ~5e-3 inside the sphere. With a projection onto the sphere the fill is
-    // split until its samples are within 2e-3 of it (the sphere's own faces stray 1.2e-3), and
-    // the mesh stays closed and manifold.
+    // A hole of an icosphere (radius 0.5, edges ~0.07): the faces around a vertex and its five
+    // neighbours, a loop of 10 edges whose flat fill lies more than 2.5e-3 inside the sphere.
+    // With a projection onto the sphere the fan's centre goes onto it (a cap, still more than
+    // 2e-3 off between its long spokes), and the fill is split until its samples are within 2e-3 of it (the
+    // sphere's own faces stray 1.2e-3); the mesh stays closed and manifold.
     Mesh m = shapes::icosphere(3, 0.5);
     const glm::dvec3 pole = m.positions[0];
     std::vector<std::array<uint32_t, 3>> kept;
     for (const auto& t : m.triangles) {
         bool near = false;
-        for (uint32_t v : t) near |= glm::length(m.positions[v] - pole) < 0.01;
+        for (uint32_t v : t) near |= glm::length(m.positions[v] - pole) < 0.1;
         if (!near) kept.push_back(t);
     }
     ASSERT_LT(kept.size(), m.triangles.size());
     m.triangles = kept;
     const size_t loop = validate_mesh(m).boundary_edges;
-    ASSERT_EQ(loop, 5u);
+    ASSERT_EQ(loop, 10u);
     auto off = [](const glm::dvec3& p) { return std::abs(glm::length(p) - 0.5); };
     auto onto = [](const glm::dvec3& p) { return 0.5 * glm::normalize(p); };
     const PatchResult flat = patch_holes(m, {.deviation = off});

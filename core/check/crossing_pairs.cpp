@@ -23,24 +23,6 @@ uint64_t cell_key(int x, int y, int z)
     return (uint64_t(x) << (2 * kKeyBits)) | (uint64_t(y) << kKeyBits) | uint64_t(z);
 }
 
-bool pair_crosses(const Mesh& m, uint32_t i, uint32_t j)
-{
-    const auto& t = m.triangles[i];
-    const auto& u = m.triangles[j];
-    int shared = 0, ti = -1, ui = -1;
-    for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b)
-            if (t[a] == u[b]) ++shared, ti = a, ui = b;
-    const std::array<glm::dvec3, 3> T = {m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]};
-    const std::array<glm::dvec3, 3> U = {m.positions[u[0]], m.positions[u[1]], m.positions[u[2]]};
-    if (shared == 0) return triangles_cross(T, U);
-    if (shared > 1) return false;
-    // Edges at the shared vertex meet the other triangle's plane only there; the crossing, if
-    // any, leaves through an opposite edge.
-    return segment_crosses_triangle(T[(ti + 1) % 3], T[(ti + 2) % 3], U[0], U[1], U[2]) ||
-           segment_crosses_triangle(U[(ui + 1) % 3], U[(ui + 2) % 3], T[0], T[1], T[2]);
-}
-
 } // namespace
 
 std::vector<std::pair<uint32_t, uint32_t>> crossing_pairs(const Mesh& m)
@@ -90,7 +72,7 @@ std::vector<std::pair<uint32_t, uint32_t>> crossing_pairs(const Mesh& m)
                     // A pair whose boxes share several cells is tested in the cell of the low
                     // corner of their overlap only.
                     if (cell_key(cell_of(olo.x, 0), cell_of(olo.y, 1), cell_of(olo.z, 2)) != key) continue;
-                    if (pair_crosses(m, i, j)) found[r].push_back({std::min(i, j), std::max(i, j)});
+                    if (faces_cross(m.positions, m.triangles[i], m.triangles[j])) found[r].push_back({std::min(i, j), std::max(i, j)});
                 }
         }
     }, 16);

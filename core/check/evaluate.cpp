@@ -63,14 +63,9 @@ size_t count_self_intersections(const Mesh& m)
             const glm::dvec3 centre = (A + B + C) / 3.0;
             const double reach = glm::length(hi[i] - lo[i]);
             grid.for_each_within(centre, reach, [&](uint32_t j, const ClosestPoint&) {
-                if (j <= i) return;
-                const auto& u = m.triangles[j];
-                for (uint32_t x : t)
-                    for (uint32_t y : u)
-                        if (x == y) return;
-                if (triangles_cross({m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]},
-                                    {m.positions[u[0]], m.positions[u[1]], m.positions[u[2]]}))
-                    ++hits[i];
+                // Its own candidates (a tree, not the check's cell grid), the same exact rule:
+                // a fold at a shared vertex counts too.
+                if (j > i && faces_cross(m.positions, t, m.triangles[j])) ++hits[i];
             });
         }
     });

@@ -32,4 +32,20 @@ bool triangles_cross(const std::array<glm::dvec3, 3>& t, const std::array<glm::d
     return false;
 }
 
+bool faces_cross(const std::vector<glm::dvec3>& positions, const std::array<uint32_t, 3>& t, const std::array<uint32_t, 3>& u)
+{
+    int shared = 0, ti = -1, ui = -1;
+    for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b)
+            if (t[a] == u[b]) ++shared, ti = a, ui = b;
+    const std::array<glm::dvec3, 3> T = {positions[t[0]], positions[t[1]], positions[t[2]]};
+    const std::array<glm::dvec3, 3> U = {positions[u[0]], positions[u[1]], positions[u[2]]};
+    if (shared == 0) return triangles_cross(T, U);
+    if (shared > 1) return false;
+    // Edges at the shared vertex meet the other triangle's plane only there; the crossing, if
+    // any, leaves through an opposite edge.
+    return segment_crosses_triangle(T[(ti + 1) % 3], T[(ti + 2) % 3], U[0], U[1], U[2]) ||
+           segment_crosses_triangle(U[(ui + 1) % 3], U[(ui + 2) % 3], T[0], T[1], T[2]);
+}
+
 } // namespace meshoffset

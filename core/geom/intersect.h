@@ -1,8 +1,9 @@
 #pragma once
-// Exact crossing tests (geom/predicates.h) between triangles, shared by the evaluator and hole patching.
+// Exact crossing tests (geom/predicates.h) between triangles, shared by the check, the evaluator and hole patching.
 
 #include <array>
 #include <cstdint>
+#include <vector>
 
 #include <glm/vec3.hpp>
 
@@ -15,5 +16,10 @@ bool segment_crosses_triangle(const glm::dvec3& p, const glm::dvec3& q, const gl
 
 //! True if two triangles (given by corner positions) cross: an edge of one through the other.
 bool triangles_cross(const std::array<glm::dvec3, 3>& t, const std::array<glm::dvec3, 3>& u);
+
+//! Two faces over \p positions (either may be no face of a mesh yet: a candidate patch) cross:
+//! never when they share an edge; when they share one vertex, an edge opposite it passes
+//! through the other (a fold); else triangles_cross().
+bool faces_cross(const std::vector<glm::dvec3>& positions, const std::array<uint32_t, 3>& t, const std::array<uint32_t, 3>& u);
 
 } // namespace meshoffset

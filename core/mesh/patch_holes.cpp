@@ -76,9 +76,6 @@ std::vector<std::array<uint32_t, 3>> min_area_fill(const Mesh& m, const std::vec
 //! How many pairs (patch triangle, mesh or patch triangle) cross, among triangles near the patch.
 size_t crossings(const Mesh& m, const std::vector<std::array<uint32_t, 3>>& patch)
 {
-    auto corners = [&](const std::array<uint32_t, 3>& t) {
-        return std::array<glm::dvec3, 3>{m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]};
-    };
     glm::dvec3 lo(1e300), hi(-1e300);
     for (const auto& t : patch)
         for (uint32_t v : t) lo = glm::min(lo, m.positions[v]), hi = glm::max(hi, m.positions[v]);
@@ -90,12 +87,6 @@ size_t crossings(const Mesh& m, const std::vector<std::array<uint32_t, 3>>& patc
         }
         return true;
     };
-    auto shares = [](const std::array<uint32_t, 3>& t, const std::array<uint32_t, 3>& u) {
-        for (uint32_t x : t)
-            for (uint32_t y : u)
-                if (x == y) return true;
-        return false;
-    };
     std::vector<const std::array<uint32_t, 3>*> around;
     for (const auto& t : m.triangles)
         if (overlaps(t)) around.push_back(&t);
@@ -103,8 +94,9 @@ size_t crossings(const Mesh& m, const std::vector<std::array<uint32_t, 3>>& patc
     size_t hits = 0;
     for (size_t i = 0; i < patch.size(); ++i)
         for (const auto* u : around) {
-            if (u == &patch[i] || shares(patch[i], *u)) continue;
-            hits += triangles_cross(corners(patch[i]), corners(*u));
+            // Also a fold at a shared vertex (cheburashka at 2 %: a patch triangle turned back
+            // over its neighbour), which triangles_cross() of disjoint triangles misses.
+            if (u != &patch[i]) hits += faces_cross(m.positions, patch[i], *u);
         }
     return hits;
 }
@@ -210,8 +202,18 @@ size_t refine_patches(Mesh& m, size_t first, const PatchOptions& o)
             };
             const uint32_t a = third(t1), b = third(t2);
             if (a == kNone || b == kNone) continue;
+            // A projected point that turns one of the halves against the triangle it splits
+            // would fold the patch (cheburashka at 2 %: two crossing pairs): not split.
+            const glm::dvec3 x = o.project(0.5 * (m.positions[u] + m.positions[v]));
+            auto normal = [&](uint32_t p, const glm::dvec3& q, uint32_t r) {
+                return glm::cross(q - m.positions[p], m.positions[r] - m.positions[p]);
+            };
+            const glm::dvec3 n1 = normal(u, m.positions[v], a), n2 = normal(v, m.positions[u], b);
+            if (glm::dot(normal(u, x, a), n1) <= 0 || glm::dot(normal(v, x, a) * -1.0, n1) <= 0 ||
+                glm::dot(normal(v, x, b), n2) <= 0 || glm::dot(normal(u, x, b) * -1.0, n2) <= 0)
+                continue;
             const auto mid = uint32_t(m.positions.size());
-            m.positions.push_back(o.project(0.5 * (m.positions[u] + m.positions[v])));
+            m.positions.push_back(x);
             // (u, v, a) -> (u, mid, a) + (mid, v, a); (v, u, b) -> (v, mid, b) + (mid, u, b).
             m.triangles[t1] = {u, mid, a};
             m.triangles[t2] = {v, mid, b};
@@ -315,9 +317,13 @@ PatchResult patch_holes(const Mesh& mesh, const PatchOptions& o)
         // (a twisted loop may have no triangulation that faces one way).
         std::vector<std::vector<std::array<uint32_t, 3>>> candidates = {
             min_area_fill(res.mesh, loop, edges, facing), min_area_fill(res.mesh, loop, edges, glm::dvec3(0))};
+        // The fan's centre is put onto the surface where it can be: a loop around a curved
+        // cap (an offset vertex's sphere) is closed by a cap, where a flat fill sags by
+        // (its width)^2 / 8d and its refinement folds.
         glm::dvec3 centre(0);
         for (uint32_t v : loop) centre += res.mesh.positions[v];
         centre /= double(loop.size());
+        if (o.project) centre = o.project(centre);
         const auto centre_id = uint32_t(res.mesh.positions.size());
         std::vector<std::array<uint32_t, 3>> fan;
         for (size_t i = 0; i < loop.size(); ++i) fan.push_back({loop[(i + 1) % loop.size()], loop[i], centre_id});
