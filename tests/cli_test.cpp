@@ -10,6 +10,7 @@
 #include "error.h"
 #include "shapes.h"
 #include "support/test_util.h"
+#include "io/load_mesh.h"
 #include "io/write_mesh.h"
 
 using namespace meshoffset;
@@ -146,6 +147,27 @@ TEST(Cli, InfoOnTheBundledSample)
     const test::CliRun r = test::run_cli(std::string("info ") + MESHOFFSET_SOURCE_DIR + "/samples/part.off");
     EXPECT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.out.find("closed manifold:       yes"), std::string::npos) << r.out;
+}
+
+} // namespace
+
+namespace {
+
+TEST(Cli, EvalReportsAnOutputTurnedInsideOutAsWritten)
+{
+    // The reader turns an inverted closed input outward (and says so); eval measures the
+    // output as it was written, so an inside-out offset is reported inside out.
+    test::TempDir dir;
+    ASSERT_EQ(test::run_cli("shape cube " + dir.path("cube.off")).exit_code, 0);
+    const test::CliRun off = test::run_cli("offset -q " + dir.path("cube.off") + " " + dir.path("out.ply") + " -d 0.1");
+    ASSERT_EQ(off.exit_code, 0) << off.err;
+    const LoadResult good = load_mesh(dir.path("out.ply"));
+    write_mesh(reversed(good.mesh), dir.path("inverted.ply"));
+    for (const std::string name : {"out.ply", "inverted.ply"}) {
+        const test::CliRun r = test::run_cli("eval --json " + dir.path("cube.off") + " " + dir.path(name) + " -d 0.1");
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+        EXPECT_EQ(nlohmann::json::parse(r.out).at("outward").get<bool>(), name == "out.ply") << name << " " << r.out;
+    }
 }
 
 } // namespace

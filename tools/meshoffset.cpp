@@ -292,6 +292,8 @@ int run_eval(const Args& a)
     // reads it.
     read_as_evaluated(in.mesh, in.report, a.strict);
     LoadResult off = load_mesh(a.output);
+    // Measured as written: an output turned inside out is reported so, not turned back.
+    if (off.flipped) off.mesh = reversed(std::move(off.mesh));
     OffsetOptions o;
     resolve_targets(targets, a, in.report.box.diagonal(), o);
     const ThreadLimit limit(a.threads, "--threads");
