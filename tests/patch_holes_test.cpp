@@ -1,6 +1,7 @@
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
+#include "check/crossing_pairs.h"
 #include "mesh/patch_holes.h"
 #include "shapes.h"
 #include "input/validate_mesh.h"
@@ -124,8 +125,7 @@ TEST(PatchHoles, RefinesAStrayingFillOntoTheSurface)
 {
     // A hole of an icosphere (radius 0.5, edges ~0.07): the faces around a vertex and its five
     // neighbours, a loop of 10 edges whose flat fill lies more than 2.5e-3 inside the sphere.
-    // With a projection onto the sphere the fan's centre goes onto it (a cap, still more than
-    // 2e-3 off between its long spokes), and the fill is split until its samples are within 2e-3 of it (the
+    // With a projection onto the sphere the fill is split until its samples are within 2e-3 of it (the
     // sphere's own faces stray 1.2e-3); the mesh stays closed and manifold.
     Mesh m = shapes::icosphere(3, 0.5);
     const glm::dvec3 pole = m.positions[0];
@@ -164,3 +164,37 @@ TEST(PatchHoles, RefinesAStrayingFillOntoTheSurface)
     EXPECT_GT(worst(flat.mesh), 2.5e-3);
     EXPECT_LT(worst(fine.mesh), 2e-3);
 }
+
+namespace {
+
+TEST(PatchHoles, ASplitThatWouldCrossTheSurroundingsIsNotMade)
+{
+    // A sheet on z = 0 with a one-quad hole, over a second sheet (a single quad, whose own
+    // 4-edge loop is closed too) on z = -0.01: two sheets of an offset close together. The
+    // hole's fill strays (the deviation asks for 3e-3 more there), and the projection puts each
+    // split point through the lower sheet: every split would make its halves cross it, so none
+    // is made and nothing crosses.
+    Mesh m;
+    for (int j = 0; j < 4; ++j)
+        for (int i = 0; i < 4; ++i) m.positions.push_back({double(i), double(j), 0.0});
+    for (int j = 0; j < 3; ++j)
+        for (int i = 0; i < 3; ++i) {
+            if (i == 1 && j == 1) continue;
+            const uint32_t a = uint32_t(4 * j + i);
+            m.triangles.push_back({a, a + 1, a + 5});
+            m.triangles.push_back({a, a + 5, a + 4});
+        }
+    const auto base = uint32_t(m.positions.size());
+    for (const glm::dvec3 p : {glm::dvec3(-1, -1, -0.01), glm::dvec3(4, -1, -0.01), glm::dvec3(4, 4, -0.01), glm::dvec3(-1, 4, -0.01)})
+        m.positions.push_back(p);
+    m.triangles.push_back({base, base + 1, base + 2});
+    m.triangles.push_back({base, base + 2, base + 3});
+    auto off = [](const glm::dvec3& p) { return p.x > 1 && p.x < 2 && p.y > 1 && p.y < 2 && p.z > -0.005 ? 3e-3 : 0.0; };
+    auto through = [](const glm::dvec3& p) { return p - glm::dvec3(0, 0, 0.02); };
+    const PatchResult r = patch_holes(m, {.max_edges = 4, .deviation = off, .project = through, .max_deviation = 1e-3});
+    ASSERT_EQ(r.holes_patched, 2u);
+    EXPECT_EQ(r.refined, 0u);
+    EXPECT_TRUE(crossing_pairs(r.mesh).empty());
+}
+
+} // namespace

@@ -212,6 +212,8 @@ size_t refine_patches(Mesh& m, size_t first, const PatchOptions& o)
             if (glm::dot(normal(u, x, a), n1) <= 0 || glm::dot(normal(v, x, a) * -1.0, n1) <= 0 ||
                 glm::dot(normal(v, x, b), n2) <= 0 || glm::dot(normal(u, x, b) * -1.0, n2) <= 0)
                 continue;
+            const size_t crossed = crossings(m, {m.triangles[t1], m.triangles[t2]});
+            const auto old1 = m.triangles[t1], old2 = m.triangles[t2];
             const auto mid = uint32_t(m.positions.size());
             m.positions.push_back(x);
             // (u, v, a) -> (u, mid, a) + (mid, v, a); (v, u, b) -> (v, mid, b) + (mid, u, b).
@@ -219,6 +221,15 @@ size_t refine_patches(Mesh& m, size_t first, const PatchOptions& o)
             m.triangles[t2] = {v, mid, b};
             m.triangles.push_back({mid, v, a});
             m.triangles.push_back({mid, u, b});
+            // Nor one that makes the halves cross what is around them more than the two
+            // triangles did: a fill across two sheets close together (a slit of the offset)
+            // has its points projected onto either sheet.
+            if (crossings(m, {m.triangles[t1], m.triangles[t2], {mid, v, a}, {mid, u, b}}) > crossed) {
+                m.triangles[t1] = old1, m.triangles[t2] = old2;
+                m.triangles.resize(m.triangles.size() - 2);
+                m.positions.pop_back();
+                continue;
+            }
             patch.push_back(patch[t1]);
             patch.push_back(patch[t2]);
             for (uint32_t t : {t1, t2, uint32_t(m.triangles.size() - 2), uint32_t(m.triangles.size() - 1)}) {
@@ -317,13 +328,9 @@ PatchResult patch_holes(const Mesh& mesh, const PatchOptions& o)
         // (a twisted loop may have no triangulation that faces one way).
         std::vector<std::vector<std::array<uint32_t, 3>>> candidates = {
             min_area_fill(res.mesh, loop, edges, facing), min_area_fill(res.mesh, loop, edges, glm::dvec3(0))};
-        // The fan's centre is put onto the surface where it can be: a loop around a curved
-        // cap (an offset vertex's sphere) is closed by a cap, where a flat fill sags by
-        // (its width)^2 / 8d and its refinement folds.
         glm::dvec3 centre(0);
         for (uint32_t v : loop) centre += res.mesh.positions[v];
         centre /= double(loop.size());
-        if (o.project) centre = o.project(centre);
         const auto centre_id = uint32_t(res.mesh.positions.size());
         std::vector<std::array<uint32_t, 3>> fan;
         for (size_t i = 0; i < loop.size(); ++i) fan.push_back({loop[(i + 1) % loop.size()], loop[i], centre_id});
