@@ -93,6 +93,21 @@ TEST_F(CliBadInput, EachCaseHasItsExitCode)
     expect_failure("frobnicate", ExitCode::usage);
 }
 
+TEST_F(CliBadInput, EveryInputErrorNamesTheFile)
+{
+    // In a batch the one line is all the user sees: which file it was is part of it. A sheet
+    // with no inside and a mesh whose every face is degenerate are found after reading.
+    test::write_file(p("degenerate.off"), "OFF\n4 2 0\n0 0 0\n1 0 0\n2 0 0\n0 1 0\n3 0 1 2\n3 0 1 2\n");
+    before = dir.files();
+    for (const std::string name : {"missing.off", "empty.stl", "corrupt.off", "nan.stl", "open.off", "nonmanifold.off", "degenerate.off"}) {
+        const test::CliRun r = test::run_cli("offset " + p(name) + " " + p("out.off") + " -d 0.1");
+        EXPECT_NE(r.exit_code, 0) << name;
+        EXPECT_NE(r.err.find(name), std::string::npos) << r.err;
+        EXPECT_EQ(lines(r.err), 1) << r.err;
+    }
+    EXPECT_EQ(dir.files(), before);
+}
+
 TEST_F(CliBadInput, NanInTextIsReported)
 {
     // Text readers may reject "nan" as unparsable or read it as NaN; either way the user is told.

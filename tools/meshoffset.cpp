@@ -80,11 +80,24 @@ struct Prepared {
     OffsetOptions options;
 };
 
+//! Runs \p f, naming \p path in what it throws about the input (no solid, every face
+//! degenerate), as the reader's messages do: in a batch the line is all the user sees.
+template <class F> void naming_input(const std::string& path, F&& f)
+{
+    try {
+        f();
+    } catch (const InputError& e) {
+        const std::string message = e.what();
+        if (message.find(path) != std::string::npos) throw;
+        throw InputError(e.code(), path + ": " + message);
+    }
+}
+
 //! The input as the solid it bounds (operations.h), one warning line per kind of repair.
 void read_solid(LoadResult& in, const Args& a, bool warn = true)
 {
     std::vector<std::string> warnings;
-    read_as_solid(in.mesh, in.report, a.strict, warnings);
+    naming_input(a.input, [&] { read_as_solid(in.mesh, in.report, a.strict, warnings); });
     if (warn)
         for (const std::string& w : warnings) print_warning(w);
 }
@@ -119,7 +132,7 @@ Prepared prepare_offset(const Args& a, const std::string& out_ext, bool sheet = 
     Prepared p{load_mesh(a.input), {}};
     if (sheet) {
         if (targets.distance.value < 0) throw InputError(ExitCode::bad_distance, "thicken takes a positive --distance");
-        read_as_sheet(p.in.mesh, p.in.report);
+        naming_input(a.input, [&] { read_as_sheet(p.in.mesh, p.in.report); });
     } else {
         read_solid(p.in, a);
     }
@@ -290,7 +303,7 @@ int run_eval(const Args& a)
     // A sheet with no inside was thickened: distances to S are distances to its two-sided
     // surface. A mesh with boundary edges that bounds a solid (cracks, holes) is read as offset
     // reads it.
-    read_as_evaluated(in.mesh, in.report, a.strict);
+    naming_input(a.input, [&] { read_as_evaluated(in.mesh, in.report, a.strict); });
     LoadResult off = load_mesh(a.output);
     // Measured as written: an output turned inside out is reported so, not turned back.
     if (off.flipped) off.mesh = reversed(std::move(off.mesh));
