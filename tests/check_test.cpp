@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <random>
 
 #include <glm/geometric.hpp>
@@ -194,6 +195,30 @@ TEST(CheckOffset, AnEmptyMeshMissesEveryReferencePoint)
     const CheckResult r = c.check(Mesh{});
     EXPECT_FALSE(r.passed(c.options.tolerance));
     EXPECT_EQ(r.failures.size(), c.cloud.reference.size());
+}
+
+TEST(CheckOffset, FindsATriangleThatSagsBetweenItsTestPoints)
+{
+    // M a speck at the origin: its offset by 1 is the unit sphere. One flat triangle with its
+    // corners on the sphere (polar angle 0.2, azimuths 0, 60 and 210 degrees) sags 0.01874 at
+    // its corners, edge midpoints and centroid and 0.0199 near its circumcentre, away from all
+    // of them. With t = 0.0192 those seven points pass and the triangle does not.
+    Mesh speck;
+    speck.positions = {{0, 0, 0}, {1e-7, 0, 0}, {0, 1e-7, 0}};
+    speck.triangles = {{0, 1, 2}};
+    auto on_sphere = [](double azimuth_deg) {
+        const double a = 0.2, b = azimuth_deg * std::numbers::pi / 180;
+        return glm::dvec3(std::sin(a) * std::cos(b), std::sin(a) * std::sin(b), std::cos(a));
+    };
+    Mesh m;
+    m.positions = {on_sphere(0), on_sphere(60), on_sphere(210)};
+    m.triangles = {{0, 1, 2}};
+    const TriangleTree grid(speck);
+    const double t = 0.0192;
+    const CheckResult r = check_offset(speck, grid, m, {.distance = 1, .tolerance = t});
+    EXPECT_GT(r.output_deviation, t);
+    EXPECT_LT(r.output_deviation, 0.01994);
+    EXPECT_FALSE(r.passed(t));
 }
 
 TEST(CheckOffset, FindsAVertexMovedByThreeTolerances)

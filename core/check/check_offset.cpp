@@ -15,6 +15,10 @@ namespace {
 
 // A component is judged by the winding number at this many of its vertices; they must agree.
 constexpr size_t kInsideProbes = 3;
+// A triangle with a test point off by more than this fraction of t is sampled again on a
+// barycentric grid of this many steps a side.
+constexpr double kCloseOfTolerance = 0.75;
+constexpr int kCloseGrid = 6;
 
 uint32_t find(std::vector<uint32_t>& parent, uint32_t x)
 {
@@ -77,6 +81,29 @@ CheckResult check_offset(const Mesh& input, const TriangleTree& grid, const Mesh
             }
         }
     });
+    // Between its test points a triangle may stray further (cheburashka at 2 %: 0.99 t at them,
+    // 1.08 t inside for eval's dense samples). Where one comes near t, a finer grid decides.
+    std::vector<uint32_t> close;
+    for (uint32_t f = 0; f < nt; ++f) {
+        const size_t base = nv + 4 * f;
+        double worst = std::max({dev[base], dev[base + 1], dev[base + 2], dev[base + 3]});
+        for (uint32_t v : m.triangles[f]) worst = std::max(worst, dev[v]);
+        if (worst > kCloseOfTolerance * t) close.push_back(f);
+    }
+    constexpr int kGrid = kCloseGrid, kGridPoints = (kGrid + 1) * (kGrid + 2) / 2;
+    dev.resize(nv + 4 * nt + kGridPoints * close.size(), 0), at.resize(dev.size());
+    parallel_for(close.size(), [&](size_t b, size_t e) {
+        for (size_t c = b; c < e; ++c) {
+            const auto& tri = m.triangles[close[c]];
+            const glm::dvec3 p0 = m.positions[tri[0]], p1 = m.positions[tri[1]], p2 = m.positions[tri[2]];
+            size_t k = nv + 4 * nt + kGridPoints * c;
+            for (int i = 0; i <= kGrid; ++i)
+                for (int j = 0; i + j <= kGrid; ++j, ++k) {
+                    at[k] = p0 + (double(i) / kGrid) * (p1 - p0) + (double(j) / kGrid) * (p2 - p0);
+                    dev[k] = deviation(at[k]);
+                }
+        }
+    }, 16);
     for (size_t i = 0; i < dev.size(); ++i) {
         if (dev[i] > r.output_deviation) r.output_deviation = dev[i], r.output_where = at[i];
         if (dev[i] > t) r.failures.push_back(at[i]);
