@@ -7,6 +7,7 @@
 #include <glm/geometric.hpp>
 
 #include "check/crossing_pairs.h"
+#include "geom/triangle_samples.h"
 #include "geom/winding.h"
 #include "parallel.h"
 
@@ -90,18 +91,16 @@ CheckResult check_offset(const Mesh& input, const TriangleTree& grid, const Mesh
         for (uint32_t v : m.triangles[f]) worst = std::max(worst, dev[v]);
         if (worst > kCloseOfTolerance * t) close.push_back(f);
     }
-    constexpr int kGrid = kCloseGrid, kGridPoints = (kGrid + 1) * (kGrid + 2) / 2;
+    constexpr size_t kGridPoints = grid_points(kCloseGrid);
     dev.resize(nv + 4 * nt + kGridPoints * close.size(), 0), at.resize(dev.size());
     parallel_for(close.size(), [&](size_t b, size_t e) {
         for (size_t c = b; c < e; ++c) {
             const auto& tri = m.triangles[close[c]];
-            const glm::dvec3 p0 = m.positions[tri[0]], p1 = m.positions[tri[1]], p2 = m.positions[tri[2]];
             size_t k = nv + 4 * nt + kGridPoints * c;
-            for (int i = 0; i <= kGrid; ++i)
-                for (int j = 0; i + j <= kGrid; ++j, ++k) {
-                    at[k] = p0 + (double(i) / kGrid) * (p1 - p0) + (double(j) / kGrid) * (p2 - p0);
-                    dev[k] = deviation(at[k]);
-                }
+            for_grid_points(m.positions[tri[0]], m.positions[tri[1]], m.positions[tri[2]], kCloseGrid, [&](const glm::dvec3& p) {
+                at[k] = p, dev[k] = deviation(p), ++k;
+                return true;
+            });
         }
     }, 16);
     for (size_t i = 0; i < dev.size(); ++i) {

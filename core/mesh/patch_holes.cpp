@@ -4,6 +4,7 @@
 
 #include "index/key_set.h"
 #include "geom/intersect.h"
+#include "geom/triangle_samples.h"
 #include "types/topology.h"
 
 #include <algorithm>
@@ -110,16 +111,10 @@ double segment_distance2(const glm::dvec3& p, const glm::dvec3& a, const glm::dv
     return glm::dot(v, v);
 }
 
-//! Calls f(p) for the points of a barycentric grid over triangle t (corners included) until
-//! f returns false; returns whether it never did.
+//! for_grid_points over patch triangle t, four steps a side.
 template <class F> bool on_grid(const Mesh& m, const std::array<uint32_t, 3>& t, F&& f)
 {
-    constexpr int kGrid = 4;
-    const glm::dvec3 a = m.positions[t[0]], b = m.positions[t[1]], c = m.positions[t[2]];
-    for (int i = 0; i <= kGrid; ++i)
-        for (int j = 0; i + j <= kGrid; ++j)
-            if (!f(a + (double(i) / kGrid) * (b - a) + (double(j) / kGrid) * (c - a))) return false;
-    return true;
+    return for_grid_points(m.positions[t[0]], m.positions[t[1]], m.positions[t[2]], 4, f);
 }
 
 //! Whether every point of the patch lies within \p limit of the loop's edges, checked on a
