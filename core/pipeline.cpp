@@ -25,7 +25,6 @@
 #include "cloud/trim_points.h"
 #include "types/topology.h"
 #include "input/validate_mesh.h"
-#include "parallel.h"
 
 namespace meshoffset {
 namespace {
@@ -223,13 +222,8 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
     crease_points.meet_sum.insert(crease_points.meet_sum.end(), corners.meet_sum.begin(), corners.meet_sum.end());
     crease_points.meet_count.insert(crease_points.meet_count.end(), corners.meet_count.begin(), corners.meet_count.end());
     {
-        // A crease point lies within the slack of M's distance d, so M may lie between it and
-        // its base as for TrimResult::closer.
-        std::vector<uint8_t> keep(crease_points.size(), 1), closer(crease_points.size(), 0);
-        parallel_for(closer.size(), [&](size_t b, size_t e) {
-            for (size_t i = b; i < e; ++i)
-                closer[i] = grid.behind_within(crease_points.position[i], TrimResult::closer_than(s.distance));
-        });
+        std::vector<uint8_t> keep(crease_points.size(), 1);
+        const std::vector<uint8_t> closer = behind_a_closer_wall(grid, crease_points.position, s.distance);
         keep_outside(solid, crease_points.position, crease_points.sheet, keep, &closer);
         size_t at = 0;
         for (size_t i = 0; i < keep.size(); ++i)

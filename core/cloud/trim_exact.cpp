@@ -11,12 +11,20 @@ namespace {
 
 constexpr double kCloserOfDistance = 1e-9;
 
+//! The radius for behind_within() at offset distance d: every sheet point lies at d from its
+//! base up to rounding, far below this.
+double closer_than(double d) { return d * (1 - kCloserOfDistance); }
+
 } // namespace
 
-double TrimResult::closer_than(double d)
+std::vector<uint8_t> behind_a_closer_wall(const TriangleTree& grid, const std::vector<glm::dvec3>& points, double distance)
 {
-    // Every sheet point lies at d from its base up to rounding, far below this.
-    return d * (1 - kCloserOfDistance);
+    std::vector<uint8_t> behind(points.size(), 0);
+    const double radius = closer_than(distance);
+    parallel_for(points.size(), [&](size_t b, size_t e) {
+        for (size_t i = b; i < e; ++i) behind[i] = grid.behind_within(points[i], radius);
+    });
+    return behind;
 }
 
 bool on_offset(const TriangleTree& grid, const glm::dvec3& x, const TrimOptions& o)
@@ -36,7 +44,7 @@ TrimResult trim_exact(const TriangleTree& grid, const OffsetCloud& cloud, const 
     const double limit = o.distance - o.slack;
     const double deep = std::max(0.0, limit - o.search);
     const double cos_opposed = std::cos(kMinCreaseAngle);
-    const double closer = TrimResult::closer_than(o.distance);
+    const double closer = closer_than(o.distance);
     parallel_for(n, [&](size_t b, size_t e) {
         for (size_t i = b; i < e; ++i) {
             if (!surely_valid.empty() && surely_valid[i]) {

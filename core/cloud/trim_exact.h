@@ -32,11 +32,12 @@ struct TrimResult {
     //! point and its base, within the slack in front of the base (a slit narrower than that cut
     //! into the solid, an overhang), which no classification of the sheet's face sees.
     std::vector<uint8_t> closer;
-
-    //! The radius for behind_within() at offset distance \p d: below d by more than rounding.
-    static double closer_than(double d);
     size_t valid_count = 0, near_count = 0, skipped = 0; // skipped: known valid beforehand
 };
+
+//! TrimResult::closer for points that the trim did not see (crease points, which lie within
+//! the slack of distance d, so M may lie between them and their base too): one query each.
+std::vector<uint8_t> behind_a_closer_wall(const TriangleTree& grid, const std::vector<glm::dvec3>& points, double distance);
 
 //! \param surely_valid empty, or one byte per point: 1 = already known valid (prefilter)
 TrimResult trim_exact(const TriangleTree& grid, const OffsetCloud& cloud, const ValidMask& surely_valid,
