@@ -196,7 +196,9 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
     // Valid by distance is not enough where shells overlap or nest: outside the solid too.
     const Solid solid(mesh, topo, {.complement = complement});
     st.solid_faces_off = solid.faces_off, st.solid_faces_crossed = solid.faces_crossed;
-    st.inside_points = keep_outside(solid, cloud.position, cloud.sheet, trim.valid, &trim.closer);
+    // Valid points and crease points keep at least this distance to M.
+    const double clearance = s.distance - s.trim_slack - kCreasePrecisionOfTolerance * s.tolerance;
+    st.inside_points = keep_outside(solid, cloud.position, cloud.sheet, trim.valid, &trim.closer, clearance);
     if (st.inside_points) {
         for (size_t i = 0; i < trim.valid.size(); ++i)
             if (!trim.valid[i] && trim.state[i] == TrimState::valid) trim.state[i] = TrimState::deep;
@@ -224,7 +226,7 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
     {
         std::vector<uint8_t> keep(crease_points.size(), 1);
         const std::vector<uint8_t> closer = behind_a_closer_wall(grid, crease_points.position, s.distance);
-        keep_outside(solid, crease_points.position, crease_points.sheet, keep, &closer);
+        keep_outside(solid, crease_points.position, crease_points.sheet, keep, &closer, clearance);
         size_t at = 0;
         for (size_t i = 0; i < keep.size(); ++i)
             if (keep[i]) {

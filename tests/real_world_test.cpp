@@ -17,6 +17,11 @@
 #include "support/test_util.h"
 #include "input/validate_mesh.h"
 #include "io/write_mesh.h"
+#include "cloud/offset_sheets.h"
+#include "cloud/sample_surface.h"
+#include "cloud/trim_exact.h"
+#include "index/triangle_tree.h"
+#include "input/solid.h"
 
 using namespace meshoffset;
 
@@ -101,6 +106,19 @@ TEST(RealWorld, NestedCubeFacingOutIsInsideTheUnion)
     // Steiner: the unit cube grown by d.
     const double steiner = 1 + 6 * d + 3 * std::numbers::pi * d * d + 4.0 / 3 * std::numbers::pi * d * d * d;
     EXPECT_NEAR(o.eval.volume, steiner, (6 + 12 * d) * o.t);
+}
+
+TEST(RealWorld, BoxesStackedFaceToFaceOffsetAsOneBlock)
+{
+    // A small box standing on a large one, its bottom lying on the large one's top (two shells
+    // exported as they were modelled, as stacked gears are): the top face has the solid in front
+    // of its middle only, and the small box's bottom has it in front everywhere.
+    const Mesh lower = shapes::box({0, 0, 0}, {1, 1, 0.5}), upper = shapes::box({0.25, 0.25, 0.5}, {0.75, 0.75, 1});
+    const std::vector<double> xy = {0, 0.25, 0.75, 1}, z = {0, 0.5, 1};
+    const Mesh block = shapes::grid_solid(xy, xy, z, {1, 1, 1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0});
+    const Offset o = offset_defective(joined(lower, upper), block, 0.1);
+    expect_closed_within_t(o);
+    EXPECT_GT(o.result.stats.inside_points, 0u);
 }
 
 TEST(RealWorld, NestedCubeFacingInIsACavity)
@@ -197,3 +215,26 @@ TEST(RealWorld, CliWarnsOncePerKindAndStrictRefuses)
 }
 
 } // namespace
+
+TEST(RealWorld, PointsShareTheWindingNumberOnlyWithinTheirClearance)
+{
+    // Overlapping and stacked shells: many sheet points inside the union. Asking one point per
+    // cell of the clearance must clear exactly the points that asking each one clears.
+    const double d = 0.1, slack = 1e-5;
+    const Mesh stacked = joined(shapes::box({0, 0, 0}, {1, 1, 0.5}), shapes::box({0.25, 0.25, 0.5}, {0.75, 0.75, 1}));
+    const Mesh overlapping = joined(shapes::cube(), shapes::box({0.5, 0.25, 0.3}, {1.5, 1.25, 1.3}));
+    for (const Mesh* m : {&stacked, &overlapping}) {
+        const MeshTopology topo = build_topology(*m);
+        const TriangleTree grid(*m);
+        const Samples samples = sample_surface(*m, topo, {.spacing = 0.01, .seed = 1});
+        const OffsetCloud sheets = make_offset_sheets(*m, topo, samples, {.distance = d, .spacing = 0.01}).cloud;
+        const TrimResult trim = trim_exact(grid, sheets, {}, {.distance = d, .slack = slack, .search = 0.02});
+        const Solid solid(*m, topo);
+        std::vector<uint8_t> each = trim.valid, shared = trim.valid;
+        const size_t n_each = keep_outside(solid, sheets.position, sheets.sheet, each, &trim.closer);
+        const size_t n_shared = keep_outside(solid, sheets.position, sheets.sheet, shared, &trim.closer, d - slack);
+        EXPECT_GT(n_each, 1000u);
+        EXPECT_EQ(n_shared, n_each);
+        EXPECT_TRUE(shared == each);
+    }
+}

@@ -23,9 +23,9 @@ uint64_t cell_key(int x, int y, int z)
     return (uint64_t(x) << (2 * kKeyBits)) | (uint64_t(y) << kKeyBits) | uint64_t(z);
 }
 
-} // namespace
-
-std::vector<std::pair<uint32_t, uint32_t>> crossing_pairs(const Mesh& m)
+//! Pairs (i < j) whose boxes, grown by \p grow, overlap and for which \p test holds.
+template <class Test>
+std::vector<std::pair<uint32_t, uint32_t>> box_pairs(const Mesh& m, double grow, const Test& test)
 {
     const size_t nt = m.triangles.size();
     if (nt < 2) return {};
@@ -35,8 +35,8 @@ std::vector<std::pair<uint32_t, uint32_t>> crossing_pairs(const Mesh& m)
     for (size_t i = 0; i < nt; ++i) {
         const auto& t = m.triangles[i];
         const glm::dvec3 a = m.positions[t[0]], b = m.positions[t[1]], c = m.positions[t[2]];
-        lo[i] = glm::min(a, glm::min(b, c));
-        hi[i] = glm::max(a, glm::max(b, c));
+        lo[i] = glm::min(a, glm::min(b, c)) - grow;
+        hi[i] = glm::max(a, glm::max(b, c)) + grow;
         mean_edge += glm::length(b - a);
     }
     mean_edge /= double(nt);
@@ -72,7 +72,7 @@ std::vector<std::pair<uint32_t, uint32_t>> crossing_pairs(const Mesh& m)
                     // A pair whose boxes share several cells is tested in the cell of the low
                     // corner of their overlap only.
                     if (cell_key(cell_of(olo.x, 0), cell_of(olo.y, 1), cell_of(olo.z, 2)) != key) continue;
-                    if (faces_cross(m.positions, m.triangles[i], m.triangles[j])) found[r].push_back({std::min(i, j), std::max(i, j)});
+                    if (test(i, j)) found[r].push_back({std::min(i, j), std::max(i, j)});
                 }
         }
     }, 16);
@@ -80,6 +80,21 @@ std::vector<std::pair<uint32_t, uint32_t>> crossing_pairs(const Mesh& m)
     for (const auto& f : found) pairs.insert(pairs.end(), f.begin(), f.end());
     std::sort(pairs.begin(), pairs.end());
     return pairs;
+}
+
+} // namespace
+
+std::vector<std::pair<uint32_t, uint32_t>> crossing_pairs(const Mesh& m)
+{
+    return box_pairs(m, 0, [&](uint32_t i, uint32_t j) { return faces_cross(m.positions, m.triangles[i], m.triangles[j]); });
+}
+
+std::vector<std::pair<uint32_t, uint32_t>> crossing_or_stacked_pairs(const Mesh& m, double gap)
+{
+    return box_pairs(m, gap, [&](uint32_t i, uint32_t j) {
+        return faces_cross(m.positions, m.triangles[i], m.triangles[j]) ||
+               faces_stacked(m.positions, m.triangles[i], m.triangles[j], gap);
+    });
 }
 
 } // namespace meshoffset

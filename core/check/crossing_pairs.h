@@ -15,4 +15,8 @@ namespace meshoffset {
 //! pair when an edge opposite the shared vertex passes through the other. Sorted.
 std::vector<std::pair<uint32_t, uint32_t>> crossing_pairs(const Mesh& mesh);
 
+//! Pairs (i < j) that cross (crossing_pairs()) or lie one on the other within \p gap
+//! (faces_stacked()). Sorted.
+std::vector<std::pair<uint32_t, uint32_t>> crossing_or_stacked_pairs(const Mesh& mesh, double gap);
+
 } // namespace meshoffset

@@ -1,5 +1,10 @@
 #include "geom/intersect.h"
 
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
 #include "geom/predicates.h"
 
 namespace meshoffset {
@@ -46,6 +51,45 @@ bool faces_cross(const std::vector<glm::dvec3>& positions, const std::array<uint
     // any, leaves through an opposite edge.
     return segment_crosses_triangle(T[(ti + 1) % 3], T[(ti + 2) % 3], U[0], U[1], U[2]) ||
            segment_crosses_triangle(U[(ui + 1) % 3], U[(ui + 2) % 3], T[0], T[1], T[2]);
+}
+
+bool faces_stacked(const std::vector<glm::dvec3>& positions, const std::array<uint32_t, 3>& t, const std::array<uint32_t, 3>& u,
+                   double gap)
+{
+    const std::array<glm::dvec3, 3> T = {positions[t[0]], positions[t[1]], positions[t[2]]};
+    const std::array<glm::dvec3, 3> U = {positions[u[0]], positions[u[1]], positions[u[2]]};
+    auto within_plane = [gap](const std::array<glm::dvec3, 3>& plane, const std::array<glm::dvec3, 3>& x, glm::dvec3* unit) {
+        const glm::dvec3 n = glm::cross(plane[1] - plane[0], plane[2] - plane[0]);
+        const double len = glm::length(n);
+        if (!(len > 0)) return false;
+        *unit = n / len;
+        for (const auto& p : x)
+            if (std::abs(glm::dot(p - plane[0], *unit)) > gap) return false;
+        return true;
+    };
+    glm::dvec3 n, m;
+    if (!within_plane(T, U, &n) || !within_plane(U, T, &m)) return false;
+    // Separating axes of two triangles in T's plane: the in-plane normals of their edges. An
+    // overlap of the shadows along every axis, by more than rounding of the coordinates, is an
+    // overlap in area; triangles that only touch (a shared edge, a shared corner) have a zero.
+    double scale = 0;
+    for (int k = 0; k < 3; ++k) scale = std::max({scale, glm::length(T[(k + 1) % 3] - T[k]), glm::length(U[(k + 1) % 3] - U[k])});
+    const double eps = 1e-9 * scale;
+    for (const auto* tri : {&T, &U})
+        for (int k = 0; k < 3; ++k) {
+            const glm::dvec3 e = (*tri)[(k + 1) % 3] - (*tri)[k];
+            glm::dvec3 axis = glm::cross(n, e);
+            const double len = glm::length(axis);
+            if (!(len > 0)) continue;
+            axis /= len;
+            double t0 = 1e300, t1 = -1e300, u0 = 1e300, u1 = -1e300;
+            for (int j = 0; j < 3; ++j) {
+                const double a = glm::dot(T[j], axis), b = glm::dot(U[j], axis);
+                t0 = std::min(t0, a), t1 = std::max(t1, a), u0 = std::min(u0, b), u1 = std::max(u1, b);
+            }
+            if (std::min(t1, u1) - std::max(t0, u0) <= eps) return false;
+        }
+    return true;
 }
 
 } // namespace meshoffset

@@ -22,4 +22,11 @@ bool triangles_cross(const std::array<glm::dvec3, 3>& t, const std::array<glm::d
 //! through the other (a fold); else triangles_cross().
 bool faces_cross(const std::vector<glm::dvec3>& positions, const std::array<uint32_t, 3>& t, const std::array<uint32_t, 3>& u);
 
+//! Two faces lie one on the other: every corner of each within \p gap of the other's plane, and
+//! their shadows on that plane overlap in more than a line or a point (whichever way each faces).
+//! Crossing tests miss such pairs (lying in a plane is no crossing), yet just in front of one of
+//! them may be the other's side of the solid over part of the face only.
+bool faces_stacked(const std::vector<glm::dvec3>& positions, const std::array<uint32_t, 3>& t, const std::array<uint32_t, 3>& u,
+                   double gap);
+
 } // namespace meshoffset

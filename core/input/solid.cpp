@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
 #include "check/crossing_pairs.h"
@@ -14,6 +15,13 @@ namespace {
 // The winding number is read this far in front of and behind a face's centroid, as a fraction
 // of the face's longest edge: close enough that no other sheet of the mesh lies in between.
 constexpr double kProbeOfEdge = 1e-4;
+
+// A winding number this far from the threshold is an answer for its neighbours: the fast
+// winding number is within 0.04 of the exact one, and the exact one is constant in a ball
+// free of M for a closed mesh (and changes little there for a mesh with small cracks).
+constexpr double kClearWinding = 0.25;
+// Cells of points sharing a winding number: their diagonal this fraction of the clearance.
+constexpr double kShareOfClearance = 0.9;
 
 OnBoundary worst(OnBoundary a, OnBoundary b)
 {
@@ -46,7 +54,12 @@ Solid::Solid(const Mesh& mesh, const MeshTopology& topo, const SolidOptions& o)
             face_[f] = inside(centre + step) ? OnBoundary::no : OnBoundary::yes;
         }
     }, 64);
-    for (const auto& [i, j] : crossing_pairs(mesh)) face_[i] = face_[j] = OnBoundary::unsure;
+    // A face crossed by another, or lying on another (two parts stacked face to face), may
+    // have the solid in front of one part and the outside in front of the rest.
+    double longest = 0;
+    for (const auto& t : mesh.triangles)
+        for (int k = 0; k < 3; ++k) longest = std::max(longest, glm::length(mesh.positions[t[(k + 1) % 3]] - mesh.positions[t[k]]));
+    for (const auto& [i, j] : crossing_or_stacked_pairs(mesh, kProbeOfEdge * longest)) face_[i] = face_[j] = OnBoundary::unsure;
     for (OnBoundary s : face_) faces_off += s == OnBoundary::no, faces_crossed += s == OnBoundary::unsure;
 
     // An edge's cylinder and a vertex's sphere are sure only where every face around is on the
@@ -68,11 +81,9 @@ Solid::Solid(const Mesh& mesh, const MeshTopology& topo, const SolidOptions& o)
         }
 }
 
-bool Solid::inside(const glm::dvec3& p) const
-{
-    const double w = winding_(p);
-    return complement_ ? w > -0.5 : w >= 0.5;
-}
+bool Solid::inside(const glm::dvec3& p) const { return inside_at(winding_(p)); }
+
+bool Solid::inside_at(double w) const { return complement_ ? w > threshold() : w >= threshold(); }
 
 OnBoundary Solid::sheet(SheetRef ref) const
 {
@@ -85,20 +96,56 @@ OnBoundary Solid::sheet(SheetRef ref) const
 }
 
 size_t keep_outside(const Solid& solid, const std::vector<glm::dvec3>& position, const std::vector<SheetRef>& sheet,
-                    std::vector<uint8_t>& valid, const std::vector<uint8_t>* closer)
+                    std::vector<uint8_t>& valid, const std::vector<uint8_t>* closer, double clearance)
 {
     if (solid.trivial() && !closer) return 0;
     std::vector<uint8_t> cleared(valid.size(), 0);
-    parallel_for(valid.size(), [&](size_t b, size_t e) {
-        for (size_t i = b; i < e; ++i) {
-            if (!valid[i]) continue;
-            OnBoundary s = solid.sheet(sheet[i]);
-            if (s == OnBoundary::yes && closer && (*closer)[i]) s = OnBoundary::unsure;
-            if (s == OnBoundary::no || (s == OnBoundary::unsure && solid.inside(position[i]))) valid[i] = 0, cleared[i] = 1;
+    // The points to ask; the rest are decided by their sheet.
+    std::vector<uint32_t> ask;
+    for (size_t i = 0; i < valid.size(); ++i) {
+        if (!valid[i]) continue;
+        OnBoundary s = solid.sheet(sheet[i]);
+        if (s == OnBoundary::yes && closer && (*closer)[i]) s = OnBoundary::unsure;
+        if (s == OnBoundary::no) cleared[i] = 1;
+        if (s == OnBoundary::unsure) ask.push_back(uint32_t(i));
+    }
+    // Cells whose diagonal is below the clearance: any two of their points are closer than it.
+    std::vector<std::pair<uint64_t, uint64_t>> cells;
+    if (clearance > 0 && !ask.empty()) {
+        glm::dvec3 lo = position[ask[0]];
+        for (uint32_t i : ask) lo = glm::min(lo, position[i]);
+        const double cell = kShareOfClearance * clearance / std::sqrt(3.0);
+        constexpr int kBits = 21;
+        const double limit = double((1 << kBits) - 1);
+        cells.reserve(ask.size());
+        for (uint32_t i : ask) {
+            const glm::dvec3 c = glm::min(glm::floor((position[i] - lo) / cell), glm::dvec3(limit));
+            cells.push_back({(uint64_t(c.x) << (2 * kBits)) | (uint64_t(c.y) << kBits) | uint64_t(c.z), i});
         }
-    });
+        parallel_sort_pairs(cells);
+    } else {
+        for (size_t k = 0; k < ask.size(); ++k) cells.push_back({k, ask[k]});
+    }
+    std::vector<size_t> runs;
+    for (size_t k = 0; k < cells.size(); ++k)
+        if (k == 0 || cells[k].first != cells[k - 1].first) runs.push_back(k);
+    runs.push_back(cells.size());
+    parallel_for(runs.size() - 1, [&](size_t b, size_t e) {
+        for (size_t r = b; r < e; ++r) {
+            const auto first = uint32_t(cells[runs[r]].second);
+            const double w = solid.winding(position[first]);
+            const bool in = solid.inside_at(w);
+            cleared[first] = in;
+            const bool clear = std::abs(w - solid.threshold()) >= kClearWinding;
+            for (size_t k = runs[r] + 1; k < runs[r + 1]; ++k) {
+                const auto i = uint32_t(cells[k].second);
+                cleared[i] = clear ? in : solid.inside(position[i]);
+            }
+        }
+    }, 16);
     size_t n = 0;
-    for (uint8_t c : cleared) n += c;
+    for (size_t i = 0; i < valid.size(); ++i)
+        if (cleared[i]) valid[i] = 0, ++n;
     return n;
 }
 

@@ -39,6 +39,10 @@ public:
     Solid(const Mesh& mesh, const MeshTopology& topo, const SolidOptions& options = {});
 
     bool inside(const glm::dvec3& p) const;
+    //! The (fast) winding number at \p p, whether it means inside, and the value between.
+    double winding(const glm::dvec3& p) const { return winding_(p); }
+    bool inside_at(double w) const;
+    double threshold() const { return complement_ ? -0.5 : 0.5; }
     //! How the sheet of \p ref relates to the boundary of S.
     OnBoundary sheet(SheetRef ref) const;
     //! Counts for the stats: faces off the boundary, faces crossed by others.
@@ -54,7 +58,11 @@ private:
 
 //! Clears the \p valid bits of points inside S (and counts what it cleared). A point flagged in
 //! \p closer (TrimResult::closer; may be null) is asked whatever its sheet says.
+//! \p clearance > 0: every valid point is at least this far from M. Then points closer than that
+//! to one whose winding number is clear (far from 1/2) take its answer: the ball about a point
+//! that holds no part of M holds no part of the solid's boundary either. One query per cell of
+//! points instead of one per point; 0 asks every point (the evaluator's independent reading).
 size_t keep_outside(const Solid& solid, const std::vector<glm::dvec3>& position, const std::vector<SheetRef>& sheet,
-                    std::vector<uint8_t>& valid, const std::vector<uint8_t>* closer = nullptr);
+                    std::vector<uint8_t>& valid, const std::vector<uint8_t>* closer = nullptr, double clearance = 0);
 
 } // namespace meshoffset
