@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include <glm/geometric.hpp>
+#include <glm/vec2.hpp>
 #include <gtest/gtest.h>
 
 #include "error.h"
@@ -237,4 +238,54 @@ TEST(RealWorld, PointsShareTheWindingNumberOnlyWithinTheirClearance)
         EXPECT_EQ(n_shared, n_each);
         EXPECT_TRUE(shared == each);
     }
+}
+
+//! The walls (\p caps false) or the caps (fans from \p c) of the prism over polygon \p poly of
+//! the (x, z) plane, y from 0 to 1. Walls and caps of one polygon bound a region whose winding
+//! number at (x, y, z) is the polygon's at (x, z), whatever the polygon crosses.
+Mesh prism_part(const std::vector<glm::dvec2>& poly, bool caps, glm::dvec2 c = {})
+{
+    Mesh m;
+    const uint32_t n = uint32_t(poly.size());
+    for (double y : {0.0, 1.0})
+        for (const auto& p : poly) m.positions.push_back({p.x, y, p.y});
+    m.positions.push_back({c.x, 0, c.y});
+    m.positions.push_back({c.x, 1, c.y});
+    for (uint32_t i = 0; i < n; ++i) {
+        const uint32_t j = (i + 1) % n;
+        if (caps) {
+            m.triangles.push_back({2 * n, i, j});
+            m.triangles.push_back({2 * n + 1, n + j, n + i});
+        } else {
+            m.triangles.push_back({i, n + j, j});
+            m.triangles.push_back({i, n + i, n + j});
+        }
+    }
+    weld_unreferenced(m);
+    return m;
+}
+
+TEST(RealWorld, AFoldedOverLoopIsOffsetOnBothSides)
+{
+    // The top of a unit square prism runs left and, at x = 0.75, loops over itself clockwise
+    // (through X up to A, across to B, down through X again): inside the loop the winding number
+    // is -1, so its walls have the outside on both sides (cat_01.stl's seams are such folds),
+    // and the two walls through X cross there, each a normal face below X and such a face above
+    // it. The loop is thinner than 2d: the offset is that of the prism with the loop's triangle
+    // filled, the union of two clean prisms touching along an edge. (Coordinates in halves and
+    // quarters: X lies exactly on both walls. The caps are tiled without overlaps: a cap that
+    // lays pairs of opposite triangles over the outside has faces there like any.)
+    const double d = 0.1;
+    const glm::dvec2 x(0.5, 1.125), a(0.25, 1.25), b(1.0, 1.375), c(0.5, 0.5), lc = (x + a + b) / 3.0;
+    const std::vector<glm::dvec2> body = {{0, 0}, {1, 0}, {1, 1}, {0.75, 1}, x, {0.25, 1}, {0, 1}};
+    const Mesh folded = joined(joined(prism_part({{0, 0}, {1, 0}, {1, 1}, {0.75, 1}, a, b, {0.25, 1}, {0, 1}}, false),
+                                      prism_part(body, true, c)),
+                               prism_part({x, a, b}, true, lc));
+    const Mesh truth = joined(joined(prism_part(body, false), prism_part(body, true, c)),
+                              joined(prism_part({x, b, a}, false), prism_part({x, b, a}, true, lc)));
+    const RepairResult rr = repair_input(folded);
+    EXPECT_EQ(rr.components_flipped + rr.faces_flipped, 0u);
+    EXPECT_GT(rr.fins_doubled, 0u);
+    const Offset o = offset_defective(folded, truth, d);
+    expect_closed_within_t(o);
 }

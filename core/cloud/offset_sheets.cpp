@@ -33,30 +33,6 @@ void orthonormal_frame(const glm::dvec3& n, glm::dvec3& e1, glm::dvec3& e2)
     e2 = glm::cross(n, e1);
 }
 
-//! Vertices whose faces do not form one fan, or that end a full-cylinder edge.
-std::vector<uint8_t> generous_vertices(const Mesh& mesh, const MeshTopology& topo, const std::vector<uint8_t>& full_edge)
-{
-    std::vector<uint8_t> full(mesh.positions.size(), 0);
-    for (size_t e = 0; e < topo.edges.size(); ++e)
-        if (full_edge[e]) full[topo.edges[e].v[0]] = full[topo.edges[e].v[1]] = 1;
-    std::vector<uint32_t> fan, queue;
-    for (uint32_t v = 0; v < mesh.positions.size(); ++v) {
-        const uint32_t b = topo.vertex_offsets[v], e = topo.vertex_offsets[v + 1];
-        if (full[v] || e - b < 2) continue;
-        // Walk the fan from the first face across the two-face edges at v.
-        queue.assign(1, topo.vertex_faces[b]);
-        for (size_t q = 0; q < queue.size(); ++q)
-            for (uint32_t ed : topo.face_edges[queue[q]]) {
-                if (ed == kNone) continue;
-                const auto& edge = topo.edges[ed];
-                if (edge.face_count != 2 || (edge.v[0] != v && edge.v[1] != v)) continue;
-                for (uint32_t g : edge.faces)
-                    if (std::find(queue.begin(), queue.end(), g) == queue.end()) queue.push_back(g);
-            }
-        full[v] = queue.size() < e - b;
-    }
-    return full;
-}
 
 } // namespace
 
@@ -94,9 +70,7 @@ std::vector<Arc> edge_arcs(const Mesh& mesh, const MeshTopology& topo, const std
 std::vector<Cap> vertex_caps(const Mesh& mesh, const MeshTopology& topo, const std::vector<glm::dvec3>& normals,
                              const std::vector<Arc>& arcs)
 {
-    std::vector<uint8_t> full_edge(topo.edges.size(), 0);
-    for (size_t e = 0; e < topo.edges.size(); ++e) full_edge[e] = topo.edges[e].face_count != 2;
-    const std::vector<uint8_t> full_vertex = generous_vertices(mesh, topo, full_edge);
+    const std::vector<uint8_t> full_vertex = generous_vertices(mesh, topo);
     std::vector<Cap> caps(mesh.positions.size());
     std::vector<uint8_t> convex_vertex(mesh.positions.size(), 0);
     for (size_t e = 0; e < topo.edges.size(); ++e)

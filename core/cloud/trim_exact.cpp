@@ -9,18 +9,23 @@
 namespace meshoffset {
 namespace {
 
-constexpr double kCloserOfDistance = 1e-9;
+constexpr double kTieOfDistance = 1e-9;
 
 //! The radius for behind_within() at offset distance d: every sheet point lies at d from its
-//! base up to rounding, far below this.
-double closer_than(double d) { return d * (1 - kCloserOfDistance); }
+//! base up to rounding, far below the margin, and the triangles at d count. A point inside the
+//! solid has its nearest triangle's back to it, and that may be its own base's neighbour at
+//! exactly d: a vertex's sphere reaches past the normal cone, and at the bottom of a slot its
+//! points lie inside the solid at d from the vertex and nearer to nothing (cat_01.stl).
+//! Sharp convex edges and vertices have some points behind a neighbour's plane at d too;
+//! those only cost a winding number each.
+double behind_radius(double d) { return d * (1 + kTieOfDistance); }
 
 } // namespace
 
 std::vector<uint8_t> behind_a_closer_wall(const TriangleTree& grid, const std::vector<glm::dvec3>& points, double distance)
 {
     std::vector<uint8_t> behind(points.size(), 0);
-    const double radius = closer_than(distance);
+    const double radius = behind_radius(distance);
     parallel_for(points.size(), [&](size_t b, size_t e) {
         for (size_t i = b; i < e; ++i) behind[i] = grid.behind_within(points[i], radius);
     });
@@ -44,7 +49,7 @@ TrimResult trim_exact(const TriangleTree& grid, const OffsetCloud& cloud, const 
     const double limit = o.distance - o.slack;
     const double deep = std::max(0.0, limit - o.search);
     const double cos_opposed = std::cos(kMinCreaseAngle);
-    const double closer = closer_than(o.distance);
+    const double closer = behind_radius(o.distance);
     parallel_for(n, [&](size_t b, size_t e) {
         for (size_t i = b; i < e; ++i) {
             if (!surely_valid.empty() && surely_valid[i]) {

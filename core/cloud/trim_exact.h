@@ -27,10 +27,11 @@ enum class TrimState : uint8_t { deep = 0, near = 1, valid = 2 };
 struct TrimResult {
     ValidMask valid;                 // 1 = valid
     std::vector<TrimState> state;    // per point
-    //! Valid points behind a triangle closer than d (TriangleTree::behind_within, beyond
-    //! rounding). Only these can lie inside the solid although valid by distance: M between a
-    //! point and its base, within the slack in front of the base (a slit narrower than that cut
-    //! into the solid, an overhang), which no classification of the sheet's face sees.
+    //! Valid points behind a triangle within d (TriangleTree::behind_within, up to rounding).
+    //! Only these can lie inside the solid although valid by distance: M between a point and
+    //! its base, within the slack in front of the base (a slit narrower than that cut into the
+    //! solid, an overhang), which no classification of the sheet's face sees, or a sphere point
+    //! past its vertex's normal cone at the end of a slot.
     std::vector<uint8_t> closer;
     size_t valid_count = 0, near_count = 0, skipped = 0; // skipped: known valid beforehand
 };

@@ -9,6 +9,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "check/crossing_pairs.h"
 #include "error.h"
 #include "geom/fast_winding.h"
 #include "geom/winding.h"
@@ -212,6 +213,35 @@ size_t split_t_junctions(Mesh& m)
     return splits;
 }
 
+//! The winding number just behind and in front of each face's centroid: per face, 1 where
+//! both are clear (near an integer) and the one behind is outside; \p unclear (if given) gets
+//! the area of each face where either is not clear, 0 elsewhere.
+std::vector<uint8_t> probe_sides(const Mesh& m, std::vector<double>* unclear)
+{
+    const FastWinding winding(m);
+    std::vector<uint8_t> fin(m.triangles.size(), 0);
+    if (unclear) unclear->assign(m.triangles.size(), 0);
+    parallel_for(m.triangles.size(), [&](size_t b, size_t e) {
+        for (size_t f = b; f < e; ++f) {
+            const auto& t = m.triangles[f];
+            const glm::dvec3 a = m.positions[t[0]], bb = m.positions[t[1]], c = m.positions[t[2]];
+            const glm::dvec3 n = glm::cross(bb - a, c - a);
+            const double len = glm::length(n);
+            if (!(len > 0)) continue;
+            const double h = kProbeOfEdge * std::max({glm::length(bb - a), glm::length(c - bb), glm::length(a - c)});
+            const glm::dvec3 centre = (a + bb + c) / 3.0, step = (h / len) * n;
+            auto off = [](double w) { return std::abs(w - std::round(w)); };
+            const double behind = winding(centre - step), in_front = winding(centre + step);
+            if (off(behind) > kClearWinding || off(in_front) > kClearWinding) {
+                if (unclear) (*unclear)[f] = 0.5 * len;
+            } else {
+                fin[f] = behind < 0.5;
+            }
+        }
+    }, 64);
+    return fin;
+}
+
 } // namespace
 
 RepairResult repair_input(const Mesh& input, const RepairOptions& o)
@@ -306,21 +336,9 @@ RepairResult repair_input(const Mesh& input, const RepairOptions& o)
 
     // Is there an inside? On both sides of a face of a solid the winding number is near an
     // integer (k + 1 behind, k in front); on an open sheet it is near +-1/2.
-    const FastWinding winding(m);
-    std::vector<double> unclear(m.triangles.size(), 0);
+    std::vector<double> unclear;
+    std::vector<uint8_t> fin = probe_sides(m, &unclear);
     double area = 0;
-    parallel_for(m.triangles.size(), [&](size_t b, size_t e) {
-        for (size_t f = b; f < e; ++f) {
-            const auto& t = m.triangles[f];
-            const glm::dvec3 a = m.positions[t[0]], bb = m.positions[t[1]], c = m.positions[t[2]];
-            const glm::dvec3 n = glm::cross(bb - a, c - a);
-            const double len = glm::length(n);
-            const double h = kProbeOfEdge * std::max({glm::length(bb - a), glm::length(c - bb), glm::length(a - c)});
-            const glm::dvec3 centre = (a + bb + c) / 3.0, step = (h / len) * n;
-            auto off = [](double w) { return std::abs(w - std::round(w)); };
-            if (off(winding(centre - step)) > kClearWinding || off(winding(centre + step)) > kClearWinding) unclear[f] = 0.5 * len;
-        }
-    }, 64);
     for (size_t f = 0; f < m.triangles.size(); ++f) {
         const auto& t = m.triangles[f];
         area += 0.5 * glm::length(glm::cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]]));
@@ -330,6 +348,22 @@ RepairResult repair_input(const Mesh& input, const RepairOptions& o)
     if (r.ambiguous_area <= kMaxAmbiguousArea) {
         r.t_junctions_split = split_t_junctions(m);
         r.holes_filled = fill_holes(m);
+        // A face with the outside behind it bounds no part of the solid from its front: a fin
+        // or flap with the outside on both sides, or a face of an inverted sliver (winding -1
+        // in front, 0 behind: cat_01.stl's seams) that the solid's boundary runs along on its
+        // back. It is offset on both sides, as thicken offsets a sheet: a reversed copy sharing
+        // its vertices leaves the winding number as it was, and its edges get full cylinders
+        // (four faces, or a fold); the trim's winding number keeps what is outside. Doubled
+        // after the cracks are closed: a doubled face's open edge is no crack any more.
+        if (std::find(fin.begin(), fin.end(), 1) != fin.end()) {
+            if (r.t_junctions_split || r.holes_filled) fin = probe_sides(m, nullptr);
+            // A face that another crosses may be such a face over part of it only, away from
+            // its centroid (a fold's two walls cross along the fold).
+            for (const auto& [i, j] : crossing_pairs(m)) fin[i] = fin[j] = 1;
+            const size_t nf = m.triangles.size();
+            for (size_t f = 0; f < nf; ++f)
+                if (fin[f]) m.triangles.push_back({m.triangles[f][0], m.triangles[f][2], m.triangles[f][1]}), ++r.fins_doubled;
+        }
     }
     return r;
 }
@@ -345,6 +379,7 @@ std::vector<std::string> RepairResult::warnings() const
     say(duplicates_dropped, "duplicate faces dropped");
     say(faces_flipped, "faces flipped to agree with their neighbours");
     say(components_flipped, "inverted components turned outward");
+    say(fins_doubled, "faces with the outside behind them (fins, inverted slivers): offset on both sides");
     say(nonmanifold_edges, "non-manifold edges: full cylinders there, trimmed by the winding number");
     say(nonmanifold_vertices, "non-manifold vertices: full spheres there, trimmed by the winding number");
     if (boundary_edges)

@@ -28,6 +28,7 @@ struct RepairResult {
     size_t components_flipped = 0;  // components turned outward (inverted, not a cavity)
     size_t t_junctions_split = 0;   // faces split at another face's boundary vertex on their edge
     size_t holes_filled = 0;        // loops of boundary edges closed by a fan
+    size_t fins_doubled = 0;        // faces with the outside behind them, given a reversed copy
     // What was found and is read generously (boundary edges: before the fans closed them).
     size_t boundary_edges = 0, nonmanifold_edges = 0, nonmanifold_vertices = 0, components = 0;
     double ambiguous_area = 0;      // fraction of the area where the winding number is not

@@ -71,7 +71,11 @@ Solid::Solid(const Mesh& mesh, const MeshTopology& topo, const SolidOptions& o)
         if (ed.face_count != 2) edge_[e] = OnBoundary::unsure;
         for (uint32_t k = 0; k < 2 && k < ed.face_count; ++k) edge_[e] = worst(edge_[e], face_[ed.faces[k]]);
     }
+    // A whole sphere reaches into the solid wherever its vertex is: ask each point.
     vertex_.assign(mesh.positions.size(), OnBoundary::yes);
+    const std::vector<uint8_t> generous = generous_vertices(mesh, topo);
+    for (size_t v = 0; v < generous.size(); ++v)
+        if (generous[v]) vertex_[v] = OnBoundary::unsure;
     for (uint32_t f = 0; f < nf; ++f)
         for (int k = 0; k < 3; ++k) {
             const uint32_t v = mesh.triangles[f][k];

@@ -74,4 +74,28 @@ MeshTopology build_topology(const Mesh& mesh)
     return topo;
 }
 
+std::vector<uint8_t> generous_vertices(const Mesh& mesh, const MeshTopology& topo)
+{
+    std::vector<uint8_t> full(mesh.positions.size(), 0);
+    for (size_t e = 0; e < topo.edges.size(); ++e)
+        if (topo.edges[e].face_count != 2) full[topo.edges[e].v[0]] = full[topo.edges[e].v[1]] = 1;
+    std::vector<uint32_t> fan, queue;
+    for (uint32_t v = 0; v < mesh.positions.size(); ++v) {
+        const uint32_t b = topo.vertex_offsets[v], e = topo.vertex_offsets[v + 1];
+        if (full[v] || e - b < 2) continue;
+        // Walk the fan from the first face across the two-face edges at v.
+        queue.assign(1, topo.vertex_faces[b]);
+        for (size_t q = 0; q < queue.size(); ++q)
+            for (uint32_t ed : topo.face_edges[queue[q]]) {
+                if (ed == kNone) continue;
+                const auto& edge = topo.edges[ed];
+                if (edge.face_count != 2 || (edge.v[0] != v && edge.v[1] != v)) continue;
+                for (uint32_t g : edge.faces)
+                    if (std::find(queue.begin(), queue.end(), g) == queue.end()) queue.push_back(g);
+            }
+        full[v] = queue.size() < e - b;
+    }
+    return full;
+}
+
 } // namespace meshoffset

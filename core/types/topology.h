@@ -33,4 +33,8 @@ struct MeshTopology {
 //! Build adjacency. Triangles with a repeated index are skipped for edges.
 MeshTopology build_topology(const Mesh& mesh);
 
+//! Vertices whose faces do not form one fan, or that end an edge without exactly two faces:
+//! their neighbourhood is no disk, and they get whole spheres (offset_sheets).
+std::vector<uint8_t> generous_vertices(const Mesh& mesh, const MeshTopology& topo);
+
 } // namespace meshoffset
