@@ -40,8 +40,10 @@ constexpr double kThinHoleOfTolerance = 0.5;
 constexpr double kLastBallOfFirst = 2;
 // Repair: rounds of refinement after a failed check, each halving the spacing of the input
 // faces whose sheets come within d + kRepairReachOfSpacing r of a failure, while the count of
-// failing places at least halves.
+// failing places at least halves, or does not grow while the refinement stays local (the round's
+// sheet points at most kLocalRepairGrowth times the first round's).
 constexpr size_t kRepairRounds = 3;
+constexpr double kLocalRepairGrowth = 1.5;
 constexpr double kRepairShrink = 0.5;
 constexpr double kRepairReachOfSpacing = 1;
 constexpr double kUnlimited = 1e300;
@@ -379,7 +381,7 @@ OffsetResult offset_outward(const Mesh& mesh, const OffsetOptions& o, const Hook
     Refinement refine;
     std::vector<StageStats> stages;
     double seconds = 0;
-    size_t last_failures = SIZE_MAX;
+    size_t last_failures = SIZE_MAX, first_points = 0;
     OffsetResult best;
     const TriangleTree grid(mesh);
     for (size_t round = 0;; ++round) {
@@ -419,7 +421,12 @@ OffsetResult offset_outward(const Mesh& mesh, const OffsetOptions& o, const Hook
         // refinement that does not help is cost (a round costs a whole offset, and more: its
         // refined regions hold 4x points). A round that passed the check but is not watertight
         // would only be made again unchanged.
-        const bool again = o.check && !st.check_passed && round < kRepairRounds && 2 * failures <= last_failures;
+        // A local refinement is cheap enough to go on with while it does not make things worse
+        // (handle.off at 5 %: a funnel's tip needs a quarter of the spacing; its three failures
+        // stay three after the first halving, which adds a fifth to the points).
+        if (round == 0) first_points = st.dense_points;
+        const bool local = double(st.dense_points) <= kLocalRepairGrowth * double(first_points) && failures <= last_failures;
+        const bool again = o.check && !st.check_passed && round < kRepairRounds && (2 * failures <= last_failures || local);
         if (again) refine = refine_at(mesh, grid, cloud, last_check_failures, st, std::move(refine));
         const std::string prefix = round ? "repair " + std::to_string(round) + ": " : "";
         for (auto& s : st.stages) stages.push_back({prefix + s.name, s.seconds, s.points, s.peak_rss_kb});

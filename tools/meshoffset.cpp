@@ -500,7 +500,7 @@ int main(int argc, char** argv)
     info->add_flag("--json", a.json, "print JSON instead of text");
 
     auto* off = app.add_subcommand("offset", "Offset a closed mesh by a distance: outward, or inward when it is negative");
-    off->add_option("IN", a.input, "input mesh: closed, 2-manifold (.stl .obj .ply .off)")->required();
+    off->add_option("IN", a.input, "input mesh bounding a solid (.stl .obj .ply .off); several or overlapping shells, non-manifold places, cracks and flipped faces are repaired, each kind said in one warning line")->required();
     off->add_option("OUT", a.output, "output mesh; the extension picks the format")->required();
     add_offset_options(off, a);
     add_result_options(off, a, "also write a PNG of the result, the smaller body drawn inside the larger");
@@ -516,7 +516,7 @@ int main(int argc, char** argv)
     auto* hollow = app.add_subcommand(
         "hollow", "Hollow a closed part: the outer surface (the input, or its offset by --distance) and an inner wall at "
                   "--wall inside it, facing the cavity, in one closed two-shell mesh");
-    hollow->add_option("IN", a.input, "input mesh: closed, 2-manifold")->required();
+    hollow->add_option("IN", a.input, "input mesh bounding a solid (read as offset reads it)")->required();
     hollow->add_option("OUT", a.output, "output mesh")->required();
     hollow->add_option("-w,--wall", a.wall, "wall thickness, absolute or \"1%\" of the bbox diagonal")->required();
     add_offset_options(hollow, a, false, "offset the outer surface outward by this first (default: the input itself)");
