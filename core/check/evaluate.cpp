@@ -161,8 +161,12 @@ EvalResult evaluate_outward(const Mesh& input, const Mesh& offset, const EvalOpt
                                                       .precision = kReferencePrecision * s, .gather = gather});
     // Only real creases count for the crease error: where distinct sheets meet.
     std::vector<glm::dvec3> crease_ref;
+    // Crease points next to a wall they are behind ask the winding number, as the sheet points
+    // do (a vertex's sphere reaches past its normal cone: at a slot's end its points lie inside
+    // the solid, at d from the vertex; cat_01.stl at 1 %: 20 t of reference inside the solid).
     std::vector<uint8_t> crease_outside(creases.points.size(), 1);
-    keep_outside(solid, creases.points.position, creases.points.sheet, crease_outside);
+    const std::vector<uint8_t> crease_behind = behind_a_closer_wall(in_grid, creases.points.position, d);
+    keep_outside(solid, creases.points.position, creases.points.sheet, crease_outside, &crease_behind);
     for (size_t i = 0; i < creases.points.size(); ++i) {
         const glm::dvec3& p = creases.points.position[i];
         if (crease_outside[i] && meeting_normals(in_grid, p, d + 1e-6 * d).size() >= 2) crease_ref.push_back(p);
