@@ -5,7 +5,13 @@
 #include <cstdio>
 #include <sstream>
 
+#include <glm/geometric.hpp>
+
+#include "check/crossing_pairs.h"
 #include "error.h"
+#include "geom/winding.h"
+#include "input/solid.h"
+#include "types/topology.h"
 #include "input/repair_input.h"
 #include "input/two_sided.h"
 
@@ -42,6 +48,14 @@ void read_as_solid(Mesh& mesh, MeshReport& report, bool strict, std::vector<std:
     report = validate_mesh(mesh);
 }
 
+namespace {
+
+// Beyond this many components, info does not ask which lie inside the others (one exact
+// winding number over the rest of the mesh each).
+constexpr size_t kMaxShellsToNest = 256;
+
+} // namespace
+
 Reading how_read(const Mesh& mesh, const MeshReport& r)
 {
     Reading out;
@@ -54,6 +68,36 @@ Reading how_read(const Mesh& mesh, const MeshReport& r)
         out.verdict = rr.ambiguous_area > kMaxAmbiguousArea ? "no solid (an open sheet: meshoffset thicken)"
                                                             : "the winding number's solid, after the repairs below";
     }
+    if (r.nonfinite_vertices || r.faces == 0) return out;
+    // How the shells meet: crossings and faces lying on faces are read by the winding number
+    // point by point (solid.h), whatever the topology says.
+    double longest = 0;
+    for (const auto& t : mesh.triangles)
+        for (int k = 0; k < 3; ++k) longest = std::max(longest, glm::length(mesh.positions[t[(k + 1) % 3]] - mesh.positions[t[k]]));
+    out.crossing_pairs = crossing_pairs(mesh).size();
+    const auto meeting = crossing_or_stacked_pairs(mesh, kStackedOfLongestEdge * longest);
+    out.stacked_pairs = meeting.size() - out.crossing_pairs;
+    size_t count = 0;
+    const std::vector<uint32_t> component = face_components(mesh, count);
+    if (count > 1 && count <= kMaxShellsToNest) {
+        // Nested: meets no other shell, and the others' winding number at it is at least 1/2.
+        std::vector<uint8_t> meets(count, 0);
+        for (const auto& [i, j] : meeting)
+            if (component[i] != component[j]) meets[component[i]] = meets[component[j]] = 1;
+        std::vector<uint32_t> probe(count, kNone);
+        for (size_t f = 0; f < mesh.triangles.size(); ++f)
+            if (probe[component[f]] == kNone) probe[component[f]] = mesh.triangles[f][0];
+        for (uint32_t c = 0; c < count; ++c) {
+            if (meets[c]) continue;
+            Mesh rest;
+            rest.positions = mesh.positions;
+            for (size_t f = 0; f < mesh.triangles.size(); ++f)
+                if (component[f] != c) rest.triangles.push_back(mesh.triangles[f]);
+            out.shells_inside += std::abs(winding_number(rest, mesh.positions[probe[c]])) >= 0.5;
+        }
+    }
+    if (clean && (out.crossing_pairs || out.stacked_pairs || out.shells_inside))
+        out.verdict = "a closed 2-manifold whose shells cross, touch or nest: the winding number's solid, their union";
     return out;
 }
 

@@ -36,6 +36,10 @@ struct Reading {
     std::string verdict;              // "a clean closed 2-manifold", "the winding number's solid, ...", "no solid ..."
     std::vector<std::string> repairs; // what it would repair
     double ambiguous_area = 0;        // fraction of the area where the winding number is near 1/2
+    size_t crossing_pairs = 0;        // pairs of faces that cross (self-intersections)
+    size_t stacked_pairs = 0;         // pairs of faces lying one on the other (shells face to face)
+    size_t shells_inside = 0;         // components inside the rest's solid (nested shells, facing
+                                      // out: inside the union; facing in: cavities)
 };
 Reading how_read(const Mesh& mesh, const MeshReport& report);
 

@@ -12,6 +12,7 @@
 
 #include "error.h"
 #include "check/evaluate.h"
+#include "operations.h"
 #include "pipeline.h"
 #include "input/repair_input.h"
 #include "shapes.h"
@@ -288,4 +289,27 @@ TEST(RealWorld, AFoldedOverLoopIsOffsetOnBothSides)
     EXPECT_GT(rr.fins_doubled, 0u);
     const Offset o = offset_defective(folded, truth, d);
     expect_closed_within_t(o);
+}
+
+TEST(RealWorld, InfoSaysHowShellsMeet)
+{
+    // Each of these is closed and 2-manifold shell by shell, and none is a clean part: info
+    // says how the shells cross, lie on each other or nest.
+    const Mesh overlapping = joined(shapes::cube(), shapes::box({0.5, 0.25, 0.3}, {1.5, 1.25, 1.3}));
+    const Mesh stacked = joined(shapes::box({0, 0, 0}, {1, 1, 0.5}), shapes::box({0.25, 0.25, 0.5}, {0.75, 0.75, 1}));
+    const Mesh nested = joined(shapes::cube(), shapes::box({0.3, 0.3, 0.3}, {0.6, 0.6, 0.6}));
+    const Reading a = how_read(overlapping, validate_mesh(overlapping));
+    EXPECT_GT(a.crossing_pairs, 0u);
+    EXPECT_EQ(a.shells_inside, 0u);
+    const Reading b = how_read(stacked, validate_mesh(stacked));
+    EXPECT_EQ(b.crossing_pairs, 0u);
+    EXPECT_GT(b.stacked_pairs, 0u);
+    const Reading c = how_read(nested, validate_mesh(nested));
+    EXPECT_EQ(c.crossing_pairs + c.stacked_pairs, 0u);
+    EXPECT_EQ(c.shells_inside, 1u);
+    for (const Reading* r : {&a, &b, &c}) EXPECT_EQ(r->verdict.find("clean"), std::string::npos) << r->verdict;
+    const Mesh cube = shapes::cube();
+    const Reading d = how_read(cube, validate_mesh(cube));
+    EXPECT_EQ(d.crossing_pairs + d.stacked_pairs + d.shells_inside, 0u);
+    EXPECT_EQ(d.verdict, "a clean closed 2-manifold");
 }

@@ -195,13 +195,16 @@ int run_info(const Args& a)
         auto j = nlohmann::ordered_json::parse(report_json(in.report));
         j.update(nlohmann::ordered_json{{"welded_vertices", in.welded_vertices}, {"dropped_faces", in.dropped_faces},
                                         {"flipped", in.flipped}, {"read_as", verdict}, {"ambiguous_area", ambiguous},
-                                        {"repairs", reading}});
+                                        {"repairs", reading}, {"crossing_pairs", how.crossing_pairs},
+                                        {"stacked_pairs", how.stacked_pairs}, {"shells_inside", how.shells_inside}});
         std::printf("%s\n", j.dump().c_str());
     } else {
         std::printf("file:                  %s\n%s", a.input.c_str(), format_report(in.report).c_str());
         if (in.welded_vertices) std::printf("welded vertices:       %zu\n", in.welded_vertices);
         if (in.dropped_faces) std::printf("dropped faces:         %zu (collapsed after welding)\n", in.dropped_faces);
         if (in.flipped) std::printf("orientation:           was inverted; reported after flipping outward\n");
+        std::printf("crossing face pairs:   %zu\nfaces lying on faces:  %zu pairs\nshells inside others:  %zu\n", how.crossing_pairs,
+                    how.stacked_pairs, how.shells_inside);
         if (!verdict.empty()) std::printf("read as:               %s\n", verdict.c_str());
         for (const std::string& line : reading) std::printf("  %s\n", line.c_str());
     }

@@ -9,6 +9,7 @@
 #include "check/crossing_pairs.h"
 #include "geom/triangle_samples.h"
 #include "geom/winding.h"
+#include "types/topology.h"
 #include "parallel.h"
 
 namespace meshoffset {
@@ -21,31 +22,6 @@ constexpr size_t kInsideProbes = 3;
 constexpr double kCloseOfTolerance = 0.75;
 constexpr int kCloseGrid = 6;
 
-uint32_t find(std::vector<uint32_t>& parent, uint32_t x)
-{
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-}
-
-//! Vertex-connected components: id per triangle, ids 0..n-1 in order of first triangle.
-std::vector<uint32_t> components_of(const Mesh& m, size_t& count)
-{
-    std::vector<uint32_t> parent(m.positions.size());
-    std::iota(parent.begin(), parent.end(), 0u);
-    for (const auto& t : m.triangles)
-        for (int k = 1; k < 3; ++k) {
-            const uint32_t a = find(parent, t[0]), b = find(parent, t[k]);
-            if (a != b) parent[std::max(a, b)] = std::min(a, b);
-        }
-    std::vector<uint32_t> id(m.positions.size(), kNone), of(m.triangles.size());
-    count = 0;
-    for (size_t f = 0; f < m.triangles.size(); ++f) {
-        const uint32_t root = find(parent, m.triangles[f][0]);
-        if (id[root] == kNone) id[root] = uint32_t(count++);
-        of[f] = id[root];
-    }
-    return of;
-}
 
 } // namespace
 
@@ -110,7 +86,7 @@ CheckResult check_offset(const Mesh& input, const TriangleTree& grid, const Mesh
 
     // Inside the solid: a component whose points all keep their distance to M near d never
     // crosses M, so it lies wholly inside or wholly outside; a few of its vertices decide.
-    r.component_of = components_of(m, r.components);
+    r.component_of = face_components(m, r.components);
     std::vector<std::vector<uint32_t>> probes(r.components);
     for (size_t f = 0; f < nt; ++f) {
         auto& p = probes[r.component_of[f]];

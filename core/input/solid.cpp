@@ -59,7 +59,7 @@ Solid::Solid(const Mesh& mesh, const MeshTopology& topo, const SolidOptions& o)
     double longest = 0;
     for (const auto& t : mesh.triangles)
         for (int k = 0; k < 3; ++k) longest = std::max(longest, glm::length(mesh.positions[t[(k + 1) % 3]] - mesh.positions[t[k]]));
-    for (const auto& [i, j] : crossing_or_stacked_pairs(mesh, kProbeOfEdge * longest)) face_[i] = face_[j] = OnBoundary::unsure;
+    for (const auto& [i, j] : crossing_or_stacked_pairs(mesh, kStackedOfLongestEdge * longest)) face_[i] = face_[j] = OnBoundary::unsure;
     for (OnBoundary s : face_) faces_off += s == OnBoundary::no, faces_crossed += s == OnBoundary::unsure;
 
     // An edge's cylinder and a vertex's sphere are sure only where every face around is on the

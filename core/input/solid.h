@@ -22,6 +22,10 @@
 
 namespace meshoffset {
 
+//! Faces within this fraction of the mesh's longest edge of one another's plane, their shadows
+//! overlapping, lie on each other (geom/intersect faces_stacked): the probe distance.
+inline constexpr double kStackedOfLongestEdge = 1e-4;
+
 enum class OnBoundary : uint8_t {
     yes = 0,     // its sheet points that are valid by distance are outside S
     no = 1,      // S lies in front of it: inside S, or a wall between two parts of S

@@ -3,6 +3,7 @@
 #include "parallel.h"
 
 #include <algorithm>
+#include <numeric>
 
 namespace meshoffset {
 
@@ -96,6 +97,35 @@ std::vector<uint8_t> generous_vertices(const Mesh& mesh, const MeshTopology& top
         full[v] = queue.size() < e - b;
     }
     return full;
+}
+
+namespace {
+
+uint32_t find(std::vector<uint32_t>& parent, uint32_t x)
+{
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+}
+
+} // namespace
+
+std::vector<uint32_t> face_components(const Mesh& m, size_t& count)
+{
+    std::vector<uint32_t> parent(m.positions.size());
+    std::iota(parent.begin(), parent.end(), 0u);
+    for (const auto& t : m.triangles)
+        for (int k = 1; k < 3; ++k) {
+            const uint32_t a = find(parent, t[0]), b = find(parent, t[k]);
+            if (a != b) parent[std::max(a, b)] = std::min(a, b);
+        }
+    std::vector<uint32_t> id(m.positions.size(), kNone), of(m.triangles.size());
+    count = 0;
+    for (size_t f = 0; f < m.triangles.size(); ++f) {
+        const uint32_t root = find(parent, m.triangles[f][0]);
+        if (id[root] == kNone) id[root] = uint32_t(count++);
+        of[f] = id[root];
+    }
+    return of;
 }
 
 } // namespace meshoffset

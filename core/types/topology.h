@@ -37,4 +37,7 @@ MeshTopology build_topology(const Mesh& mesh);
 //! their neighbourhood is no disk, and they get whole spheres (offset_sheets).
 std::vector<uint8_t> generous_vertices(const Mesh& mesh, const MeshTopology& topo);
 
+//! Vertex-connected components: an id per triangle, 0..count-1 in order of first triangle.
+std::vector<uint32_t> face_components(const Mesh& mesh, size_t& count);
+
 } // namespace meshoffset
