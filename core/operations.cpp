@@ -5,10 +5,8 @@
 #include <cstdio>
 #include <sstream>
 
-#include <glm/geometric.hpp>
-
-#include "check/crossing_pairs.h"
 #include "error.h"
+#include "geom/intersect.h"
 #include "geom/winding.h"
 #include "input/solid.h"
 #include "types/topology.h"
@@ -71,11 +69,8 @@ Reading how_read(const Mesh& mesh, const MeshReport& r)
     if (r.nonfinite_vertices || r.faces == 0) return out;
     // How the shells meet: crossings and faces lying on faces are read by the winding number
     // point by point (solid.h), whatever the topology says.
-    double longest = 0;
-    for (const auto& t : mesh.triangles)
-        for (int k = 0; k < 3; ++k) longest = std::max(longest, glm::length(mesh.positions[t[(k + 1) % 3]] - mesh.positions[t[k]]));
-    out.crossing_pairs = crossing_pairs(mesh).size();
-    const auto meeting = crossing_or_stacked_pairs(mesh, kStackedOfLongestEdge * longest);
+    const auto meeting = meeting_pairs(mesh);
+    for (const auto& [i, j] : meeting) out.crossing_pairs += faces_cross(mesh.positions, mesh.triangles[i], mesh.triangles[j]);
     out.stacked_pairs = meeting.size() - out.crossing_pairs;
     size_t count = 0;
     const std::vector<uint32_t> component = face_components(mesh, count);

@@ -37,8 +37,8 @@ struct OffsetStats {
     size_t crease_seeds = 0, crease_bisections = 0; // invalid points searched from; segments bisected
     size_t dropped_opposed = 0, prefilter_valid = 0;
     // The solid (solid.h): input faces off its boundary, faces crossed by others, and points
-    // valid by distance that lie inside it; closer_points: valid points behind a triangle closer
-    // than d, each asked by the winding number (TrimResult::closer).
+    // valid by distance that lie inside it; closer_points: valid points behind a triangle within
+    // d, each asked by the winding number (TrimResult::closer).
     size_t solid_faces_off = 0, solid_faces_crossed = 0, inside_points = 0, closer_points = 0;
     std::string prefilter; // what ran, or why none did
     size_t triangles = 0, failed_edges = 0, holes_patched = 0, largest_hole = 0, patch_splits = 0, vertices_split = 0, components = 0;

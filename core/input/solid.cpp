@@ -31,6 +31,14 @@ OnBoundary worst(OnBoundary a, OnBoundary b)
 
 } // namespace
 
+std::vector<std::pair<uint32_t, uint32_t>> meeting_pairs(const Mesh& mesh)
+{
+    double longest = 0;
+    for (const auto& t : mesh.triangles)
+        for (int k = 0; k < 3; ++k) longest = std::max(longest, glm::length(mesh.positions[t[(k + 1) % 3]] - mesh.positions[t[k]]));
+    return crossing_or_stacked_pairs(mesh, kProbeOfEdge * longest);
+}
+
 Solid::Solid(const Mesh& mesh, const MeshTopology& topo, const SolidOptions& o)
     : winding_(mesh), complement_(o.complement)
 {
@@ -54,12 +62,8 @@ Solid::Solid(const Mesh& mesh, const MeshTopology& topo, const SolidOptions& o)
             face_[f] = inside(centre + step) ? OnBoundary::no : OnBoundary::yes;
         }
     }, 64);
-    // A face crossed by another, or lying on another (two parts stacked face to face), may
-    // have the solid in front of one part and the outside in front of the rest.
-    double longest = 0;
-    for (const auto& t : mesh.triangles)
-        for (int k = 0; k < 3; ++k) longest = std::max(longest, glm::length(mesh.positions[t[(k + 1) % 3]] - mesh.positions[t[k]]));
-    for (const auto& [i, j] : crossing_or_stacked_pairs(mesh, kStackedOfLongestEdge * longest)) face_[i] = face_[j] = OnBoundary::unsure;
+    // A face crossed by another, or lying on another (two parts stacked face to face).
+    for (const auto& [i, j] : meeting_pairs(mesh)) face_[i] = face_[j] = OnBoundary::unsure;
     for (OnBoundary s : face_) faces_off += s == OnBoundary::no, faces_crossed += s == OnBoundary::unsure;
 
     // An edge's cylinder and a vertex's sphere are sure only where every face around is on the

@@ -13,6 +13,7 @@
 // touch such faces or faces in the solid, need a winding number at each point.
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "geom/fast_winding.h"
@@ -22,9 +23,10 @@
 
 namespace meshoffset {
 
-//! Faces within this fraction of the mesh's longest edge of one another's plane, their shadows
-//! overlapping, lie on each other (geom/intersect faces_stacked): the probe distance.
-inline constexpr double kStackedOfLongestEdge = 1e-4;
+//! Pairs of faces that cross, or lie on each other (geom/intersect faces_stacked) within the
+//! probe distance of the mesh's longest edge: where a face may have the solid in front of one
+//! part and the outside in front of the rest. Sorted.
+std::vector<std::pair<uint32_t, uint32_t>> meeting_pairs(const Mesh& mesh);
 
 enum class OnBoundary : uint8_t {
     yes = 0,     // its sheet points that are valid by distance are outside S

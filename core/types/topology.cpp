@@ -80,7 +80,7 @@ std::vector<uint8_t> generous_vertices(const Mesh& mesh, const MeshTopology& top
     std::vector<uint8_t> full(mesh.positions.size(), 0);
     for (size_t e = 0; e < topo.edges.size(); ++e)
         if (topo.edges[e].face_count != 2) full[topo.edges[e].v[0]] = full[topo.edges[e].v[1]] = 1;
-    std::vector<uint32_t> fan, queue;
+    std::vector<uint32_t> queue;
     for (uint32_t v = 0; v < mesh.positions.size(); ++v) {
         const uint32_t b = topo.vertex_offsets[v], e = topo.vertex_offsets[v + 1];
         if (full[v] || e - b < 2) continue;
