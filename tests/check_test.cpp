@@ -2,10 +2,12 @@
 // and the check finding defects planted in a good offset.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
 #include <random>
+#include <set>
 
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
@@ -13,6 +15,7 @@
 #include "check/check_offset.h"
 #include "check/crossing_pairs.h"
 #include "check/evaluate.h"
+#include "geom/point_triangle.h"
 #include "geom/predicates.h"
 #include "geom/fast_winding.h"
 #include "geom/winding.h"
@@ -279,6 +282,46 @@ TEST(CheckOffset, FindsCrossingTrianglesAShellInsideAndAMissingRegion)
         EXPECT_GT(r.reference_deviation, t);
         EXPECT_FALSE(r.passed(t));
     }
+}
+
+TEST(CheckOffset, TheReferenceSideAgreesWithEveryTriangle)
+{
+    // A dent in the top face, 1.6 t deep at its centre and 0 at its rim: the reference points
+    // over it are as far from the mesh as their depth, through t and beyond. The check's cells
+    // must find the same points farther than t, and the same largest distance, as a plain
+    // distance to every triangle.
+    const CubeOffset c;
+    const double t = c.options.tolerance;
+    Mesh m = c.offset.mesh;
+    for (auto& p : m.positions) {
+        const double r = glm::length(glm::dvec3(p.x - 0.5, p.y - 0.5, 0));
+        if (std::abs(p.z - 1.1) < 1e-6 && r < 0.3) p.z -= 1.6 * t * (1 - r / 0.3);
+    }
+    const CheckResult r = c.check(m);
+    size_t far = 0;
+    double worst = 0;
+    std::set<std::array<double, 3>> failed;
+    for (const auto& p : r.failures) failed.insert({p.x, p.y, p.z});
+    std::vector<uint32_t> top; // every triangle that may come within t of a point asked
+    for (uint32_t f = 0; f < m.triangles.size(); ++f) {
+        const glm::dvec3 p = m.positions[m.triangles[f][0]];
+        if (p.z > 1.0 && std::abs(p.x - 0.5) < 0.4 && std::abs(p.y - 0.5) < 0.4) top.push_back(f);
+    }
+    size_t found = 0;
+    for (const auto& p : c.cloud.reference) {
+        if (p.z < 1.09 || std::abs(p.x - 0.5) > 0.32 || std::abs(p.y - 0.5) > 0.32) continue;
+        double d2 = INFINITY;
+        for (uint32_t f : top) {
+            const auto& tri = m.triangles[f];
+            d2 = std::min(d2, closest_point_on_triangle(p, m.positions[tri[0]], m.positions[tri[1]], m.positions[tri[2]]).distance2);
+        }
+        const double dist = std::sqrt(d2);
+        if (dist > t) ++far, worst = std::max(worst, dist);
+        found += failed.count({p.x, p.y, p.z});
+    }
+    EXPECT_GT(far, 20u);
+    EXPECT_EQ(found, far) << far;
+    EXPECT_NEAR(r.reference_deviation, worst, 1e-12);
 }
 
 } // namespace

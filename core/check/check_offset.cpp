@@ -9,6 +9,7 @@
 #include "check/crossing_pairs.h"
 #include "geom/triangle_samples.h"
 #include "geom/winding.h"
+#include "index/point_grid.h"
 #include "types/topology.h"
 #include "parallel.h"
 
@@ -22,17 +23,12 @@ constexpr size_t kInsideProbes = 3;
 constexpr double kCloseOfTolerance = 0.75;
 constexpr int kCloseGrid = 6;
 
-
-} // namespace
-
-CheckResult check_offset(const Mesh& input, const TriangleTree& grid, const Mesh& m, const CheckOptions& o)
+//! Output side: |dist(p, M) - d| at the test points of every triangle; the largest and the
+//! failures into r.
+void output_side(const TriangleTree& grid, const Mesh& m, double d, double t, CheckResult& r)
 {
-    CheckResult r;
-    const double d = o.distance, t = o.tolerance;
-
-    // Output side: test points of every triangle. Each vertex once; each edge midpoint once
-    // from the triangle that runs the edge from its lower index (both do where a mesh is
-    // inconsistent, which only repeats work).
+    // Each vertex once; each edge midpoint once from the triangle that runs the edge from its
+    // lower index (both do where a mesh is inconsistent, which only repeats work).
     const size_t nv = m.positions.size(), nt = m.triangles.size();
     auto deviation = [&](const glm::dvec3& p) {
         double d2 = grid.distance2_within(p, d + 2 * t);
@@ -83,12 +79,15 @@ CheckResult check_offset(const Mesh& input, const TriangleTree& grid, const Mesh
         if (dev[i] > r.output_deviation) r.output_deviation = dev[i], r.output_where = at[i];
         if (dev[i] > t) r.failures.push_back(at[i]);
     }
+}
 
-    // Inside the solid: a component whose points all keep their distance to M near d never
-    // crosses M, so it lies wholly inside or wholly outside; a few of its vertices decide.
+//! Inside the solid: a component whose points all keep their distance to M near d never
+//! crosses M, so it lies wholly inside or wholly outside; a few of its vertices decide.
+void inside_side(const Mesh& input, const Mesh& m, bool complement, CheckResult& r)
+{
     r.component_of = face_components(m, r.components);
     std::vector<std::vector<uint32_t>> probes(r.components);
-    for (size_t f = 0; f < nt; ++f) {
+    for (size_t f = 0; f < m.triangles.size(); ++f) {
         auto& p = probes[r.component_of[f]];
         if (p.size() < kInsideProbes) p.push_back(m.triangles[f][(p.size() % 3)]);
     }
@@ -98,42 +97,121 @@ CheckResult check_offset(const Mesh& input, const TriangleTree& grid, const Mesh
             size_t votes = 0;
             for (uint32_t v : probes[c]) {
                 const double w = winding_number(input, m.positions[v]);
-                votes += o.complement ? w > -0.5 : w >= 0.5;
+                votes += complement ? w > -0.5 : w >= 0.5;
             }
             inside[c] = votes * 2 > probes[c].size();
         }
     }, 1);
     for (uint32_t c = 0; c < r.components; ++c)
         if (inside[c]) r.inside_components.push_back(c);
+}
+
+//! The reference points farther than t from every triangle, by index: cell by cell, the points
+//! of a cell against the triangles that come within t of it (\p bins, grown by t), the one
+//! the point before found first.
+std::vector<uint32_t> far_points(const Mesh& m, const TriangleBins& bins, const PointGrid& points, double t)
+{
+    const size_t nt = m.triangles.size();
+    std::vector<glm::dvec3> lo(nt), hi(nt);
+    parallel_for(nt, [&](size_t b, size_t e) {
+        for (size_t f = b; f < e; ++f) {
+            const auto& tri = m.triangles[f];
+            const glm::dvec3 a = m.positions[tri[0]], bb = m.positions[tri[1]], c = m.positions[tri[2]];
+            lo[f] = glm::min(a, glm::min(bb, c)) - t, hi[f] = glm::max(a, glm::max(bb, c)) + t;
+        }
+    });
+    const double t2 = t * t;
+    std::vector<uint8_t> near(points.size(), 0);
+    parallel_for(bins.cells(), [&](size_t b, size_t e) {
+        for (size_t r = b; r < e; ++r) {
+            const auto [first, last] = points.cell_slots(bins.entries[bins.runs[r]].first);
+            size_t hit = bins.runs[r];
+            for (uint32_t k = first; k < last; ++k) {
+                const glm::dvec3& p = points.position(k);
+                auto within_t = [&](size_t at) {
+                    const uint32_t f = uint32_t(bins.entries[at].second);
+                    if (p.x < lo[f].x || p.y < lo[f].y || p.z < lo[f].z || p.x > hi[f].x || p.y > hi[f].y || p.z > hi[f].z)
+                        return false;
+                    const auto& tri = m.triangles[f];
+                    return closest_point_on_triangle(p, m.positions[tri[0]], m.positions[tri[1]], m.positions[tri[2]]).distance2 < t2;
+                };
+                if (within_t(hit)) {
+                    near[k] = 1;
+                    continue;
+                }
+                for (size_t at = bins.runs[r]; at < bins.runs[r + 1]; ++at)
+                    if (at != hit && within_t(at)) {
+                        near[k] = 1, hit = at;
+                        break;
+                    }
+            }
+        }
+    }, 16);
+    std::vector<uint32_t> far;
+    for (size_t k = 0; k < near.size(); ++k)
+        if (!near[k]) far.push_back(points.index(k));
+    std::sort(far.begin(), far.end());
+    return far;
+}
+
+
+} // namespace
+
+CheckResult check_offset(const Mesh& input, const TriangleTree& grid, const Mesh& m, const CheckOptions& o)
+{
+    CheckResult r;
+    const double d = o.distance, t = o.tolerance;
+    const size_t nt = m.triangles.size();
+    const std::vector<glm::dvec3> none;
+    const auto& ref = o.reference ? *o.reference : none;
+
+    // The sides are independent: each runs beside the others (their serial parts, binning
+    // the points and components, would idle a core otherwise). Each writes its own results.
+    CheckResult out, in;
+    std::vector<uint32_t> far;
+    std::vector<std::pair<uint32_t, uint32_t>> pairs;
+    parallel_invoke(
+        [&] { output_side(grid, m, d, t, out); }, [&] { inside_side(input, m, o.complement, in); },
+        [&] {
+            // One binning of the triangles for the reference side and the crossing pairs.
+            const TriangleBins bins = bin_triangles(m, t);
+            parallel_invoke([&] { pairs = crossing_pairs(m, &bins); },
+                            [&] {
+                                if (ref.empty() || nt == 0) return;
+                                const PointGrid points(ref, bins.cell);
+                                far = far_points(m, bins, points, t);
+                            });
+        });
+    r.output_deviation = out.output_deviation, r.output_where = out.output_where;
+    r.failures = std::move(out.failures);
+    r.components = in.components, r.component_of = std::move(in.component_of);
+    r.inside_components = std::move(in.inside_components);
 
     // Reference side: every point of the true offset within t of the mesh.
-    if (o.reference && !o.reference->empty() && nt == 0) {
+    if (!ref.empty() && nt == 0) {
         // Nothing where the offset is: every reference point is missing.
-        r.reference_deviation = 4 * d, r.reference_where = o.reference->front();
-        r.failures.insert(r.failures.end(), o.reference->begin(), o.reference->end());
-    } else if (o.reference && !o.reference->empty()) {
+        r.reference_deviation = 4 * d, r.reference_where = ref.front();
+        r.failures.insert(r.failures.end(), ref.begin(), ref.end());
+    } else if (!far.empty()) {
+        // How far, where a point is not within t, and whether the offset solid comes back
+        // within t in front of it (a slit or tube thinner than t, which may be closed).
         const TriangleTree out_grid(m);
-        const auto& ref = *o.reference;
-        std::vector<double> gap(ref.size(), 0);
-        parallel_for(ref.size(), [&](size_t b, size_t e) {
-            for (size_t i = b; i < e; ++i) {
-                // Within t is all that is asked (one triangle found ends the search); how far
-                // only where it is not.
-                if (out_grid.any_closer(ref[i], t)) continue;
-                if (o.reference_normal && grid.any_closer(ref[i] + t * (*o.reference_normal)[i], d)) continue;
+        std::vector<double> gap(far.size(), 0);
+        parallel_for(far.size(), [&](size_t b, size_t e) {
+            for (size_t k = b; k < e; ++k) {
+                const glm::dvec3& p = ref[far[k]];
+                if (o.reference_normal && grid.any_closer(p + t * (*o.reference_normal)[far[k]], d)) continue;
                 double d2 = INFINITY;
-                for (double reach = 4 * t; !std::isfinite(d2) && reach < 4 * d; reach *= 4)
-                    d2 = out_grid.distance2_within(ref[i], reach);
-                gap[i] = std::isfinite(d2) ? std::sqrt(d2) : 4 * d;
+                for (double reach = 4 * t; !std::isfinite(d2) && reach < 4 * d; reach *= 4) d2 = out_grid.distance2_within(p, reach);
+                gap[k] = std::isfinite(d2) ? std::sqrt(d2) : 4 * d;
             }
-        });
-        for (size_t i = 0; i < ref.size(); ++i) {
-            if (gap[i] > r.reference_deviation) r.reference_deviation = gap[i], r.reference_where = ref[i];
-            if (gap[i] > t) r.failures.push_back(ref[i]);
+        }, 16);
+        for (size_t k = 0; k < far.size(); ++k) {
+            if (gap[k] > r.reference_deviation) r.reference_deviation = gap[k], r.reference_where = ref[far[k]];
+            if (gap[k] > t) r.failures.push_back(ref[far[k]]);
         }
     }
 
-    const auto pairs = crossing_pairs(m);
     r.crossing_pairs = pairs.size();
     for (const auto& [i, j] : pairs)
         for (uint32_t f : {i, j}) {

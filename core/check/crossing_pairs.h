@@ -10,10 +10,23 @@
 
 namespace meshoffset {
 
+//! Triangles binned into cubic cells (PointGrid's cells: PointGrid::cell_key of
+//! floor(p / cell)): every cell that a triangle's box, grown by a margin, touches.
+struct TriangleBins {
+    double cell = 0;
+    double margin = 0;
+    std::vector<std::pair<uint64_t, uint64_t>> entries; // (cell key, triangle), sorted
+    std::vector<size_t> runs; // where each cell's run starts in entries; entries.size() last
+    size_t cells() const { return runs.empty() ? 0 : runs.size() - 1; }
+};
+//! Cells of about two mean edges, so that a cell holds a handful of triangles.
+TriangleBins bin_triangles(const Mesh& mesh, double margin);
+
 //! Pairs (i < j) of triangles whose interiors cross: an edge of one passes through the interior
 //! of the other. Triangles sharing an edge are never a pair; triangles sharing one vertex are a
 //! pair when an edge opposite the shared vertex passes through the other. Sorted.
-std::vector<std::pair<uint32_t, uint32_t>> crossing_pairs(const Mesh& mesh);
+//! \param bins bin_triangles(mesh, any margin), or null to bin here
+std::vector<std::pair<uint32_t, uint32_t>> crossing_pairs(const Mesh& mesh, const TriangleBins* bins = nullptr);
 
 //! Pairs (i < j) that cross (crossing_pairs()) or lie one on the other within \p gap
 //! (faces_stacked()). Sorted.

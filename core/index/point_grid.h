@@ -23,7 +23,7 @@ public:
         // scatter in index order (so a run lists its points by index, whatever the hashing).
         const size_t n = points.size();
         std::vector<uint64_t> keys(n);
-        for (size_t i = 0; i < n; ++i) keys[i] = key(cell_of(points[i]));
+        for (size_t i = 0; i < n; ++i) keys[i] = cell_key(cell_of(points[i]));
         size_t cap = 16, used = 0;
         slots_.assign(cap, Slot{});
         mask_ = cap - 1;
@@ -61,13 +61,38 @@ public:
         for (int z = lo.z; z <= hi.z; ++z)
             for (int y = lo.y; y <= hi.y; ++y)
                 for (int x = lo.x; x <= hi.x; ++x) {
-                    const Slot* s = find(key({x, y, z}));
+                    const Slot* s = find(cell_key({x, y, z}));
                     if (!s) continue;
                     for (uint32_t k = s->begin; k < s->end; ++k) {
                         const glm::dvec3 v = pos_[k] - q;
                         if (glm::dot(v, v) <= r2) f(index_[k]);
                     }
                 }
+    }
+
+    //! Points are kept grouped by cell, in slots 0 .. size() - 1; index(slot) is the point's own.
+    size_t size() const { return pos_.size(); }
+    uint32_t index(size_t slot) const { return index_[slot]; }
+    const glm::dvec3& position(size_t slot) const { return pos_[slot]; }
+    //! The slots [begin, end) of the points in the cell with key \p k (empty when none is).
+    std::pair<uint32_t, uint32_t> cell_slots(uint64_t k) const
+    {
+        const Slot* s = find(k);
+        return s ? std::make_pair(s->begin, s->end) : std::make_pair(0u, 0u);
+    }
+    //! The cell of \p p for cells of edge \p cell (the origin at 0); its key, 21 bits an axis
+    //! (cells 2^21 apart share one: a query only ever reads too much, never too little).
+    static glm::ivec3 cell_of(const glm::dvec3& p, double cell)
+    {
+        // Clamped: far out (a part a million diagonals from the origin) cells merge, which
+        // only makes a query read more.
+        auto axis = [cell](double v) { return int(std::clamp(std::floor(v / cell), -1e9, 1e9)); };
+        return {axis(p.x), axis(p.y), axis(p.z)};
+    }
+    static uint64_t cell_key(const glm::ivec3& c)
+    {
+        return (uint64_t(uint32_t(c.x) & 0x1fffff) << 42) | (uint64_t(uint32_t(c.y) & 0x1fffff) << 21) |
+               uint64_t(uint32_t(c.z) & 0x1fffff);
     }
 
     //! Distance to the nearest point, or \p reach when none is within it. Balls of doubling
@@ -80,7 +105,7 @@ public:
             for (int z = lo.z; z <= hi.z; ++z)
                 for (int y = lo.y; y <= hi.y; ++y)
                     for (int x = lo.x; x <= hi.x; ++x)
-                        if (const Slot* s = find(key({x, y, z})))
+                        if (const Slot* s = find(cell_key({x, y, z})))
                             for (uint32_t k = s->begin; k < s->end; ++k) {
                                 const glm::dvec3 v = pos_[k] - q;
                                 best2 = std::min(best2, glm::dot(v, v));
@@ -96,11 +121,6 @@ private:
         uint32_t begin = 0, end = 0; // run in pos_ / index_
     };
 
-    static uint64_t key(const glm::ivec3& c)
-    {
-        return (uint64_t(uint32_t(c.x) & 0x1fffff) << 42) | (uint64_t(uint32_t(c.y) & 0x1fffff) << 21) |
-               uint64_t(uint32_t(c.z) & 0x1fffff);
-    }
     size_t hash(uint64_t k) const { return size_t((k * 0x9E3779B97F4A7C15ull) >> 20) & mask_; }
     //! The slot holding key k, or the empty one where it would go.
     size_t probe(uint64_t k) const
@@ -114,10 +134,7 @@ private:
         const Slot& s = slots_[probe(k)];
         return s.key == k ? &s : nullptr;
     }
-    glm::ivec3 cell_of(const glm::dvec3& p) const
-    {
-        return {int(std::floor(p.x / cell_)), int(std::floor(p.y / cell_)), int(std::floor(p.z / cell_))};
-    }
+    glm::ivec3 cell_of(const glm::dvec3& p) const { return cell_of(p, cell_); }
 
     double cell_;
     std::vector<Slot> slots_;
