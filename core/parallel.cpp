@@ -3,7 +3,6 @@
 #include <tbb/blocked_range.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_invoke.h>
 #include <tbb/parallel_sort.h>
 
 #include "error.h"
@@ -18,13 +17,6 @@ void parallel_for(size_t n, const std::function<void(size_t, size_t)>& body, siz
     }
     tbb::parallel_for(tbb::blocked_range<size_t>(0, n, grain),
                       [&](const tbb::blocked_range<size_t>& r) { body(r.begin(), r.end()); });
-}
-
-void parallel_invoke(const std::function<void()>& a, const std::function<void()>& b) { tbb::parallel_invoke(a, b); }
-
-void parallel_invoke(const std::function<void()>& a, const std::function<void()>& b, const std::function<void()>& c)
-{
-    tbb::parallel_invoke(a, b, c);
 }
 
 void parallel_sort_pairs(std::vector<std::pair<uint64_t, uint64_t>>& v) { tbb::parallel_sort(v.begin(), v.end()); }

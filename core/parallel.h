@@ -15,10 +15,6 @@ namespace meshoffset {
 //! Runs body(begin, end) over disjoint chunks covering [0, n); sequential below \p grain.
 void parallel_for(size_t n, const std::function<void(size_t, size_t)>& body, size_t grain = 256);
 
-//! Runs the given functions, possibly at once; returns when all have.
-void parallel_invoke(const std::function<void()>& a, const std::function<void()>& b);
-void parallel_invoke(const std::function<void()>& a, const std::function<void()>& b, const std::function<void()>& c);
-
 //! Sorts 16-byte records by their first 8 bytes then the next 8 (keys must be unique, so the
 //! order is fully determined whatever the thread count).
 void parallel_sort_pairs(std::vector<std::pair<uint64_t, uint64_t>>& v);

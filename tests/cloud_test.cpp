@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <numbers>
 
 #include <glm/geometric.hpp>
@@ -50,6 +51,44 @@ TEST(TriangleTree, AgreesWithBruteForce)
         if (exact <= 0.1) EXPECT_NEAR(std::sqrt(d2), exact, 1e-12);
         else EXPECT_TRUE(std::isinf(d2));
         EXPECT_EQ(grid.any_closer(p, 0.1), exact < 0.1);
+    }
+}
+
+TEST(TriangleTree, AgreesWithBruteForceOnSliversAmongSpecks)
+{
+    // Area splits put long slivers high in the tree and specks deep: every query must still
+    // see every triangle within its radius.
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(-1, 1);
+    Mesh m;
+    for (int i = 0; i < 1500; ++i) {
+        const glm::dvec3 a(u(rng), u(rng), u(rng));
+        const double size = i % 3 == 0 ? 1.5 : i % 3 == 1 ? 0.05 : 1e-3;
+        const glm::dvec3 b = a + size * glm::dvec3(u(rng), u(rng), u(rng));
+        const glm::dvec3 c = i % 3 == 0 ? a + 0.01 * glm::dvec3(u(rng), u(rng), u(rng)) : a + size * glm::dvec3(u(rng), u(rng), u(rng));
+        const uint32_t k = uint32_t(m.positions.size());
+        m.positions.insert(m.positions.end(), {a, b, c});
+        m.triangles.push_back({k, k + 1, k + 2});
+    }
+    const TriangleTree tree(m);
+    for (int i = 0; i < 300; ++i) {
+        const glm::dvec3 p(u(rng), u(rng), u(rng));
+        const double radius = 0.02 + 0.1 * (i % 5);
+        std::vector<uint32_t> within, seen;
+        double exact = INFINITY;
+        for (uint32_t f = 0; f < m.triangles.size(); ++f) {
+            const auto& t = m.triangles[f];
+            const double d2 = closest_point_on_triangle(p, m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]).distance2;
+            exact = std::min(exact, d2);
+            if (d2 <= radius * radius) within.push_back(f);
+        }
+        tree.for_each_within(p, radius, [&](uint32_t f, const ClosestPoint&) { seen.push_back(f); });
+        std::sort(seen.begin(), seen.end());
+        EXPECT_EQ(seen, within);
+        const double d2 = tree.distance2_within(p, radius);
+        if (exact <= radius * radius) EXPECT_EQ(d2, exact);
+        else EXPECT_TRUE(std::isinf(d2));
+        EXPECT_EQ(tree.any_closer(p, radius), exact < radius * radius);
     }
 }
 

@@ -19,8 +19,12 @@ namespace {
 // A component is judged by the winding number at this many of its vertices; they must agree.
 constexpr size_t kInsideProbes = 3;
 // A triangle with a test point off by more than this fraction of t is sampled again on a
-// barycentric grid of this many steps a side.
-constexpr double kCloseOfTolerance = 0.75;
+// barycentric grid of this many steps a side. Where the deviation over a triangle is a
+// quadratic that vanishes at its corners (a chord of a smooth sheet), its largest value is at
+// most 16/15 of the largest at the edge midpoints and centroid (an isosceles triangle with its
+// circumcentre inside, in the limit; definite quadratics map to this case affinely, indefinite
+// ones peak on an edge); the most measured is 1.09 (cheburashka at 2 %, by a crease).
+constexpr double kCloseOfTolerance = 0.85;
 constexpr int kCloseGrid = 6;
 
 //! Output side: |dist(p, M) - d| at the test points of every triangle; the largest and the
@@ -165,27 +169,13 @@ CheckResult check_offset(const Mesh& input, const TriangleTree& grid, const Mesh
     const std::vector<glm::dvec3> none;
     const auto& ref = o.reference ? *o.reference : none;
 
-    // The sides are independent: each runs beside the others (their serial parts, binning
-    // the points and components, would idle a core otherwise). Each writes its own results.
-    CheckResult out, in;
+    output_side(grid, m, d, t, r);
+    inside_side(input, m, o.complement, r);
+    // One binning of the triangles for the reference side and the crossing pairs.
+    const TriangleBins bins = bin_triangles(m, t);
+    const auto pairs = crossing_pairs(m, &bins);
     std::vector<uint32_t> far;
-    std::vector<std::pair<uint32_t, uint32_t>> pairs;
-    parallel_invoke(
-        [&] { output_side(grid, m, d, t, out); }, [&] { inside_side(input, m, o.complement, in); },
-        [&] {
-            // One binning of the triangles for the reference side and the crossing pairs.
-            const TriangleBins bins = bin_triangles(m, t);
-            parallel_invoke([&] { pairs = crossing_pairs(m, &bins); },
-                            [&] {
-                                if (ref.empty() || nt == 0) return;
-                                const PointGrid points(ref, bins.cell);
-                                far = far_points(m, bins, points, t);
-                            });
-        });
-    r.output_deviation = out.output_deviation, r.output_where = out.output_where;
-    r.failures = std::move(out.failures);
-    r.components = in.components, r.component_of = std::move(in.component_of);
-    r.inside_components = std::move(in.inside_components);
+    if (!ref.empty() && nt > 0) far = far_points(m, bins, PointGrid(ref, bins.cell), t);
 
     // Reference side: every point of the true offset within t of the mesh.
     if (!ref.empty() && nt == 0) {

@@ -25,12 +25,16 @@ std::vector<std::pair<uint32_t, uint32_t>> box_pairs(const Mesh& m, const Triang
     const size_t nt = m.triangles.size();
     if (nt < 2) return {};
     std::vector<glm::dvec3> lo(nt), hi(nt);
-    for (size_t i = 0; i < nt; ++i) {
-        const auto& t = m.triangles[i];
-        const glm::dvec3 a = m.positions[t[0]], b = m.positions[t[1]], c = m.positions[t[2]];
-        lo[i] = glm::min(a, glm::min(b, c)) - grow;
-        hi[i] = glm::max(a, glm::max(b, c)) + grow;
-    }
+    std::vector<glm::ivec3> lo_cell(nt);
+    parallel_for(nt, [&](size_t b, size_t e) {
+        for (size_t i = b; i < e; ++i) {
+            const auto& t = m.triangles[i];
+            const glm::dvec3 p = m.positions[t[0]], q = m.positions[t[1]], r = m.positions[t[2]];
+            lo[i] = glm::min(p, glm::min(q, r)) - grow;
+            hi[i] = glm::max(p, glm::max(q, r)) + grow;
+            lo_cell[i] = PointGrid::cell_of(lo[i], bins.cell);
+        }
+    });
     const auto& entries = bins.entries;
     const auto& runs = bins.runs;
     std::vector<std::vector<std::pair<uint32_t, uint32_t>>> found(bins.cells());
@@ -43,8 +47,8 @@ std::vector<std::pair<uint32_t, uint32_t>> box_pairs(const Mesh& m, const Triang
                     const glm::dvec3 olo = glm::max(lo[i], lo[j]), ohi = glm::min(hi[i], hi[j]);
                     if (olo.x > ohi.x || olo.y > ohi.y || olo.z > ohi.z) continue;
                     // A pair whose boxes share several cells is tested in the cell of the low
-                    // corner of their overlap only.
-                    if (PointGrid::cell_key(PointGrid::cell_of(olo, bins.cell)) != key) continue;
+                    // corner of their overlap only (cells grow with the coordinates).
+                    if (PointGrid::cell_key(glm::max(lo_cell[i], lo_cell[j])) != key) continue;
                     if (test(i, j)) found[r].push_back({std::min(i, j), std::max(i, j)});
                 }
         }

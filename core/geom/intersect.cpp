@@ -43,10 +43,10 @@ bool faces_cross(const std::vector<glm::dvec3>& positions, const std::array<uint
     for (int a = 0; a < 3; ++a)
         for (int b = 0; b < 3; ++b)
             if (t[a] == u[b]) ++shared, ti = a, ui = b;
+    if (shared > 1) return false;
     const std::array<glm::dvec3, 3> T = {positions[t[0]], positions[t[1]], positions[t[2]]};
     const std::array<glm::dvec3, 3> U = {positions[u[0]], positions[u[1]], positions[u[2]]};
     if (shared == 0) return triangles_cross(T, U);
-    if (shared > 1) return false;
     // Edges at the shared vertex meet the other triangle's plane only there; the crossing, if
     // any, leaves through an opposite edge.
     return segment_crosses_triangle(T[(ti + 1) % 3], T[(ti + 2) % 3], U[0], U[1], U[2]) ||

@@ -13,8 +13,18 @@ namespace {
 
 // Triangles per leaf: fewer makes a deeper tree, more tests triangles a box test would skip.
 constexpr uint32_t kLeaf = 4;
-// Median splits halve every range, so the depth stays below log2(2^32 / kLeaf) + 1.
-constexpr int kMaxDepth = 40;
+// Splits by surface area (a box is reached about as often as its area) down to this depth,
+// median splits below it, which halve every range: the depth stays below kSahDepth +
+// log2(2^32 / kLeaf) + 1.
+constexpr int kSahDepth = 24;
+constexpr int kMaxDepth = kSahDepth + 32;
+constexpr int kBins = 16;
+
+double half_area(const glm::dvec3& lo, const glm::dvec3& hi)
+{
+    const glm::dvec3 e = glm::max(hi - lo, glm::dvec3(0));
+    return e.x * e.y + e.y * e.z + e.z * e.x;
+}
 
 double box_distance2(const glm::dvec3& p, const glm::dvec3& lo, const glm::dvec3& hi)
 {
@@ -42,8 +52,9 @@ TriangleTree::TriangleTree(const Mesh& mesh) : mesh_(mesh)
     nodes_.push_back({});
     struct Task {
         uint32_t node, b, e;
+        int depth;
     };
-    std::vector<Task> tasks{{0, 0, uint32_t(nt)}};
+    std::vector<Task> tasks{{0, 0, uint32_t(nt), 0}};
     while (!tasks.empty()) {
         const Task k = tasks.back();
         tasks.pop_back();
@@ -60,20 +71,77 @@ TriangleTree::TriangleTree(const Mesh& mesh) : mesh_(mesh)
             continue;
         }
         const glm::dvec3 ext = chi - clo;
-        const int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : ext.y >= ext.z ? 1 : 2;
-        const uint32_t m = k.b + (k.e - k.b) / 2;
-        std::nth_element(order_.begin() + k.b, order_.begin() + m, order_.begin() + k.e, [&](uint32_t s, uint32_t t) {
-            return mid[s][axis] < mid[t][axis] || (mid[s][axis] == mid[t][axis] && s < t);
-        });
+        uint32_t m = 0;
+        if (k.depth < kSahDepth) {
+            // Binned by centroid on each axis; the split of least area-weighted count.
+            double best = std::numeric_limits<double>::infinity();
+            int best_axis = -1, best_bin = 0;
+            for (int a = 0; a < 3; ++a) {
+                if (!(ext[a] > 0)) continue;
+                uint32_t count[kBins] = {};
+                glm::dvec3 bl[kBins], bh[kBins];
+                for (int i = 0; i < kBins; ++i) bl[i] = glm::dvec3(std::numeric_limits<double>::infinity()), bh[i] = -bl[i];
+                const double scale = kBins / ext[a];
+                for (uint32_t i = k.b; i < k.e; ++i) {
+                    const uint32_t t = order_[i];
+                    const int bin = std::min(kBins - 1, int((mid[t][a] - clo[a]) * scale));
+                    ++count[bin], bl[bin] = glm::min(bl[bin], lo[t]), bh[bin] = glm::max(bh[bin], hi[t]);
+                }
+                double right_cost[kBins] = {};
+                glm::dvec3 rl = bl[kBins - 1], rh = bh[kBins - 1];
+                uint32_t rn = 0;
+                for (int i = kBins - 1; i > 0; --i) {
+                    rl = glm::min(rl, bl[i]), rh = glm::max(rh, bh[i]), rn += count[i];
+                    right_cost[i] = rn ? rn * half_area(rl, rh) : 0;
+                }
+                glm::dvec3 ll = bl[0], lh = bh[0];
+                uint32_t ln = 0;
+                for (int i = 0; i + 1 < kBins; ++i) {
+                    ll = glm::min(ll, bl[i]), lh = glm::max(lh, bh[i]), ln += count[i];
+                    if (ln == 0 || ln == k.e - k.b) continue;
+                    const double cost = ln * half_area(ll, lh) + right_cost[i + 1];
+                    if (cost < best) best = cost, best_axis = a, best_bin = i;
+                }
+            }
+            if (best_axis >= 0) {
+                const int a = best_axis;
+                const double scale = kBins / ext[a];
+                m = uint32_t(std::partition(order_.begin() + k.b, order_.begin() + k.e, [&](uint32_t t) {
+                        return std::min(kBins - 1, int((mid[t][a] - clo[a]) * scale)) <= best_bin;
+                    }) - order_.begin());
+            }
+        }
+        if (m <= k.b || m >= k.e) {
+            const int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : ext.y >= ext.z ? 1 : 2;
+            m = k.b + (k.e - k.b) / 2;
+            std::nth_element(order_.begin() + k.b, order_.begin() + m, order_.begin() + k.e, [&](uint32_t s, uint32_t t) {
+                return mid[s][axis] < mid[t][axis] || (mid[s][axis] == mid[t][axis] && s < t);
+            });
+        }
         const uint32_t left = uint32_t(nodes_.size());
         nodes_.push_back({}), nodes_.push_back({});
         nodes_[k.node].first = left;
-        tasks.push_back({left, k.b, m});
-        tasks.push_back({left + 1, m, k.e});
+        tasks.push_back({left, k.b, m, k.depth + 1});
+        tasks.push_back({left + 1, m, k.e, k.depth + 1});
     }
     corners_.resize(3 * nt);
-    for (size_t i = 0; i < nt; ++i)
+    planes_.resize(nt);
+    for (size_t i = 0; i < nt; ++i) {
         for (int j = 0; j < 3; ++j) corners_[3 * i + j] = mesh.positions[mesh.triangles[order_[i]][j]];
+        const glm::dvec3 e1 = corners_[3 * i + 1] - corners_[3 * i], e2 = corners_[3 * i + 2] - corners_[3 * i];
+        const glm::dvec3 n = glm::cross(e1, e2);
+        const double len = glm::length(n), l1 = glm::length(e1), l2 = glm::length(e2);
+        // The computed normal's direction is off by about 1e-16 / sin(angle at the corner): the
+        // triangle lies within 1e-16 L / sin of its plane. Below a sine of 1e-4 the plane is
+        // not trusted (a zero normal passes every triangle on); above it, a slack of 1e-11 L
+        // covers that and the rounding of the plane distance.
+        if (len > 1e-4 * l1 * l2 && std::isfinite(len)) {
+            const glm::dvec3 unit = n / len;
+            planes_[i] = {unit, glm::dot(unit, corners_[3 * i]), 1e-11 * std::max({l1, l2, glm::length(e2 - e1)})};
+        } else {
+            planes_[i] = {glm::dvec3(0), 0, 0};
+        }
+    }
 }
 
 template <class F> bool TriangleTree::visit(const glm::dvec3& p, double& r2, F&& f) const
@@ -93,6 +161,8 @@ template <class F> bool TriangleTree::visit(const glm::dvec3& p, double& r2, F&&
         const Node& n = nodes_[at.node];
         if (n.count) {
             for (uint32_t k = n.first; k < n.first + n.count; ++k) {
+                const double h = std::abs(glm::dot(planes_[k].normal, p) - planes_[k].offset) - planes_[k].slack;
+                if (h > 0 && h * h > r2) continue;
                 const ClosestPoint cp = closest_point_on_triangle(p, corners_[3 * k], corners_[3 * k + 1], corners_[3 * k + 2]);
                 if (f(order_[k], cp)) return true;
             }

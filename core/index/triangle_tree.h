@@ -59,6 +59,15 @@ private:
     std::vector<Node> nodes_;
     std::vector<uint32_t> order_;     // triangle ids, leaf by leaf
     std::vector<glm::dvec3> corners_; // three per slot of order_, copied for locality
+    //! Per slot: the unit normal, the plane's offset along it and how far the triangle may
+    //! stray from that plane by rounding (all zero for a degenerate triangle). The distance
+    //! to the plane bounds the distance to the triangle from below: a triangle whose plane is
+    //! out of reach is passed over without its closest point.
+    struct Plane {
+        glm::dvec3 normal;
+        double offset, slack;
+    };
+    std::vector<Plane> planes_;
 };
 
 } // namespace meshoffset
