@@ -47,6 +47,9 @@ constexpr double kLocalRepairGrowth = 1.5;
 constexpr double kRepairShrink = 0.5;
 constexpr double kRepairReachOfSpacing = 1;
 constexpr double kUnlimited = 1e300;
+// Times crossing triangles are taken out and their hole patched again (the first with no
+// neighbours, then with one ring more each time).
+constexpr int kUnfoldTries = 2;
 
 size_t peak_rss_kb()
 {
@@ -101,7 +104,7 @@ std::string OffsetStats::json() const
         {"check_deviation_of_tolerance", tolerance > 0 ? check_deviation / tolerance : 0.0},
         {"check_output_deviation", check_output_deviation}, {"check_reference_deviation", check_reference_deviation},
         {"check_where", {check_where[0], check_where[1], check_where[2]}}, {"crossing_pairs", crossing_pairs},
-        {"inside_shells_dropped", inside_shells_dropped}, {"repair_rounds", repair_rounds}, {"kept_round", kept_round},
+        {"inside_shells_dropped", inside_shells_dropped}, {"repatched_faces", repatched_faces}, {"repair_rounds", repair_rounds}, {"kept_round", kept_round},
         {"reference_points", reference_points}, {"seconds", seconds}, {"stages", nlohmann::ordered_json::array()}};
     for (const auto& st : stages)
         j["stages"].push_back({{"name", st.name}, {"seconds", st.seconds}, {"points", st.points}, {"peak_rss_kb", st.peak_rss_kb}});
@@ -268,32 +271,20 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
 
 namespace {
 
-//! Interior ball pivoting and hole patching of one cloud (the cloud's stats carried on).
-OffsetResult triangulate(CloudResult& cloud, const TriangleTree& grid, const Hooks& hooks)
+//! How far a point is off the offset, |dist(p, M) - d|: ball pivoting's larger balls and hole
+//! patching's choice of fill are checked against it.
+std::function<double(const glm::dvec3&)> off_offset_of(const TriangleTree& grid, double d)
 {
-    OffsetResult res;
-    res.stats = std::move(cloud.stats);
-    OffsetStats& st = res.stats;
-    StageTimer timer(st, hooks.progress);
-
-    timer.begin("interior ball pivoting");
-    // How far a point is off the offset, |dist(p, M) - d|: ball pivoting's larger balls and
-    // hole patching's choice of fill are checked against it.
-    auto off_offset = [&](const glm::dvec3& p) {
-        const double d2 = grid.distance2_within(p, 2 * st.distance);
-        return std::isfinite(d2) ? std::abs(std::sqrt(d2) - st.distance) : st.distance;
+    return [&grid, d](const glm::dvec3& p) {
+        const double d2 = grid.distance2_within(p, 2 * d);
+        return std::isfinite(d2) ? std::abs(std::sqrt(d2) - d) : d;
     };
-    // Later passes grow the ball to twice its radius, not to 0.75 d: the large balls made big,
-    // badly placed triangles and left twisted holes (double torus: 1 crossing pair and a 20-edge
-    // hole before, none and 8 edges after); what they miss, hole patching closes better.
-    const BallPivotResult bpa = ball_pivot_interior(
-        cloud.cloud, {.radius = st.ball_radius, .max_radius = std::min(kMaxBallOfDistance * st.distance, kLastBallOfFirst * st.ball_radius), .passes = 3,
-                      .deviation = off_offset, .max_deviation = st.tolerance});
-    st.failed_edges = bpa.failed_edges;
-    timer.end(bpa.mesh.num_triangles(), std::to_string(bpa.mesh.num_triangles()) + " triangles, " +
-                                            std::to_string(bpa.failed_edges) + " failed edges");
+}
 
-    timer.begin("hole patching");
+//! Hole patching of a mesh of the offset, and what it leaves into the stats.
+PatchResult close_holes(const Mesh& mesh, const TriangleTree& grid, OffsetStats& st)
+{
+    const auto off_offset = off_offset_of(grid, st.distance);
     // A loop longer than the limit is still closed where its patch stays within t/2 of it: a
     // strip of the offset narrower than that between two crease lines (a slot a hair wider
     // than 2d), which no ball of radius rho can span with its slivers.
@@ -308,7 +299,7 @@ OffsetResult triangulate(CloudResult& cloud, const TriangleTree& grid, const Hoo
         });
         return best2 > 0 && best2 < 1e300 ? best + st.distance * (p - best) / std::sqrt(best2) : p;
     };
-    PatchResult closed = patch_holes(bpa.mesh, {.thin = kThinHoleOfTolerance * st.tolerance, .deviation = off_offset,
+    PatchResult closed = patch_holes(mesh, {.thin = kThinHoleOfTolerance * st.tolerance, .deviation = off_offset,
                                                 .project = onto_offset, .max_deviation = st.tolerance});
     st.holes_patched = closed.holes_patched, st.largest_hole = closed.largest_patched;
     st.vertices_split = closed.vertices_split, st.patch_splits = closed.refined;
@@ -317,8 +308,33 @@ OffsetResult triangulate(CloudResult& cloud, const TriangleTree& grid, const Hoo
     st.triangles = closed.mesh.num_triangles();
     st.boundary_edges = rep.boundary_edges, st.nonmanifold_edges = rep.nonmanifold_edges;
     st.nonmanifold_vertices = rep.nonmanifold_vertices, st.components = rep.components;
+    return closed;
+}
+
+//! Interior ball pivoting and hole patching of one cloud (the cloud's stats carried on).
+OffsetResult triangulate(CloudResult& cloud, const TriangleTree& grid, const Hooks& hooks)
+{
+    OffsetResult res;
+    res.stats = std::move(cloud.stats);
+    OffsetStats& st = res.stats;
+    StageTimer timer(st, hooks.progress);
+
+    timer.begin("interior ball pivoting");
+    const auto off_offset = off_offset_of(grid, st.distance);
+    // Later passes grow the ball to twice its radius, not to 0.75 d: the large balls made big,
+    // badly placed triangles and left twisted holes (double torus: 1 crossing pair and a 20-edge
+    // hole before, none and 8 edges after); what they miss, hole patching closes better.
+    const BallPivotResult bpa = ball_pivot_interior(
+        cloud.cloud, {.radius = st.ball_radius, .max_radius = std::min(kMaxBallOfDistance * st.distance, kLastBallOfFirst * st.ball_radius), .passes = 3,
+                      .deviation = off_offset, .max_deviation = st.tolerance});
+    st.failed_edges = bpa.failed_edges;
+    timer.end(bpa.mesh.num_triangles(), std::to_string(bpa.mesh.num_triangles()) + " triangles, " +
+                                            std::to_string(bpa.failed_edges) + " failed edges");
+
+    timer.begin("hole patching");
+    PatchResult closed = close_holes(bpa.mesh, grid, st);
     timer.end(st.triangles, std::to_string(closed.holes_patched) + " holes patched, " +
-                                std::to_string(rep.boundary_edges) + " boundary edges left");
+                                std::to_string(st.boundary_edges) + " boundary edges left");
     res.mesh = std::move(closed.mesh);
     res.cloud = std::move(cloud.cloud);
     return res;
@@ -370,6 +386,26 @@ Refinement refine_at(const Mesh& mesh, const TriangleTree& grid, const CloudResu
     return refine;
 }
 
+//! The mesh without the given triangles and, \p rings times over, those sharing a vertex
+//! with what is taken out (vertices kept, so that a patch can reuse them).
+Mesh without_faces_around(const Mesh& m, const std::vector<uint32_t>& faces, int rings)
+{
+    std::vector<uint8_t> out(m.triangles.size(), 0), at(m.positions.size(), 0);
+    for (uint32_t f : faces) out[f] = 1;
+    for (int ring = 0; ring < rings; ++ring) {
+        for (size_t f = 0; f < m.triangles.size(); ++f)
+            if (out[f])
+                for (uint32_t v : m.triangles[f]) at[v] = 1;
+        for (size_t f = 0; f < m.triangles.size(); ++f)
+            for (uint32_t v : m.triangles[f]) out[f] |= at[v];
+    }
+    Mesh cut;
+    cut.positions = m.positions;
+    for (size_t f = 0; f < m.triangles.size(); ++f)
+        if (!out[f]) cut.triangles.push_back(m.triangles[f]);
+    return cut;
+}
+
 //! The outward offset of the solid bounded by \p mesh (with \p complement: of the complement
 //! of the part that the reversed \p mesh bounds), checked and repaired.
 OffsetResult offset_outward(const Mesh& mesh, const OffsetOptions& o, const Hooks& hooks, bool complement)
@@ -407,6 +443,25 @@ OffsetResult offset_outward(const Mesh& mesh, const OffsetOptions& o, const Hook
                 c = check_offset(mesh, grid, res.mesh, co);
                 const MeshReport rep = validate_mesh(res.mesh);
                 st.triangles = res.mesh.num_triangles(), st.components = rep.components;
+            }
+            // Crossing triangles are mostly slivers folded over one another among the crease
+            // points of a hole's patch (homer at 1 %: four triangles 1e-4 across); sampling
+            // again only moves them. They are taken out, with a ring of their neighbours the
+            // second time, and the hole patched again; kept where the check then finds fewer
+            // crossings and no larger deviation beyond t.
+            for (int rings = 0; rings < kUnfoldTries && c.crossing_pairs > 0; ++rings) {
+                OffsetStats trial = st;
+                const Mesh cut = without_faces_around(res.mesh, c.crossing_faces, rings);
+                PatchResult again = close_holes(cut, grid, trial);
+                if (trial.boundary_edges || trial.nonmanifold_edges) continue;
+                CheckResult c2 = check_offset(mesh, grid, again.mesh, co);
+                if (c2.crossing_pairs >= c.crossing_pairs || !c2.inside_components.empty() ||
+                    c2.deviation() > std::max(c.deviation(), st.tolerance))
+                    continue;
+                st.repatched_faces += res.mesh.num_triangles() - cut.num_triangles();
+                res.mesh = std::move(again.mesh), c = std::move(c2);
+                st.triangles = trial.triangles, st.components = trial.components;
+                st.nonmanifold_vertices = trial.nonmanifold_vertices;
             }
             record_check(c, st.tolerance, st);
             failures = c.failures.size();

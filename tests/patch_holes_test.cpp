@@ -198,3 +198,24 @@ TEST(PatchHoles, ASplitThatWouldCrossTheSurroundingsIsNotMade)
 }
 
 } // namespace
+
+TEST(PatchHoles, AFaceAndItsReverseCancel)
+{
+    // A cube with one face doubled the other way round (twice, in two rotations) and one face
+    // repeated the same way: each reverse takes one face out with it; a plain duplicate stays.
+    Mesh m = shapes::cube();
+    const size_t n = m.triangles.size();
+    const auto f0 = m.triangles[0], f1 = m.triangles[1];
+    m.triangles.push_back({f0[2], f0[1], f0[0]});
+    m.triangles.push_back({f1[1], f1[0], f1[2]});
+    m.triangles.push_back({f1[2], f1[0], f1[1]}); // f1 once more, same way: no reverse left for it
+    EXPECT_EQ(cancel_opposite_faces(m), 2u);
+    ASSERT_EQ(m.triangles.size(), n - 1);
+    // f0 and its reverse are gone; of f1's three copies (two of them one way) one is left.
+    size_t f1_left = 0;
+    for (const auto& t : m.triangles) {
+        EXPECT_NE(t, f0);
+        f1_left += t == f1 || t == std::array<uint32_t, 3>{f1[2], f1[0], f1[1]};
+    }
+    EXPECT_EQ(f1_left, 1u);
+}

@@ -203,6 +203,9 @@ CheckResult check_offset(const Mesh& input, const TriangleTree& grid, const Mesh
     }
 
     r.crossing_pairs = pairs.size();
+    for (const auto& [i, j] : pairs) r.crossing_faces.push_back(i), r.crossing_faces.push_back(j);
+    std::sort(r.crossing_faces.begin(), r.crossing_faces.end());
+    r.crossing_faces.erase(std::unique(r.crossing_faces.begin(), r.crossing_faces.end()), r.crossing_faces.end());
     for (const auto& [i, j] : pairs)
         for (uint32_t f : {i, j}) {
             const auto& tri = m.triangles[f];

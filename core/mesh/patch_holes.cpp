@@ -239,6 +239,42 @@ size_t refine_patches(Mesh& m, size_t first, const PatchOptions& o)
 
 } // namespace
 
+size_t cancel_opposite_faces(Mesh& mesh)
+{
+    // (sorted corners, face, orientation): a face and its reverse sort to the same corners
+    // with opposite parity of the permutation.
+    struct Entry {
+        std::array<uint32_t, 3> key;
+        uint32_t face;
+        bool odd;
+    };
+    std::vector<Entry> entries;
+    entries.reserve(mesh.triangles.size());
+    for (uint32_t f = 0; f < mesh.triangles.size(); ++f) {
+        std::array<uint32_t, 3> k = mesh.triangles[f];
+        bool odd = false;
+        for (int i = 0; i < 2; ++i)
+            for (int j = 0; j < 2 - i; ++j)
+                if (k[j] > k[j + 1]) std::swap(k[j], k[j + 1]), odd = !odd;
+        entries.push_back({k, f, odd});
+    }
+    std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) { return a.key < b.key || (a.key == b.key && a.face < b.face); });
+    std::vector<uint8_t> drop(mesh.triangles.size(), 0);
+    size_t cancelled = 0;
+    for (size_t b = 0, e; b < entries.size(); b = e) {
+        e = b;
+        std::vector<uint32_t> even, odd;
+        for (; e < entries.size() && entries[e].key == entries[b].key; ++e) (entries[e].odd ? odd : even).push_back(entries[e].face);
+        for (size_t i = 0; i < std::min(even.size(), odd.size()); ++i) drop[even[i]] = drop[odd[i]] = 1, ++cancelled;
+    }
+    if (!cancelled) return 0;
+    size_t at = 0;
+    for (size_t f = 0; f < mesh.triangles.size(); ++f)
+        if (!drop[f]) mesh.triangles[at++] = mesh.triangles[f];
+    mesh.triangles.resize(at);
+    return cancelled;
+}
+
 size_t split_pinched_vertices(Mesh& mesh)
 {
     const MeshTopology topo = build_topology(mesh);
@@ -390,6 +426,9 @@ PatchResult patch_holes(const Mesh& mesh, const PatchOptions& o)
         if (!closed || !fill(loop)) ++res.holes_left;
     }
     if (o.deviation && o.project && o.max_deviation > 0) res.refined = refine_patches(res.mesh, mesh.triangles.size(), o);
+    // A loop met from both sides (a sliver's hole and its neighbour's) is filled twice, once
+    // each way: the two cancel.
+    res.cancelled = cancel_opposite_faces(res.mesh);
     res.vertices_split = split_pinched_vertices(res.mesh);
     return res;
 }

@@ -36,11 +36,16 @@ struct PatchResult {
     size_t holes_left = 0;
     size_t vertices_split = 0;  // pinch vertices (two fans meeting at a point) given one copy per fan
     size_t refined = 0;         // edges split to bring straying patch triangles onto the surface
+    size_t cancelled = 0;       // pairs of a face and its reverse taken out (a zero-volume shell)
 };
 
 //! Closes small holes, then splits any vertex whose faces form more than one fan (ball
 //! pivoting's "join" can leave two closed fans meeting at one point) into one vertex per fan.
 PatchResult patch_holes(const Mesh& mesh, const PatchOptions& options = {});
+
+//! Takes out every face together with one that has the same corners the other way round;
+//! returns the number of such pairs.
+size_t cancel_opposite_faces(Mesh& mesh);
 
 //! The vertex split alone; returns the number of copies made.
 size_t split_pinched_vertices(Mesh& mesh);
