@@ -165,6 +165,37 @@ TEST(PatchHoles, RefinesAStrayingFillOntoTheSurface)
     EXPECT_LT(worst(fine.mesh), 2e-3);
 }
 
+TEST(PatchHoles, AFanAroundTheProjectedCentreHugsACurvedHole)
+{
+    // The icosphere hole above, patched without refinement: of the fills, the fan around the
+    // loop's centre moved onto the sphere strays least (4.3e-3 at its centroids: the sag of
+    // triangles that size). With its centre on the loop's plane a flat fill wins, at 0.012.
+    Mesh m = shapes::icosphere(3, 0.5);
+    const glm::dvec3 pole = m.positions[0];
+    std::vector<std::array<uint32_t, 3>> kept;
+    for (const auto& t : m.triangles) {
+        bool near = false;
+        for (uint32_t v : t) near |= glm::length(m.positions[v] - pole) < 0.1;
+        if (!near) kept.push_back(t);
+    }
+    m.triangles = kept;
+    auto off = [](const glm::dvec3& p) { return std::abs(glm::length(p) - 0.5); };
+    auto onto = [](const glm::dvec3& p) { return 0.5 * glm::normalize(p); };
+    const PatchResult r = patch_holes(m, {.deviation = off, .project = onto});
+    ASSERT_EQ(r.holes_patched, 1u);
+    EXPECT_EQ(r.refined, 0u);
+    const MeshReport rep = validate_mesh(r.mesh);
+    EXPECT_EQ(rep.boundary_edges, 0u);
+    EXPECT_EQ(rep.nonmanifold_edges, 0u);
+    double worst = 0;
+    for (size_t i = m.triangles.size(); i < r.mesh.triangles.size(); ++i) {
+        const auto& t = r.mesh.triangles[i];
+        worst = std::max(worst, off((r.mesh.positions[t[0]] + r.mesh.positions[t[1]] + r.mesh.positions[t[2]]) / 3.0));
+    }
+    EXPECT_EQ(r.mesh.triangles.size() - m.triangles.size(), 10u); // the fan: one per loop edge
+    EXPECT_LT(worst, 6e-3);
+}
+
 namespace {
 
 TEST(PatchHoles, ASplitThatWouldCrossTheSurroundingsIsNotMade)

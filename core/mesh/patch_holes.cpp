@@ -362,6 +362,8 @@ PatchResult patch_holes(const Mesh& mesh, const PatchOptions& o)
         glm::dvec3 centre(0);
         for (uint32_t v : loop) centre += res.mesh.positions[v];
         centre /= double(loop.size());
+        // On the surface, not on the loop's chord plane: a fan over a curved hole then hugs it.
+        if (o.project) centre = o.project(centre);
         const auto centre_id = uint32_t(res.mesh.positions.size());
         std::vector<std::array<uint32_t, 3>> fan;
         for (size_t i = 0; i < loop.size(); ++i) fan.push_back({loop[(i + 1) % loop.size()], loop[i], centre_id});
