@@ -121,12 +121,10 @@ TEST(PatchHoles, LeavesAWideLongLoopOpenWhateverTheThinLimit)
     EXPECT_EQ(validate_mesh(r.mesh).boundary_edges, 100u);
 }
 
-TEST(PatchHoles, RefinesAStrayingFillOntoTheSurface)
+//! An icosphere (radius 0.5, edges ~0.07) without the faces around a vertex and its five
+//! neighbours: a hole whose loop has 10 edges.
+static Mesh icosphere_with_hole()
 {
-    // A hole of an icosphere (radius 0.5, edges ~0.07): the faces around a vertex and its five
-    // neighbours, a loop of 10 edges whose flat fill lies more than 2.5e-3 inside the sphere.
-    // With a projection onto the sphere the fill is split until its samples are within 2e-3 of it (the
-    // sphere's own faces stray 1.2e-3); the mesh stays closed and manifold.
     Mesh m = shapes::icosphere(3, 0.5);
     const glm::dvec3 pole = m.positions[0];
     std::vector<std::array<uint32_t, 3>> kept;
@@ -135,8 +133,17 @@ TEST(PatchHoles, RefinesAStrayingFillOntoTheSurface)
         for (uint32_t v : t) near |= glm::length(m.positions[v] - pole) < 0.1;
         if (!near) kept.push_back(t);
     }
-    ASSERT_LT(kept.size(), m.triangles.size());
     m.triangles = kept;
+    return m;
+}
+
+TEST(PatchHoles, RefinesAStrayingFillOntoTheSurface)
+{
+    // A hole of an icosphere (radius 0.5, edges ~0.07): the faces around a vertex and its five
+    // neighbours, a loop of 10 edges whose flat fill lies more than 2.5e-3 inside the sphere.
+    // With a projection onto the sphere the fill is split until its samples are within 2e-3 of it (the
+    // sphere's own faces stray 1.2e-3); the mesh stays closed and manifold.
+    const Mesh m = icosphere_with_hole();
     const size_t loop = validate_mesh(m).boundary_edges;
     ASSERT_EQ(loop, 10u);
     auto off = [](const glm::dvec3& p) { return std::abs(glm::length(p) - 0.5); };
@@ -170,15 +177,7 @@ TEST(PatchHoles, AFanAroundTheProjectedCentreHugsACurvedHole)
     // The icosphere hole above, patched without refinement: of the fills, the fan around the
     // loop's centre moved onto the sphere strays least (4.3e-3 at its centroids: the sag of
     // triangles that size). With its centre on the loop's plane a flat fill wins, at 0.012.
-    Mesh m = shapes::icosphere(3, 0.5);
-    const glm::dvec3 pole = m.positions[0];
-    std::vector<std::array<uint32_t, 3>> kept;
-    for (const auto& t : m.triangles) {
-        bool near = false;
-        for (uint32_t v : t) near |= glm::length(m.positions[v] - pole) < 0.1;
-        if (!near) kept.push_back(t);
-    }
-    m.triangles = kept;
+    const Mesh m = icosphere_with_hole();
     auto off = [](const glm::dvec3& p) { return std::abs(glm::length(p) - 0.5); };
     auto onto = [](const glm::dvec3& p) { return 0.5 * glm::normalize(p); };
     const PatchResult r = patch_holes(m, {.deviation = off, .project = onto});
