@@ -104,7 +104,7 @@ std::string OffsetStats::json() const
         {"check_deviation_of_tolerance", tolerance > 0 ? check_deviation / tolerance : 0.0},
         {"check_output_deviation", check_output_deviation}, {"check_reference_deviation", check_reference_deviation},
         {"check_where", {check_where[0], check_where[1], check_where[2]}}, {"crossing_pairs", crossing_pairs},
-        {"inside_shells_dropped", inside_shells_dropped}, {"repatched_faces", repatched_faces}, {"repair_rounds", repair_rounds}, {"kept_round", kept_round},
+        {"inside_shells_dropped", inside_shells_dropped}, {"repatched_faces", repatched_faces}, {"points_inserted", points_inserted}, {"repair_rounds", repair_rounds}, {"kept_round", kept_round},
         {"reference_points", reference_points}, {"seconds", seconds}, {"stages", nlohmann::ordered_json::array()}};
     for (const auto& st : stages)
         j["stages"].push_back({{"name", st.name}, {"seconds", st.seconds}, {"points", st.points}, {"peak_rss_kb", st.peak_rss_kb}});
@@ -312,10 +312,10 @@ PatchResult close_holes(const Mesh& mesh, const TriangleTree& grid, OffsetStats&
 }
 
 //! Interior ball pivoting and hole patching of one cloud (the cloud's stats carried on).
-OffsetResult triangulate(CloudResult& cloud, const TriangleTree& grid, const Hooks& hooks)
+OffsetResult triangulate(OrientedCloud cloud, OffsetStats stats, const TriangleTree& grid, const Hooks& hooks)
 {
     OffsetResult res;
-    res.stats = std::move(cloud.stats);
+    res.stats = std::move(stats);
     OffsetStats& st = res.stats;
     StageTimer timer(st, hooks.progress);
 
@@ -325,7 +325,7 @@ OffsetResult triangulate(CloudResult& cloud, const TriangleTree& grid, const Hoo
     // badly placed triangles and left twisted holes (double torus: 1 crossing pair and a 20-edge
     // hole before, none and 8 edges after); what they miss, hole patching closes better.
     const BallPivotResult bpa = ball_pivot_interior(
-        cloud.cloud, {.radius = st.ball_radius, .max_radius = std::min(kMaxBallOfDistance * st.distance, kLastBallOfFirst * st.ball_radius), .passes = 3,
+        cloud, {.radius = st.ball_radius, .max_radius = std::min(kMaxBallOfDistance * st.distance, kLastBallOfFirst * st.ball_radius), .passes = 3,
                       .deviation = off_offset, .max_deviation = st.tolerance});
     st.failed_edges = bpa.failed_edges;
     timer.end(bpa.mesh.num_triangles(), std::to_string(bpa.mesh.num_triangles()) + " triangles, " +
@@ -336,7 +336,10 @@ OffsetResult triangulate(CloudResult& cloud, const TriangleTree& grid, const Hoo
     timer.end(st.triangles, std::to_string(closed.holes_patched) + " holes patched, " +
                                 std::to_string(st.boundary_edges) + " boundary edges left");
     res.mesh = std::move(closed.mesh);
-    res.cloud = std::move(cloud.cloud);
+    // Binary STL and PLY store floats: the mesh is rounded to them here, so that the check
+    // judges the coordinates that are written. Far below any tolerance: 6e-8 of them.
+    for (auto& p : res.mesh.positions) p = glm::dvec3(glm::vec3(p));
+    res.cloud = std::move(cloud);
     return res;
 }
 
@@ -422,10 +425,7 @@ OffsetResult offset_outward(const Mesh& mesh, const OffsetOptions& o, const Hook
     const TriangleTree grid(mesh);
     for (size_t round = 0;; ++round) {
         CloudResult cloud = make_offset_cloud(mesh, o, hooks, false, refine, complement);
-        OffsetResult res = triangulate(cloud, grid, hooks);
-        // Binary STL and PLY store floats: the mesh is rounded to them here, so that the check
-        // judges the coordinates that are written. Far below any tolerance: 6e-8 of them.
-        for (auto& p : res.mesh.positions) p = glm::dvec3(glm::vec3(p));
+        OffsetResult res = triangulate(std::move(cloud.cloud), std::move(cloud.stats), grid, hooks);
         OffsetStats& st = res.stats;
         size_t failures = 0;
         std::vector<glm::dvec3> last_check_failures;
@@ -462,6 +462,21 @@ OffsetResult offset_outward(const Mesh& mesh, const OffsetOptions& o, const Hook
                 res.mesh = std::move(again.mesh), c = std::move(c2);
                 st.triangles = trial.triangles, st.components = trial.components;
                 st.nonmanifold_vertices = trial.nonmanifold_vertices;
+            }
+            // Reference points that the mesh misses by more than t lie on the offset, where a
+            // ball bridged past them (a shallow crease between far-apart parts of the part):
+            // they join the cloud and the ball rolls again, once; kept where the check then
+            // finds less.
+            if (!c.passed(st.tolerance) && !c.missed_reference.empty()) {
+                OrientedCloud more = res.cloud;
+                for (uint32_t i : c.missed_reference) more.push(cloud.reference[i], cloud.reference_normal[i], 0, st.spacing);
+                OffsetResult again = triangulate(std::move(more), st, grid, hooks);
+                CheckResult c2 = check_offset(mesh, grid, again.mesh, co);
+                if (c2.inside_components.empty() && again.watertight() && c2.crossing_pairs <= c.crossing_pairs &&
+                    c2.deviation() < c.deviation()) {
+                    again.stats.points_inserted = c.missed_reference.size();
+                    res = std::move(again), c = std::move(c2);
+                }
             }
             record_check(c, st.tolerance, st);
             failures = c.failures.size();

@@ -198,7 +198,7 @@ CheckResult check_offset(const Mesh& input, const TriangleTree& grid, const Mesh
         }, 16);
         for (size_t k = 0; k < far.size(); ++k) {
             if (gap[k] > r.reference_deviation) r.reference_deviation = gap[k], r.reference_where = ref[far[k]];
-            if (gap[k] > t) r.failures.push_back(ref[far[k]]);
+            if (gap[k] > t) r.failures.push_back(ref[far[k]]), r.missed_reference.push_back(far[k]);
         }
     }
 
