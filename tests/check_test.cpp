@@ -321,6 +321,7 @@ TEST(CheckOffset, TheReferenceSideAgreesWithEveryTriangle)
     }
     EXPECT_GT(far, 20u);
     EXPECT_EQ(found, far) << far;
+    EXPECT_EQ(r.missed_reference.size(), far); // only points over the dent are missed
     EXPECT_NEAR(r.reference_deviation, worst, 1e-12);
 }
 
