@@ -470,7 +470,8 @@ OffsetResult offset_outward(const Mesh& mesh, const OffsetOptions& o, const Hook
             if (!c.passed(st.tolerance) && !c.missed_reference.empty()) {
                 OrientedCloud more = res.cloud;
                 for (uint32_t i : c.missed_reference) more.push(cloud.reference[i], cloud.reference_normal[i], 0, st.spacing);
-                OffsetResult again = triangulate(std::move(more), st, grid, hooks);
+                // Quietly: its seconds count in the check's line, which is open.
+                OffsetResult again = triangulate(std::move(more), st, grid, Hooks{.prefilter = hooks.prefilter});
                 CheckResult c2 = check_offset(mesh, grid, again.mesh, co);
                 if (c2.inside_components.empty() && again.watertight() && c2.crossing_pairs <= c.crossing_pairs &&
                     c2.deviation() < c.deviation()) {
