@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 
 #include <glm/geometric.hpp>
 
 #include "check/crossing_pairs.h"
+#include "error.h"
 #include "geom/triangle_samples.h"
 #include "geom/winding.h"
 #include "index/point_grid.h"
@@ -115,15 +115,8 @@ void inside_side(const Mesh& input, const Mesh& m, bool complement, CheckResult&
 //! the point before found first.
 std::vector<uint32_t> far_points(const Mesh& m, const TriangleBins& bins, const PointGrid& points, double t)
 {
-    const size_t nt = m.triangles.size();
-    std::vector<glm::dvec3> lo(nt), hi(nt);
-    parallel_for(nt, [&](size_t b, size_t e) {
-        for (size_t f = b; f < e; ++f) {
-            const auto& tri = m.triangles[f];
-            const glm::dvec3 a = m.positions[tri[0]], bb = m.positions[tri[1]], c = m.positions[tri[2]];
-            lo[f] = glm::min(a, glm::min(bb, c)) - t, hi[f] = glm::max(a, glm::max(bb, c)) + t;
-        }
-    });
+    MO_ASSERT(bins.margin >= t);
+    const auto &lo = bins.lo, &hi = bins.hi;
     const double t2 = t * t;
     std::vector<uint8_t> near(points.size(), 0);
     parallel_for(bins.cells(), [&](size_t b, size_t e) {
@@ -134,7 +127,8 @@ std::vector<uint32_t> far_points(const Mesh& m, const TriangleBins& bins, const 
                 const glm::dvec3& p = points.position(k);
                 auto within_t = [&](size_t at) {
                     const uint32_t f = uint32_t(bins.entries[at].second);
-                    if (p.x < lo[f].x || p.y < lo[f].y || p.z < lo[f].z || p.x > hi[f].x || p.y > hi[f].y || p.z > hi[f].z)
+                    if (p.x < lo[f].x - t || p.y < lo[f].y - t || p.z < lo[f].z - t || p.x > hi[f].x + t ||
+                        p.y > hi[f].y + t || p.z > hi[f].z + t)
                         return false;
                     const auto& tri = m.triangles[f];
                     return closest_point_on_triangle(p, m.positions[tri[0]], m.positions[tri[1]], m.positions[tri[2]]).distance2 < t2;
@@ -157,7 +151,6 @@ std::vector<uint32_t> far_points(const Mesh& m, const TriangleBins& bins, const 
     std::sort(far.begin(), far.end());
     return far;
 }
-
 
 } // namespace
 

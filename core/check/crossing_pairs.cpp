@@ -6,6 +6,7 @@
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
+#include "error.h"
 #include "geom/intersect.h"
 #include "index/point_grid.h"
 #include "parallel.h"
@@ -24,14 +25,12 @@ std::vector<std::pair<uint32_t, uint32_t>> box_pairs(const Mesh& m, const Triang
 {
     const size_t nt = m.triangles.size();
     if (nt < 2) return {};
+    MO_ASSERT(grow <= bins.margin && bins.lo.size() == nt);
     std::vector<glm::dvec3> lo(nt), hi(nt);
     std::vector<glm::ivec3> lo_cell(nt);
     parallel_for(nt, [&](size_t b, size_t e) {
         for (size_t i = b; i < e; ++i) {
-            const auto& t = m.triangles[i];
-            const glm::dvec3 p = m.positions[t[0]], q = m.positions[t[1]], r = m.positions[t[2]];
-            lo[i] = glm::min(p, glm::min(q, r)) - grow;
-            hi[i] = glm::max(p, glm::max(q, r)) + grow;
+            lo[i] = bins.lo[i] - grow, hi[i] = bins.hi[i] + grow;
             lo_cell[i] = PointGrid::cell_of(lo[i], bins.cell);
         }
     });
@@ -69,14 +68,17 @@ TriangleBins bin_triangles(const Mesh& m, double margin)
     const size_t nt = m.triangles.size();
     if (nt == 0) return bins;
     double mean_edge = 0;
-    for (const auto& t : m.triangles) mean_edge += glm::length(m.positions[t[1]] - m.positions[t[0]]);
+    bins.lo.resize(nt), bins.hi.resize(nt);
+    for (size_t i = 0; i < nt; ++i) {
+        const auto& t = m.triangles[i];
+        const glm::dvec3 a = m.positions[t[0]], b = m.positions[t[1]], c = m.positions[t[2]];
+        bins.lo[i] = glm::min(a, glm::min(b, c)), bins.hi[i] = glm::max(a, glm::max(b, c));
+        mean_edge += glm::length(b - a);
+    }
     mean_edge /= double(nt);
     bins.cell = std::max({kCellOfMeanEdge * mean_edge, kMinCellOfDiagonal * bounding_box(m).diagonal(), 1e-300});
     for (uint32_t i = 0; i < nt; ++i) {
-        const auto& t = m.triangles[i];
-        const glm::dvec3 a = m.positions[t[0]], b = m.positions[t[1]], c = m.positions[t[2]];
-        const glm::ivec3 lo = PointGrid::cell_of(glm::min(a, glm::min(b, c)) - margin, bins.cell),
-                         hi = PointGrid::cell_of(glm::max(a, glm::max(b, c)) + margin, bins.cell);
+        const glm::ivec3 lo = PointGrid::cell_of(bins.lo[i] - margin, bins.cell), hi = PointGrid::cell_of(bins.hi[i] + margin, bins.cell);
         for (int z = lo.z; z <= hi.z; ++z)
             for (int y = lo.y; y <= hi.y; ++y)
                 for (int x = lo.x; x <= hi.x; ++x) bins.entries.push_back({PointGrid::cell_key({x, y, z}), i});

@@ -6,15 +6,19 @@
 #include <utility>
 #include <vector>
 
+#include <glm/vec3.hpp>
+
 #include "types/mesh.h"
 
 namespace meshoffset {
 
 //! Triangles binned into cubic cells (PointGrid's cells: PointGrid::cell_key of
-//! floor(p / cell)): every cell that a triangle's box, grown by a margin, touches.
+//! floor(p / cell)): every cell that a triangle's box, grown by a margin, touches. A query
+//! that reaches at most the margin past a point's cell finds every triangle it could meet there.
 struct TriangleBins {
     double cell = 0;
     double margin = 0;
+    std::vector<glm::dvec3> lo, hi; // each triangle's box, not grown
     std::vector<std::pair<uint64_t, uint64_t>> entries; // (cell key, triangle), sorted
     std::vector<size_t> runs; // where each cell's run starts in entries; entries.size() last
     size_t cells() const { return runs.empty() ? 0 : runs.size() - 1; }

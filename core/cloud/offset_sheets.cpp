@@ -33,7 +33,6 @@ void orthonormal_frame(const glm::dvec3& n, glm::dvec3& e1, glm::dvec3& e2)
     e2 = glm::cross(n, e1);
 }
 
-
 } // namespace
 
 std::vector<Arc> edge_arcs(const Mesh& mesh, const MeshTopology& topo, const std::vector<glm::dvec3>& normals)
