@@ -308,6 +308,10 @@ PatchResult close_holes(const Mesh& mesh, const TriangleTree& grid, OffsetStats&
     st.triangles = closed.mesh.num_triangles();
     st.boundary_edges = rep.boundary_edges, st.nonmanifold_edges = rep.nonmanifold_edges;
     st.nonmanifold_vertices = rep.nonmanifold_vertices, st.components = rep.components;
+    // Binary STL and PLY store floats: every mesh that goes to the check is rounded to them
+    // here (a re-patched one too), so that the check judges the coordinates that are written.
+    // Far below any tolerance: 6e-8 of them.
+    for (auto& p : closed.mesh.positions) p = glm::dvec3(glm::vec3(p));
     return closed;
 }
 
@@ -336,9 +340,6 @@ OffsetResult triangulate(OrientedCloud cloud, OffsetStats stats, const TriangleT
     timer.end(st.triangles, std::to_string(closed.holes_patched) + " holes patched, " +
                                 std::to_string(st.boundary_edges) + " boundary edges left");
     res.mesh = std::move(closed.mesh);
-    // Binary STL and PLY store floats: the mesh is rounded to them here, so that the check
-    // judges the coordinates that are written. Far below any tolerance: 6e-8 of them.
-    for (auto& p : res.mesh.positions) p = glm::dvec3(glm::vec3(p));
     res.cloud = std::move(cloud);
     return res;
 }
