@@ -261,10 +261,12 @@ size_t cancel_opposite_faces(Mesh& mesh)
     std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) { return a.key < b.key || (a.key == b.key && a.face < b.face); });
     std::vector<uint8_t> drop(mesh.triangles.size(), 0);
     size_t cancelled = 0;
+    std::vector<uint32_t> even, odd;
     for (size_t b = 0, e; b < entries.size(); b = e) {
-        e = b;
-        std::vector<uint32_t> even, odd;
-        for (; e < entries.size() && entries[e].key == entries[b].key; ++e) (entries[e].odd ? odd : even).push_back(entries[e].face);
+        for (e = b + 1; e < entries.size() && entries[e].key == entries[b].key;) ++e;
+        if (e - b < 2) continue; // the common case: no face shares its corners
+        even.clear(), odd.clear();
+        for (size_t k = b; k < e; ++k) (entries[k].odd ? odd : even).push_back(entries[k].face);
         for (size_t i = 0; i < std::min(even.size(), odd.size()); ++i) drop[even[i]] = drop[odd[i]] = 1, ++cancelled;
     }
     if (!cancelled) return 0;
