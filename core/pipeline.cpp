@@ -34,6 +34,9 @@ constexpr double kCreasePrecisionOfTolerance = 1e-3;
 // A crease point lies within the bisection precision of the boundary, so the other sheet is
 // within d + precision of it; a little more than that gathers every sheet meeting there.
 constexpr double kGatherOfPrecision = 4;
+// Crease points found are thinned to this fraction of the spacing before they are refined and
+// followed to corners: half the decimation's crease spacing (r / 3), so it still chooses.
+constexpr double kCreaseThinOfSpacing = 1.0 / 6;
 // Hole patching closes a long loop when its patch stays within this fraction of t of it.
 constexpr double kThinHoleOfTolerance = 0.5;
 // The last ball-pivoting pass uses this multiple of the first radius.
@@ -218,12 +221,18 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
     const TrimPointResult creases =
         find_trim_points(mesh, topo, grid, cloud, trim,
                          {.distance = s.distance, .slack = s.trim_slack, .search = s.final,
-                          .precision = kCreasePrecisionOfTolerance * s.tolerance, .gather = gather});
+                          .precision = kCreasePrecisionOfTolerance * s.tolerance, .gather = gather,
+                          .thin = kCreaseThinOfSpacing, .face_spacing = &local.face, .edge_spacing = &local.edge,
+                          .vertex_spacing = &local.vertex, .seed = o.seed});
     TrimPoints crease_points = creases.points;
     st.crease_seeds = creases.searched, st.crease_bisections = creases.bisections;
+    timer.end(creases.points.size(), std::to_string(creases.points.size()) + " crease points");
+
+    timer.begin("crease corners");
     const TrimPoints corners = find_corner_points(grid, crease_points,
                                                   {.distance = s.distance, .slack = s.trim_slack, .search = s.final,
-                                                   .precision = kCreasePrecisionOfTolerance * s.tolerance, .gather = gather});
+                                                   .precision = kCreasePrecisionOfTolerance * s.tolerance, .gather = gather,
+                                                   .thin = kCreaseThinOfSpacing});
     crease_points.position.insert(crease_points.position.end(), corners.position.begin(), corners.position.end());
     crease_points.sheet.insert(crease_points.sheet.end(), corners.sheet.begin(), corners.sheet.end());
     crease_points.meet_sum.insert(crease_points.meet_sum.end(), corners.meet_sum.begin(), corners.meet_sum.end());
@@ -243,8 +252,8 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
         crease_points.position.resize(at), crease_points.sheet.resize(at);
         if (crease_points.meet_sum.size() == keep.size()) crease_points.meet_sum.resize(at), crease_points.meet_count.resize(at);
     }
-    timer.end(crease_points.size(), std::to_string(creases.points.size()) + " crease points, " +
-                                        std::to_string(corners.size()) + " at corners");
+    timer.end(crease_points.size(), std::to_string(corners.size()) + " corner and fill points, " +
+                                        std::to_string(crease_points.size()) + " kept in all");
 
     timer.begin("normals");
     NormalResult oriented = assign_normals(grid, cloud, trim.valid, crease_points,

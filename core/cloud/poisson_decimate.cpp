@@ -121,7 +121,10 @@ PoissonResult poisson_decimate(const OrientedCloud& in, const PoissonOptions& o)
     for (uint32_t c = 0; c < nc; ++c)
         for (uint32_t k = offsets[c]; k < offsets[c + 1]; ++k) {
             const uint32_t i = order[k];
-            if (kept[i]) res.cloud.push(in.position[i], in.normal[i], in.is_crease[i], in.spacing[i]);
+            if (kept[i]) {
+                res.cloud.push(in.position[i], in.normal[i], in.is_crease[i], in.spacing[i]);
+                res.source.push_back(i);
+            }
             else ++res.removed;
         }
     return res;

@@ -19,6 +19,7 @@ struct PoissonOptions {
 
 struct PoissonResult {
     OrientedCloud cloud;
+    std::vector<uint32_t> source; // per kept point, its index in the input
     size_t removed = 0;
 };
 

@@ -9,11 +9,14 @@
 #include <algorithm>
 #include <cmath>
 #include <mutex>
+#include <numeric>
 
 #include <glm/geometric.hpp>
 
 #include "cloud/assign_normals.h"
 #include "cloud/offset_sheets.h"
+#include "cloud/poisson_decimate.h"
+#include "index/point_grid.h"
 #include "parallel.h"
 
 namespace meshoffset {
@@ -26,13 +29,6 @@ void frame(const glm::dvec3& n, glm::dvec3& e1, glm::dvec3& e2)
     e2 = glm::cross(n, e1);
 }
 
-glm::dvec3 rotate(const glm::dvec3& v, const glm::dvec3& axis, double angle)
-{
-    // Rodrigues' formula; axis is unit.
-    const double c = std::cos(angle), s = std::sin(angle);
-    return v * c + glm::cross(axis, v) * s + axis * glm::dot(axis, v) * (1 - c);
-}
-
 bool inside_triangle(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c,
                      const glm::dvec3& n)
 {
@@ -42,6 +38,101 @@ bool inside_triangle(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3&
            glm::dot(glm::cross(a - c, p - c), n) >= eps;
 }
 
+//! The validity rule along search lines, and the bisection to where it changes.
+class BoundarySearch {
+public:
+    BoundarySearch(const TriangleTree& grid, const TrimOptions& rule)
+        : grid_(grid), rule_(rule), limit2_((rule.distance - rule.slack) * (rule.distance - rule.slack))
+    {
+    }
+    //! on_offset(); where \p x is closer than the limit to a triangle, \p by is that triangle
+    //! (kNoTriangle where walls facing each other made it invalid).
+    bool valid(const glm::dvec3& x, uint32_t& by)
+    {
+        for (int k = 0; k < kCache; ++k)
+            if (cache_[k] != TriangleTree::kNoTriangle && grid_.distance2_to(x, cache_[k]) < limit2_) {
+                by = cache_[k];
+                std::rotate(cache_, cache_ + k, cache_ + k + 1);
+                return false;
+            }
+        uint32_t w = TriangleTree::kNoTriangle;
+        if (on_offset(grid_, x, rule_, &w)) return true;
+        by = w;
+        if (w != TriangleTree::kNoTriangle) {
+            std::rotate(cache_, cache_ + kCache - 1, cache_ + kCache);
+            cache_[0] = w;
+        }
+        return false;
+    }
+    bool valid(const glm::dvec3& x)
+    {
+        uint32_t by = TriangleTree::kNoTriangle;
+        return valid(x, by);
+    }
+    //! at(v) is valid and at(u) invalid (closer than the limit to triangle \p by where known):
+    //! both move to the boundary until |v - u| * length <= precision. Where the triangle that
+    //! makes u invalid is known, the point where it stops being closer than the limit is found
+    //! first, one closest point a step, and only that point is tested in full: mostly it is
+    //! valid, and one query replaces the half of the steps that a plain bisection finds valid.
+    //! On return \p by is what makes u invalid, where known.
+    template <class At> void narrow(At&& at, double& v, double& u, uint32_t& by, double length, double precision)
+    {
+        while (std::abs(v - u) * length > precision) {
+            if (by == TriangleTree::kNoTriangle) {
+                const double mid = 0.5 * (u + v);
+                (valid(at(mid), by) ? v : u) = mid;
+                continue;
+            }
+            double a = u, b = v; // at(a) closer than the limit to `by`
+            while (std::abs(b - a) * length > precision) {
+                const double mid = 0.5 * (a + b);
+                (grid_.distance2_to(at(mid), by) < limit2_ ? a : b) = mid;
+            }
+            u = a;
+            if (b == v) return;
+            if (valid(at(b), by)) {
+                v = b;
+                return;
+            }
+            u = b;
+        }
+    }
+
+private:
+    const TriangleTree& grid_;
+    TrimOptions rule_;
+    double limit2_;
+    // The triangles that made recent queries invalid, latest first: a seed's segments point
+    // different ways, and each is mostly made invalid by one of a few triangles.
+    static constexpr int kCache = 4;
+    uint32_t cache_[kCache] = {TriangleTree::kNoTriangle, TriangleTree::kNoTriangle, TriangleTree::kNoTriangle,
+                               TriangleTree::kNoTriangle};
+};
+
+} // namespace
+
+namespace {
+
+//! One search segment on a sheet, s in [0, 1]: a line, origin + s a, with the sheet normal b;
+//! or an arc of radius d around origin, from angle phi0 turning by delta in the orthonormal
+//! frame (a, b). s = 0 is the invalid seed; the bisection keeps lo invalid and hi valid.
+struct Segment {
+    glm::dvec3 origin, a, b;
+    double phi0 = 0, delta = 0, length = 0;
+    bool arc = false;
+    double lo = 0, hi = 1;
+    SheetRef sheet;
+    uint32_t by = TriangleTree::kNoTriangle; // the triangle that makes at(lo) invalid, where known
+
+    glm::dvec3 normal_at(double s) const
+    {
+        if (!arc) return b;
+        const double phi = phi0 + s * delta;
+        return std::cos(phi) * a + std::sin(phi) * b;
+    }
+    glm::dvec3 at(double s, double d) const { return arc ? origin + d * normal_at(s) : origin + s * a; }
+};
+
 } // namespace
 
 TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, const TriangleTree& grid,
@@ -49,38 +140,52 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
 {
     const double d = o.distance;
     const TrimOptions rule{.distance = d, .slack = o.slack, .search = o.search, .gather = o.gather};
-    auto valid_at = [&](const glm::dvec3& x) { return on_offset(grid, x, rule); };
     const std::vector<glm::dvec3> normals = face_normals(mesh);
     const std::vector<Arc> arcs = edge_arcs(mesh, topo, normals);
     const std::vector<Cap> caps = vertex_caps(mesh, topo, normals, arcs);
+    auto spacing_of = [&](const SheetRef& sh) {
+        const std::vector<double>* v = sh.kind == SheetKind::plane      ? o.face_spacing
+                                       : sh.kind == SheetKind::cylinder ? o.edge_spacing
+                                                                        : o.vertex_spacing;
+        return v && sh.entity < v->size() ? std::min(o.search, (*v)[sh.entity]) : o.search;
+    };
 
-    // Found points chunk by chunk, put in seed order afterwards: the same at any thread count.
+    // Crossing segments chunk by chunk, put in seed order afterwards: the same at any thread count.
     struct Chunk {
-        size_t begin = 0, searched = 0, bisections = 0;
-        TrimPoints points;
+        size_t begin = 0, searched = 0;
+        std::vector<Segment> found;
     };
     std::vector<Chunk> chunks;
     std::mutex chunks_mutex;
     parallel_for(cloud.size(), [&](size_t b, size_t e) {
         Chunk out;
         out.begin = b;
+        BoundarySearch search(grid, rule);
         for (size_t i = b; i < e; ++i) {
             if (trim.state[i] != TrimState::near) continue;
             const SheetRef sh = cloud.sheet[i];
             const glm::dvec3 base = cloud.base[i], n = cloud.normal[i];
-            // A segment is a map s in [0, 1] -> point on the sheet; s = 0 is the invalid point.
-            auto bisect_to = [&](auto&& at, double length, const SheetRef& on) {
-                double lo = 0, hi = 1; // lo invalid, hi valid
-                while ((hi - lo) * length > o.precision) {
-                    const double mid = 0.5 * (lo + hi);
-                    (valid_at(at(mid)) ? hi : lo) = mid;
-                }
-                out.points.position.push_back(at(hi));
-                out.points.sheet.push_back(on);
-                ++out.bisections;
+            uint32_t seed_by = TriangleTree::kNoTriangle;
+            bool seed_asked = false;
+            auto try_segment = [&](Segment g) {
+                if (!search.valid(g.at(1.0, d))) return;
+                // The seed is invalid (trim_exact said so); which triangle makes it so is asked
+                // once, for the first segment that crosses.
+                if (!seed_asked && search.valid(cloud.position[i], seed_by)) return;
+                seed_asked = true;
+                g.by = seed_by;
+                search.narrow([&](double s) { return g.at(s, d); }, g.hi, g.lo, g.by, g.length, o.precision);
+                out.found.push_back(g);
             };
-            auto bisect = [&](auto&& at, double length) {
-                if (valid_at(at(1.0))) bisect_to(at, length, sh);
+            auto line = [&](const glm::dvec3& from, const glm::dvec3& step, const SheetRef& on) {
+                Segment g{.origin = from, .a = step, .b = n, .length = glm::length(step), .sheet = on};
+                try_segment(g);
+            };
+            auto arc = [&](const glm::dvec3& centre, const glm::dvec3& u, const glm::dvec3& w, double phi0, double delta,
+                           const SheetRef& on) {
+                Segment g{.origin = centre, .a = u, .b = w, .phi0 = phi0, .delta = delta, .length = d * std::abs(delta),
+                          .arc = true, .sheet = on};
+                try_segment(g);
             };
             // A point at a vertex is also on the rim of the vertex's sphere, and a face point at
             // a convex edge is the end of that edge's cylinder: where the point is invalid and
@@ -93,20 +198,17 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
                 const glm::dvec3 k = glm::cross(n, cap.axis);
                 const double theta = std::atan2(glm::length(k), glm::dot(n, cap.axis));
                 if (theta < 1e-9) return;
-                const double span = std::min(o.search / d, theta);
-                bisect([&](double s) { return base + d * rotate(n, glm::normalize(k), s * span); }, d * span);
+                const glm::dvec3 axis = glm::normalize(k);
+                arc(base, n, glm::cross(axis, n), 0, std::min(o.search / d, theta), sh);
             };
             auto into_arc = [&](uint32_t edge) {
                 if (edge == kNone || !(arcs[edge].alpha > 0) || topo.edges[edge].face_count != 2) return;
                 const glm::dvec3 P = mesh.positions[topo.edges[edge].v[0]], Q = mesh.positions[topo.edges[edge].v[1]];
                 if (glm::length(glm::cross(Q - P, base - P)) > 1e-9 * glm::dot(Q - P, Q - P)) return;
-                const Arc& arc = arcs[edge];
+                const Arc& ea = arcs[edge];
                 const bool first = topo.edges[edge].faces[0] == sh.entity;
-                const double span = std::min(o.search / d, arc.alpha);
-                bisect([&](double s) {
-                    const double phi = first ? s * span : arc.alpha - s * span;
-                    return base + d * (std::cos(phi) * arc.u + std::sin(phi) * arc.w);
-                }, d * span);
+                const double span = std::min(o.search / d, ea.alpha);
+                arc(base, ea.u, ea.w, first ? 0 : ea.alpha, first ? span : -span, sh);
             };
             if (sh.kind == SheetKind::plane) {
                 const auto& t = mesh.triangles[sh.entity];
@@ -125,7 +227,7 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
                         len = lo;
                     }
                     if (len <= o.precision) continue;
-                    bisect([&](double s) { return base + (s * len) * dir + d * n; }, len);
+                    line(base + d * n, len * dir, sh);
                 }
                 for (const uint32_t edge : topo.face_edges[sh.entity]) into_arc(edge);
                 for (const uint32_t v : t) into_cap(v);
@@ -137,10 +239,8 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
                 const double at0 = glm::dot(base - A, axis);
                 for (const double sgn : {1.0, -1.0}) {
                     const double len = std::min(o.search, sgn > 0 ? L - at0 : at0);
-                    if (len > o.precision)
-                        bisect([&](double s) { return base + (sgn * s * len) * axis + d * n; }, len);
-                    const double ang = sgn * o.search / d;
-                    bisect([&](double s) { return base + d * rotate(n, axis, s * ang); }, o.search);
+                    if (len > o.precision) line(base + d * n, (sgn * len) * axis, sh);
+                    arc(base, n, glm::cross(axis, n), 0, sgn * o.search / d, sh);
                 }
                 into_cap(ed.v[0]), into_cap(ed.v[1]);
             } else {
@@ -148,8 +248,7 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
                 frame(n, e1, e2);
                 const double ang = o.search / d;
                 for (const glm::dvec3 axis : {e1, e2})
-                    for (const double sgn : {1.0, -1.0})
-                        bisect([&](double s) { return base + d * rotate(n, axis, sgn * s * ang); }, o.search);
+                    for (const double sgn : {1.0, -1.0}) arc(base, n, glm::cross(axis, n), 0, sgn * ang, sh);
             }
             ++out.searched;
         }
@@ -158,10 +257,41 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
     });
     std::sort(chunks.begin(), chunks.end(), [](const Chunk& x, const Chunk& y) { return x.begin < y.begin; });
     TrimPointResult res;
-    for (const Chunk& ch : chunks) {
-        res.searched += ch.searched, res.bisections += ch.bisections;
-        res.points.position.insert(res.points.position.end(), ch.points.position.begin(), ch.points.position.end());
-        res.points.sheet.insert(res.points.sheet.end(), ch.points.sheet.begin(), ch.points.sheet.end());
+    std::vector<Segment> found;
+    for (Chunk& ch : chunks) {
+        res.searched += ch.searched;
+        found.insert(found.end(), ch.found.begin(), ch.found.end());
+    }
+    res.bisections = found.size();
+
+    // Neighbouring seeds find the same crease many times over (on a finely tessellated part,
+    // 7x what decimation keeps): the points are thinned to a fraction of the spacing, which the
+    // decimation's crease spacing (r / 3) stays above, before corners are searched from them.
+    // Each point faces along the mean of its sheet's normal and the direction from the triangle
+    // that ends the sheet there, near the normal it will get, so that, as in the decimation, the
+    // creases on the two walls of a slit, and the two rows of a fold, are kept apart.
+    std::vector<uint32_t> keep;
+    if (o.thin > 0 && !found.empty()) {
+        OrientedCloud at;
+        for (const Segment& g : found) {
+            const glm::dvec3 p = g.at(g.hi, d), n = g.normal_at(g.hi);
+            glm::dvec3 m = n;
+            if (g.by != TriangleTree::kNoTriangle) {
+                const auto& tri = mesh.triangles[g.by];
+                const glm::dvec3 q =
+                    closest_point_on_triangle(p, mesh.positions[tri[0]], mesh.positions[tri[1]], mesh.positions[tri[2]]).point;
+                if (glm::length(p - q) > 0) m = n + glm::normalize(p - q);
+            }
+            at.push(p, glm::length(m) > 1e-9 ? glm::normalize(m) : n, 1, spacing_of(g.sheet));
+        }
+        keep = poisson_decimate(at, {.spacing = o.search, .crease_spacing = o.thin * o.search, .seed = o.seed}).source;
+    } else {
+        keep.resize(found.size());
+        for (size_t k = 0; k < keep.size(); ++k) keep[k] = uint32_t(k);
+    }
+    for (const uint32_t k : keep) {
+        res.points.position.push_back(found[k].at(found[k].hi, d));
+        res.points.sheet.push_back(found[k].sheet);
     }
     return res;
 }
@@ -200,7 +330,6 @@ TrimPoints find_corner_points(const TriangleTree& grid, TrimPoints& creases, con
     creases.meet_count.assign(creases.size(), 0);
     const double gather = o.gather;
     const TrimOptions rule{.distance = o.distance, .slack = o.slack, .search = o.search, .gather = o.gather};
-    auto valid_at = [&](const glm::dvec3& x) { return on_offset(grid, x, rule); };
     struct Found {
         glm::dvec3 p[4], sum[4];
         uint8_t count[4];
@@ -208,7 +337,17 @@ TrimPoints find_corner_points(const TriangleTree& grid, TrimPoints& creases, con
     };
     std::vector<Found> found(creases.size());
     const double fill = 0.5 * o.search;
+    // A fill point where a crease point already is would fill no gap: on thinned creases
+    // (TrimPointOptions::thin) most are.
+    const double covered = o.thin * o.search;
+    const PointGrid crease_grid(covered > 0 ? creases.position : std::vector<glm::dvec3>{}, covered > 0 ? covered : 1.0);
+    auto is_covered = [&](const glm::dvec3& p) {
+        bool any = false;
+        if (covered > 0) crease_grid.within(p, covered, [&](uint32_t) { any = true; });
+        return any;
+    };
     parallel_for(creases.size(), [&](size_t b, size_t e) {
+        BoundarySearch search(grid, rule);
         for (size_t i = b; i < e; ++i) {
             const glm::dvec3 x = creases.position[i];
             const auto dirs = meeting_at(grid, x, o.distance, gather);
@@ -221,7 +360,7 @@ TrimPoints find_corner_points(const TriangleTree& grid, TrimPoints& creases, con
                 // Fill: the point half a spacing along the crease, if it is still on it (two
                 // sheets meet there; a curved crease leaves its tangent and fails this).
                 const glm::dvec3 half = x + sgn * fill * t;
-                if (valid_at(half)) {
+                if (!is_covered(half) && search.valid(half)) {
                     const auto at_half = meeting_at(grid, half, o.distance, gather);
                     if (at_half.size() == 2) {
                         Found& f = found[i];
@@ -230,12 +369,10 @@ TrimPoints find_corner_points(const TriangleTree& grid, TrimPoints& creases, con
                     }
                 }
                 const glm::dvec3 far = x + sgn * o.search * t;
-                if (valid_at(far)) continue;
+                uint32_t far_by = TriangleTree::kNoTriangle;
+                if (search.valid(far, far_by)) continue;
                 double lo = 0, hi = o.search; // lo valid, hi invalid
-                while (hi - lo > o.precision) {
-                    const double mid = 0.5 * (lo + hi);
-                    (valid_at(x + sgn * mid * t) ? lo : hi) = mid;
-                }
+                search.narrow([&](double s) { return x + sgn * s * t; }, lo, hi, far_by, 1.0, o.precision);
                 // Only a corner if three sheets meet there; else the line just left the crease
                 // (a curved crease, or the end of a sheet).
                 const glm::dvec3 q = x + sgn * lo * t;

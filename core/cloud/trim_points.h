@@ -18,12 +18,20 @@ struct TrimPointOptions {
     double search = 0;    // segment length, world units (the final spacing r)
     double precision = 0; // bisection stops below this, world units (well below t)
     double gather = 0;    // as TrimOptions::gather
+    // find_trim_points thins what it finds to this fraction of the local spacing (the sheet's,
+    // from the arrays where given, else `search`); 0 keeps every point. find_corner_points
+    // adds no fill point within this fraction of `search` of a crease point.
+    double thin = 0;
+    const std::vector<double>* face_spacing = nullptr;
+    const std::vector<double>* edge_spacing = nullptr;
+    const std::vector<double>* vertex_spacing = nullptr;
+    uint64_t seed = 1;
 };
 
 struct TrimPointResult {
     TrimPoints points;
     size_t searched = 0;   // invalid points whose segments were tried (the near ones)
-    size_t bisections = 0; // segments bisected
+    size_t bisections = 0; // segments found crossing the trim boundary (bisected coarsely)
 };
 
 TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, const TriangleTree& grid,

@@ -195,23 +195,37 @@ double TriangleTree::distance2_within(const glm::dvec3& p, double radius) const
     return best;
 }
 
-bool TriangleTree::clear_and_unopposed(const glm::dvec3& p, double limit, double radius, double cos_limit) const
+bool TriangleTree::clear_and_unopposed(const glm::dvec3& p, double limit, double radius, double cos_limit,
+                                       uint32_t* witness) const
 {
     constexpr int kMax = 16;
     glm::dvec3 dirs[kMax];
     int n = 0;
     const double l2 = limit * limit, r2 = radius * radius;
+    if (witness && *witness < mesh_.triangles.size() && distance2_to(p, *witness) < l2) return false;
     double reach2 = std::max(r2, l2);
-    const bool stopped = visit(p, reach2, [&](uint32_t, const ClosestPoint& cp) {
-        if (cp.distance2 < l2) return true;
+    const bool stopped = visit(p, reach2, [&](uint32_t t, const ClosestPoint& cp) {
+        if (cp.distance2 < l2) {
+            if (witness) *witness = t;
+            return true;
+        }
         if (cp.distance2 > r2 || cp.distance2 == 0) return false;
         const glm::dvec3 u = (p - cp.point) / std::sqrt(cp.distance2);
         for (int i = 0; i < n; ++i)
-            if (glm::dot(u, dirs[i]) < -cos_limit) return true;
+            if (glm::dot(u, dirs[i]) < -cos_limit) {
+                if (witness) *witness = kNoTriangle;
+                return true;
+            }
         if (n < kMax) dirs[n++] = u;
         return false;
     });
     return !stopped;
+}
+
+double TriangleTree::distance2_to(const glm::dvec3& p, uint32_t t) const
+{
+    const auto& tri = mesh_.triangles[t];
+    return closest_point_on_triangle(p, mesh_.positions[tri[0]], mesh_.positions[tri[1]], mesh_.positions[tri[2]]).distance2;
 }
 
 namespace {
