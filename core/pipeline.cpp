@@ -34,8 +34,8 @@ constexpr double kCreasePrecisionOfTolerance = 1e-3;
 // A crease point lies within the bisection precision of the boundary, so the other sheet is
 // within d + precision of it; a little more than that gathers every sheet meeting there.
 constexpr double kGatherOfPrecision = 4;
-// Crease points found are thinned to this fraction of the spacing before they are refined and
-// followed to corners: half the decimation's crease spacing (r / 3), so it still chooses.
+// Crease points found are thinned to this fraction of the spacing before they are followed to
+// corners: half the decimation's crease spacing (r / 3), so it still chooses.
 constexpr double kCreaseThinOfSpacing = 1.0 / 6;
 // Hole patching closes a long loop when its patch stays within this fraction of t of it.
 constexpr double kThinHoleOfTolerance = 0.5;

@@ -5,6 +5,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "cloud/local_spacing.h"
 #include "parallel.h"
 
 namespace meshoffset {
@@ -31,10 +32,7 @@ NormalResult assign_normals(const TriangleTree& grid, const OffsetCloud& cloud, 
 {
     NormalResult res;
     auto spacing_of = [&](const SheetRef& s) {
-        const std::vector<double>* v = s.kind == SheetKind::plane      ? o.face_spacing
-                                       : s.kind == SheetKind::cylinder ? o.edge_spacing
-                                                                       : o.vertex_spacing;
-        return v ? (*v)[s.entity] : o.spacing;
+        return sheet_spacing(s, o.face_spacing, o.edge_spacing, o.vertex_spacing, o.spacing);
     };
     for (size_t i = 0; i < cloud.size(); ++i)
         if (valid[i]) res.cloud.push(cloud.position[i], cloud.normal[i], 0, spacing_of(cloud.sheet[i]));

@@ -11,6 +11,7 @@
 
 #include <vector>
 
+#include "types/clouds.h"
 #include "types/mesh.h"
 #include "types/topology.h"
 
@@ -32,5 +33,14 @@ struct LocalSpacingResult {
 };
 
 LocalSpacingResult local_spacing(const Mesh& mesh, const MeshTopology& topo, const LocalSpacingOptions& options);
+
+//! The spacing of sheet \p s from the arrays above (LocalSpacingResult's face, edge, vertex),
+//! or \p otherwise where its array is not given.
+inline double sheet_spacing(const SheetRef& s, const std::vector<double>* face, const std::vector<double>* edge,
+                            const std::vector<double>* vertex, double otherwise)
+{
+    const std::vector<double>* v = s.kind == SheetKind::plane ? face : s.kind == SheetKind::cylinder ? edge : vertex;
+    return v ? (*v)[s.entity] : otherwise;
+}
 
 } // namespace meshoffset

@@ -20,7 +20,7 @@ struct TrimOptions {
 //! The validity rule shared by trimming and the crease searches: dist(x, M) >= d - slack, and
 //! x does not lie between two walls facing each other at distance d (then the offset solid is
 //! on both sides of x, and x is not on its boundary).
-//! \param witness as TriangleTree::clear_and_unopposed's (the same answer, found sooner).
+//! \param witness as TriangleTree::clear_and_unopposed's.
 bool on_offset(const TriangleTree& grid, const glm::dvec3& x, const TrimOptions& options, uint32_t* witness = nullptr);
 
 enum class TrimState : uint8_t { deep = 0, near = 1, valid = 2 };

@@ -9,11 +9,11 @@
 #include <algorithm>
 #include <cmath>
 #include <mutex>
-#include <numeric>
 
 #include <glm/geometric.hpp>
 
 #include "cloud/assign_normals.h"
+#include "cloud/local_spacing.h"
 #include "cloud/offset_sheets.h"
 #include "cloud/poisson_decimate.h"
 #include "index/point_grid.h"
@@ -50,7 +50,7 @@ public:
     bool valid(const glm::dvec3& x, uint32_t& by)
     {
         for (int k = 0; k < kCache; ++k)
-            if (cache_[k] != TriangleTree::kNoTriangle && grid_.distance2_to(x, cache_[k]) < limit2_) {
+            if (cache_[k] != TriangleTree::kNoTriangle && grid_.closest_on(x, cache_[k]).distance2 < limit2_) {
                 by = cache_[k];
                 std::rotate(cache_, cache_ + k, cache_ + k + 1);
                 return false;
@@ -86,7 +86,7 @@ public:
             double a = u, b = v; // at(a) closer than the limit to `by`
             while (std::abs(b - a) * length > precision) {
                 const double mid = 0.5 * (a + b);
-                (grid_.distance2_to(at(mid), by) < limit2_ ? a : b) = mid;
+                (grid_.closest_on(at(mid), by).distance2 < limit2_ ? a : b) = mid;
             }
             u = a;
             if (b == v) return;
@@ -144,10 +144,7 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
     const std::vector<Arc> arcs = edge_arcs(mesh, topo, normals);
     const std::vector<Cap> caps = vertex_caps(mesh, topo, normals, arcs);
     auto spacing_of = [&](const SheetRef& sh) {
-        const std::vector<double>* v = sh.kind == SheetKind::plane      ? o.face_spacing
-                                       : sh.kind == SheetKind::cylinder ? o.edge_spacing
-                                                                        : o.vertex_spacing;
-        return v && sh.entity < v->size() ? std::min(o.search, (*v)[sh.entity]) : o.search;
+        return sheet_spacing(sh, o.face_spacing, o.edge_spacing, o.vertex_spacing, o.search);
     };
 
     // Crossing segments chunk by chunk, put in seed order afterwards: the same at any thread count.
@@ -277,9 +274,7 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
             const glm::dvec3 p = g.at(g.hi, d), n = g.normal_at(g.hi);
             glm::dvec3 m = n;
             if (g.by != TriangleTree::kNoTriangle) {
-                const auto& tri = mesh.triangles[g.by];
-                const glm::dvec3 q =
-                    closest_point_on_triangle(p, mesh.positions[tri[0]], mesh.positions[tri[1]], mesh.positions[tri[2]]).point;
+                const glm::dvec3 q = grid.closest_on(p, g.by).point;
                 if (glm::length(p - q) > 0) m = n + glm::normalize(p - q);
             }
             at.push(p, glm::length(m) > 1e-9 ? glm::normalize(m) : n, 1, spacing_of(g.sheet));

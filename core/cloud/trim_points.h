@@ -31,7 +31,7 @@ struct TrimPointOptions {
 struct TrimPointResult {
     TrimPoints points;
     size_t searched = 0;   // invalid points whose segments were tried (the near ones)
-    size_t bisections = 0; // segments found crossing the trim boundary (bisected coarsely)
+    size_t bisections = 0; // segments found crossing the trim boundary (each bisected)
 };
 
 TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, const TriangleTree& grid,

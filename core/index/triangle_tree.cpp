@@ -202,7 +202,6 @@ bool TriangleTree::clear_and_unopposed(const glm::dvec3& p, double limit, double
     glm::dvec3 dirs[kMax];
     int n = 0;
     const double l2 = limit * limit, r2 = radius * radius;
-    if (witness && *witness < mesh_.triangles.size() && distance2_to(p, *witness) < l2) return false;
     double reach2 = std::max(r2, l2);
     const bool stopped = visit(p, reach2, [&](uint32_t t, const ClosestPoint& cp) {
         if (cp.distance2 < l2) {
@@ -222,10 +221,10 @@ bool TriangleTree::clear_and_unopposed(const glm::dvec3& p, double limit, double
     return !stopped;
 }
 
-double TriangleTree::distance2_to(const glm::dvec3& p, uint32_t t) const
+ClosestPoint TriangleTree::closest_on(const glm::dvec3& p, uint32_t t) const
 {
     const auto& tri = mesh_.triangles[t];
-    return closest_point_on_triangle(p, mesh_.positions[tri[0]], mesh_.positions[tri[1]], mesh_.positions[tri[2]]).distance2;
+    return closest_point_on_triangle(p, mesh_.positions[tri[0]], mesh_.positions[tri[1]], mesh_.positions[tri[2]]);
 }
 
 namespace {

@@ -30,15 +30,12 @@ public:
     //! otherwise false if two triangles within \p radius (>= limit) are reached in nearly
     //! opposite directions ((p - c1).(p - c2) < -cos_limit |p - c1| |p - c2|: p lies between
     //! two facing walls); true else.
-    //! \param witness if given: a triangle tried before the search (kNoTriangle: none). On a
-    //! false answer it is the triangle closer than \p limit, or kNoTriangle where two walls
-    //! face each other; on a true one it is left as it was. Queries along a search line are
-    //! mostly made invalid by the same triangle: one closest point instead of a descent. The
-    //! answer is the same with or without it.
+    //! \param witness if given, set on a false answer: the triangle found closer than \p limit,
+    //! or kNoTriangle where two walls face each other (a search line asks it first next time).
     bool clear_and_unopposed(const glm::dvec3& p, double limit, double radius, double cos_limit,
                              uint32_t* witness = nullptr) const;
-    //! Squared distance from \p p to triangle \p t, as every query here computes it.
-    double distance2_to(const glm::dvec3& p, uint32_t t) const;
+    //! The closest point of triangle \p t to \p p, as every query here computes it.
+    ClosestPoint closest_on(const glm::dvec3& p, uint32_t t) const;
     //! The trim's three-way test in one pass: 0 if a triangle is closer than \p deep, else 1
     //! if one is closer than \p limit or two within \p radius face each other, else 2. With 2,
     //! \p is_behind (if given) says behind_within(p, behind).
