@@ -83,6 +83,29 @@ TEST(Pipeline, CubeVolumeMatchesSteiner)
     EXPECT_GE(v, exact - 1e-3 * area);
 }
 
+TEST(Pipeline, SameCreasePointsHoweverTheWorkIsSplit)
+{
+    // The inner side of a tessellated torus has a crease of the offset at every concave edge:
+    // thousands of crease searches, split into chunks that differ between thread counts (and
+    // from run to run). A search that carried state from one seed to the next (which triangle
+    // made the last point invalid) gave other, equally valid, crease points: homer at 1 % was
+    // written differently by two runs.
+    const Mesh in = shapes::torus(0.5, 0.2, 96, 48);
+    const OffsetOptions o{.distance = 0.05, .tolerance = 1e-3, .seed = 1, .check = false};
+    CloudResult one, two;
+    {
+        tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
+        one = make_offset_cloud(in, o);
+    }
+    {
+        tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
+        two = make_offset_cloud(in, o);
+    }
+    EXPECT_GT(one.stats.crease_bisections, 1000u);
+    ASSERT_EQ(one.cloud.size(), two.cloud.size());
+    EXPECT_TRUE(one.cloud.position == two.cloud.position);
+}
+
 TEST(Pipeline, SameOutputForOneAndTwoThreads)
 {
     const Mesh in = shapes::staircase();

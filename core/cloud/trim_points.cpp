@@ -103,7 +103,8 @@ private:
     TrimOptions rule_;
     double limit2_;
     // The triangles that made recent queries invalid, latest first: a seed's segments point
-    // different ways, and each is mostly made invalid by one of a few triangles.
+    // different ways, and each is mostly made invalid by one of a few triangles. Kept for one
+    // seed only, so that the answers do not depend on the order of the seeds.
     static constexpr int kCache = 4;
     uint32_t cache_[kCache] = {TriangleTree::kNoTriangle, TriangleTree::kNoTriangle, TriangleTree::kNoTriangle,
                                TriangleTree::kNoTriangle};
@@ -157,9 +158,12 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
     parallel_for(cloud.size(), [&](size_t b, size_t e) {
         Chunk out;
         out.begin = b;
-        BoundarySearch search(grid, rule);
         for (size_t i = b; i < e; ++i) {
             if (trim.state[i] != TrimState::near) continue;
+            // Fresh for each seed: which triangle the search names, and so where the bisection
+            // ends, depends on what it tried before; carried from seed to seed it would
+            // depend on how the work was split between threads.
+            BoundarySearch search(grid, rule);
             const SheetRef sh = cloud.sheet[i];
             const glm::dvec3 base = cloud.base[i], n = cloud.normal[i];
             uint32_t seed_by = TriangleTree::kNoTriangle;
@@ -342,8 +346,8 @@ TrimPoints find_corner_points(const TriangleTree& grid, TrimPoints& creases, con
         return any;
     };
     parallel_for(creases.size(), [&](size_t b, size_t e) {
-        BoundarySearch search(grid, rule);
         for (size_t i = b; i < e; ++i) {
+            BoundarySearch search(grid, rule); // fresh for each point, as in find_trim_points
             const glm::dvec3 x = creases.position[i];
             const auto dirs = meeting_at(grid, x, o.distance, gather);
             record_meet(dirs, creases.meet_sum[i], creases.meet_count[i]);
