@@ -231,8 +231,7 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
     timer.begin("crease corners");
     const TrimPoints corners = find_corner_points(grid, crease_points,
                                                   {.distance = s.distance, .slack = s.trim_slack, .search = s.final,
-                                                   .precision = kCreasePrecisionOfTolerance * s.tolerance, .gather = gather,
-                                                   .thin = kCreaseThinOfSpacing});
+                                                   .precision = kCreasePrecisionOfTolerance * s.tolerance, .gather = gather});
     crease_points.position.insert(crease_points.position.end(), corners.position.begin(), corners.position.end());
     crease_points.sheet.insert(crease_points.sheet.end(), corners.sheet.begin(), corners.sheet.end());
     crease_points.meet_sum.insert(crease_points.meet_sum.end(), corners.meet_sum.begin(), corners.meet_sum.end());

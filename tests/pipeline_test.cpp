@@ -204,8 +204,8 @@ TEST(Pipeline, SlotAHairWiderThanTwoDKeepsItsSlit)
     // leave a groove that triangles at 87 degrees to their vertices once bridged. Three seeds
     // each: what says it is fine is closed, within t, of genus 0, with no crossing. The strip
     // of the 2e-5 slit is closed by hole patching, and where the ball left the slit's mouth
-    // joined to it, the loop is not thin and stays open: the result is refused (exit 9), in 1
-    // of 24 runs measured (4 widths, 6 seeds), at seed 1 with d = 0.09999. A seed passes by luck
+    // joined to it, the loop is not thin and stays open: the result is refused (exit 9), in 2
+    // of 24 runs measured (4 widths, 6 seeds), seeds 4 and 6 with d = 0.09999. A seed passes by luck
     // here, in either direction (the build before thinned crease points: 3 of those 24 wrong, one
     // 14.7 t off and passed), so seeds are counted rather than one chosen.
     const Mesh in = shapes::slot_block(0.2);

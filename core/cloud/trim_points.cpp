@@ -16,7 +16,6 @@
 #include "cloud/local_spacing.h"
 #include "cloud/offset_sheets.h"
 #include "cloud/poisson_decimate.h"
-#include "index/point_grid.h"
 #include "parallel.h"
 
 namespace meshoffset {
@@ -336,15 +335,6 @@ TrimPoints find_corner_points(const TriangleTree& grid, TrimPoints& creases, con
     };
     std::vector<Found> found(creases.size());
     const double fill = 0.5 * o.search;
-    // A fill point where a crease point already is would fill no gap: on thinned creases
-    // (TrimPointOptions::thin) most are.
-    const double covered = o.thin * o.search;
-    const PointGrid crease_grid(covered > 0 ? creases.position : std::vector<glm::dvec3>{}, covered > 0 ? covered : 1.0);
-    auto is_covered = [&](const glm::dvec3& p) {
-        bool any = false;
-        if (covered > 0) crease_grid.within(p, covered, [&](uint32_t) { any = true; });
-        return any;
-    };
     parallel_for(creases.size(), [&](size_t b, size_t e) {
         for (size_t i = b; i < e; ++i) {
             BoundarySearch search(grid, rule); // fresh for each point, as in find_trim_points
@@ -359,7 +349,7 @@ TrimPoints find_corner_points(const TriangleTree& grid, TrimPoints& creases, con
                 // Fill: the point half a spacing along the crease, if it is still on it (two
                 // sheets meet there; a curved crease leaves its tangent and fails this).
                 const glm::dvec3 half = x + sgn * fill * t;
-                if (!is_covered(half) && search.valid(half)) {
+                if (search.valid(half)) {
                     const auto at_half = meeting_at(grid, half, o.distance, gather);
                     if (at_half.size() == 2) {
                         Found& f = found[i];

@@ -19,8 +19,7 @@ struct TrimPointOptions {
     double precision = 0; // bisection stops below this, world units (well below t)
     double gather = 0;    // as TrimOptions::gather
     // find_trim_points thins what it finds to this fraction of the local spacing (the sheet's,
-    // from the arrays where given, else `search`); 0 keeps every point. find_corner_points
-    // adds no fill point within this fraction of `search` of a crease point.
+    // from the arrays where given, else `search`); 0 keeps every point.
     double thin = 0;
     const std::vector<double>* face_spacing = nullptr;
     const std::vector<double>* edge_spacing = nullptr;
