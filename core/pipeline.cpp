@@ -17,6 +17,7 @@
 #include "cloud/local_spacing.h"
 #include "cloud/offset_sheets.h"
 #include "mesh/patch_holes.h"
+#include "parallel.h"
 #include "cloud/poisson_decimate.h"
 #include "cloud/sample_surface.h"
 #include "input/solid.h"
@@ -53,6 +54,10 @@ constexpr double kUnlimited = 1e300;
 // Times crossing triangles are taken out and their hole patched again (the first with no
 // neighbours, then with one ring more each time).
 constexpr int kUnfoldTries = 2;
+// The mesh's test points off by more than t, moved onto the offset, join the cloud at most one
+// to a cell of this fraction of the spacing: a fan around a cone's tip wants several a triangle.
+constexpr double kProjectedOfSpacing = 0.25;
+constexpr size_t kMoreBalls = 3;
 
 size_t peak_rss_kb()
 {
@@ -398,6 +403,44 @@ Refinement refine_at(const Mesh& mesh, const TriangleTree& grid, const CloudResu
     return refine;
 }
 
+//! Pushes onto \p into the points of the offset nearest to \p points, each moved along its
+//! closest-point direction to distance d where that is valid, at most one per \p cell.
+void push_onto_offset(const TriangleTree& grid, const std::vector<glm::dvec3>& points, const SheetCloud& s,
+                      double cell, OrientedCloud& into)
+{
+    std::vector<uint32_t> pick;
+    {
+        PointGrid cells(points, cell);
+        std::vector<uint8_t> covered(points.size(), 0);
+        for (size_t i = 0; i < points.size(); ++i) {
+            if (covered[i]) continue;
+            pick.push_back(uint32_t(i));
+            cells.within(points[i], cell, [&](uint32_t j) { covered[j] = 1; });
+        }
+    }
+    const TrimOptions rule{.distance = s.distance, .slack = s.trim_slack, .search = s.spacing, .gather = s.gather};
+    std::vector<glm::dvec3> at(pick.size()), normal(pick.size());
+    std::vector<uint8_t> ok(pick.size(), 0);
+    parallel_for(pick.size(), [&](size_t b, size_t e) {
+        for (size_t k = b; k < e; ++k) {
+            const glm::dvec3& p = points[pick[k]];
+            const double d2 = grid.distance2_within(p, 2 * s.distance);
+            if (!std::isfinite(d2) || d2 <= 0) continue;
+            ClosestPoint best{};
+            best.distance2 = INFINITY;
+            grid.for_each_within(p, std::sqrt(d2) * (1 + 1e-9), [&](uint32_t, const ClosestPoint& cp) {
+                if (cp.distance2 < best.distance2) best = cp;
+            });
+            if (!std::isfinite(best.distance2)) continue;
+            normal[k] = glm::normalize(p - best.point);
+            at[k] = best.point + s.distance * normal[k];
+            ok[k] = on_offset(grid, at[k], rule);
+        }
+    });
+    for (size_t k = 0; k < pick.size(); ++k)
+        if (ok[k]) into.push(at[k], normal[k], 0, s.spacing);
+}
+
 //! The mesh without the given triangles and, \p rings times over, those sharing a vertex
 //! with what is taken out (vertices kept, so that a patch can reuse them).
 Mesh without_faces_around(const Mesh& m, const std::vector<uint32_t>& faces, int rings)
@@ -473,20 +516,27 @@ OffsetResult offset_outward(const Mesh& mesh, const OffsetOptions& o, const Hook
                 st.nonmanifold_vertices = trial.nonmanifold_vertices;
             }
             // Reference points that the mesh misses by more than t lie on the offset, where a
-            // ball bridged past them (a shallow crease between far-apart parts of the part):
-            // they join the cloud and the ball rolls again, once; kept where the check then
-            // finds less.
-            if (!c.passed(st.tolerance) && !c.missed_reference.empty()) {
+            // ball bridged past them (a shallow crease between far-apart parts of the part); so
+            // do the offset's points nearest to the mesh's test points that are off by more than
+            // t, where a triangle bridges past the offset (a fan too coarse around the tip of a
+            // cone where many sheets meet: cheese at 5 %). They join the cloud and the ball rolls
+            // again, kept while the check then finds less; each time the bridge at least halves
+            // (a fan's chord error goes with the gap between its points).
+            for (size_t more_round = 0; more_round < kMoreBalls && !c.passed(st.tolerance) &&
+                                        (!c.missed_reference.empty() || !c.off_output.empty());
+                 ++more_round) {
                 OrientedCloud more = res.cloud;
                 for (uint32_t i : c.missed_reference) more.push(cloud.reference[i], cloud.reference_normal[i], 0, st.spacing);
+                push_onto_offset(grid, c.off_output, cloud.sheets, kProjectedOfSpacing * st.spacing, more);
+                const size_t inserted = more.size() - res.cloud.size();
                 // Quietly: its seconds count in the check's line, which is open.
                 OffsetResult again = triangulate(std::move(more), st, grid, Hooks{.prefilter = hooks.prefilter});
                 CheckResult c2 = check_offset(mesh, grid, again.mesh, co);
-                if (c2.inside_components.empty() && again.watertight() && c2.crossing_pairs <= c.crossing_pairs &&
-                    c2.deviation() < c.deviation()) {
-                    again.stats.points_inserted = c.missed_reference.size();
-                    res = std::move(again), c = std::move(c2);
-                }
+                if (!c2.inside_components.empty() || !again.watertight() || c2.crossing_pairs > c.crossing_pairs ||
+                    c2.deviation() >= c.deviation())
+                    break;
+                again.stats.points_inserted = st.points_inserted + inserted;
+                res = std::move(again), c = std::move(c2);
             }
             record_check(c, st.tolerance, st);
             failures = c.failures.size();

@@ -50,6 +50,26 @@ TEST_P(HoleJustWiderThanD, OffsetsToATubeWithinTolerance)
 
 INSTANTIATE_TEST_SUITE_P(Relative, HoleJustWiderThanD, ::testing::Values(0.5, 0.1, 0.02, 0.005));
 
+TEST(HoleNarrowerThanD, ConeTipOfTheDimpleWithinToleranceWithoutARefinementRound)
+{
+    // d = R / 0.72 closes a 24-gon hole over: on each face the offsets of the rim edges dip to a
+    // cone's tip on the axis, sqrt(d^2 - R^2) from the face, where 24 sheets meet (cheese at 5 %).
+    // A fan around the tip spans the cone's curve with chords; the mesh's test points that are
+    // off join the cloud (moved onto the offset) and the ball rolls again, which mends it
+    // without sampling the part again.
+    const double R = 0.03, d = R / 0.72, t = 8e-4;
+    const Mesh in = shapes::washer(0.5, R, 0.2, 24);
+    const OffsetResult r = offset_mesh(in, {.distance = d, .tolerance = t});
+    ASSERT_TRUE(r.ok()) << r.stats.json();
+    EXPECT_EQ(r.stats.repair_rounds, 0u);
+    EXPECT_GT(r.stats.points_inserted, 0u);
+    const EvalResult e = evaluate_offset(in, r.mesh, {.distance = d, .tolerance = t});
+    EXPECT_EQ(e.boundary_edges, 0u);
+    EXPECT_EQ(e.self_intersections, 0u);
+    EXPECT_LE(e.hausdorff(), t) << e.json();
+    EXPECT_NEAR(r.stats.check_output_deviation, e.out_to_true, 0.25 * t) << e.json();
+}
+
 //! Two parallel 48-gon prisms, vertex facing vertex, whose offsets by d pass at \p gap.
 Mesh two_cylinders(double radius, double d, double gap)
 {

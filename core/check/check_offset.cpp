@@ -81,7 +81,7 @@ void output_side(const TriangleTree& grid, const Mesh& m, double d, double t, Ch
     }, 16);
     for (size_t i = 0; i < dev.size(); ++i) {
         if (dev[i] > r.output_deviation) r.output_deviation = dev[i], r.output_where = at[i];
-        if (dev[i] > t) r.failures.push_back(at[i]);
+        if (dev[i] > t) r.failures.push_back(at[i]), r.off_output.push_back(at[i]);
     }
 }
 

@@ -42,6 +42,7 @@ struct CheckResult {
     size_t crossing_pairs = 0;
     std::vector<uint32_t> crossing_faces; // the triangles of those pairs, sorted, each once
     std::vector<uint32_t> missed_reference; // reference points farther than t, by index, sorted
+    std::vector<glm::dvec3> off_output;     // the mesh's test points off by more than t, in mesh order
     //! Where the check failed: test points off by more than t, reference points farther than t,
     //! centroids of crossing triangles. Sorted by position in the mesh / reference.
     std::vector<glm::dvec3> failures;
