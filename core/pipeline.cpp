@@ -17,7 +17,6 @@
 #include "cloud/local_spacing.h"
 #include "cloud/offset_sheets.h"
 #include "mesh/patch_holes.h"
-#include "parallel.h"
 #include "cloud/poisson_decimate.h"
 #include "cloud/sample_surface.h"
 #include "input/solid.h"
@@ -403,42 +402,21 @@ Refinement refine_at(const Mesh& mesh, const TriangleTree& grid, const CloudResu
     return refine;
 }
 
-//! Pushes onto \p into the points of the offset nearest to \p points, each moved along its
-//! closest-point direction to distance d where that is valid, at most one per \p cell.
+//! Pushes onto \p into the points of the offset nearest to \p points (onto_offset), from at
+//! most one of them per \p cell.
 void push_onto_offset(const TriangleTree& grid, const std::vector<glm::dvec3>& points, const SheetCloud& s,
                       double cell, OrientedCloud& into)
 {
-    std::vector<uint32_t> pick;
-    {
-        PointGrid cells(points, cell);
-        std::vector<uint8_t> covered(points.size(), 0);
-        for (size_t i = 0; i < points.size(); ++i) {
-            if (covered[i]) continue;
-            pick.push_back(uint32_t(i));
-            cells.within(points[i], cell, [&](uint32_t j) { covered[j] = 1; });
-        }
+    std::vector<glm::dvec3> pick;
+    PointGrid cells(points, cell);
+    std::vector<uint8_t> covered(points.size(), 0);
+    for (size_t i = 0; i < points.size(); ++i) {
+        if (covered[i]) continue;
+        pick.push_back(points[i]);
+        cells.within(points[i], cell, [&](uint32_t j) { covered[j] = 1; });
     }
-    const TrimOptions rule{.distance = s.distance, .slack = s.trim_slack, .search = s.spacing, .gather = s.gather};
-    std::vector<glm::dvec3> at(pick.size()), normal(pick.size());
-    std::vector<uint8_t> ok(pick.size(), 0);
-    parallel_for(pick.size(), [&](size_t b, size_t e) {
-        for (size_t k = b; k < e; ++k) {
-            const glm::dvec3& p = points[pick[k]];
-            const double d2 = grid.distance2_within(p, 2 * s.distance);
-            if (!std::isfinite(d2) || d2 <= 0) continue;
-            ClosestPoint best{};
-            best.distance2 = INFINITY;
-            grid.for_each_within(p, std::sqrt(d2) * (1 + 1e-9), [&](uint32_t, const ClosestPoint& cp) {
-                if (cp.distance2 < best.distance2) best = cp;
-            });
-            if (!std::isfinite(best.distance2)) continue;
-            normal[k] = glm::normalize(p - best.point);
-            at[k] = best.point + s.distance * normal[k];
-            ok[k] = on_offset(grid, at[k], rule);
-        }
-    });
-    for (size_t k = 0; k < pick.size(); ++k)
-        if (ok[k]) into.push(at[k], normal[k], 0, s.spacing);
+    const OffsetPoints on = onto_offset(grid, pick, {.distance = s.distance, .slack = s.trim_slack, .search = s.spacing, .gather = s.gather});
+    for (size_t k = 0; k < on.position.size(); ++k) into.push(on.position[k], on.normal[k], 0, s.spacing);
 }
 
 //! The mesh without the given triangles and, \p rings times over, those sharing a vertex

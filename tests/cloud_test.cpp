@@ -13,6 +13,7 @@
 #include "pipeline.h"
 #include "shapes.h"
 #include "cloud/spacing.h"
+#include "cloud/trim_exact.h"
 
 using namespace meshoffset;
 
@@ -172,6 +173,43 @@ TEST(Cloud, StaircaseCornerHasACornerPoint)
     for (size_t i = 0; i < res.cloud.size(); ++i)
         if (res.cloud.is_crease[i]) best = std::min(best, glm::length(res.cloud.position[i] - corner));
     EXPECT_LE(best, t);
+}
+
+TEST(Cloud, HoleNarrowerThanDHasACornerAtEachDimplesTip)
+{
+    // A 24-gon hole of apothem a < d closes over: the rim edges' cylinders meet on the axis at
+    // sqrt(d^2 - a^2) from each face, all 24 at one point. The creases between neighbours end
+    // there in sheets too narrow for the dense samples, a spacing or two short of it.
+    const double R = 0.03, d = R / 0.72, t = 8e-4;
+    const Mesh m = shapes::washer(0.5, R, 0.2, 24);
+    const CloudResult res = make_offset_cloud(m, {.distance = d, .tolerance = t});
+    const double a = R * std::cos(std::numbers::pi / 24), h = std::sqrt(d * d - a * a);
+    for (const glm::dvec3 tip : {glm::dvec3(0, 0, 0.2 + h), glm::dvec3(0, 0, -h)}) {
+        double best = 1e300;
+        for (size_t i = 0; i < res.cloud.size(); ++i)
+            if (res.cloud.is_crease[i] == 2) best = std::min(best, glm::length(res.cloud.position[i] - tip));
+        EXPECT_LE(best, t / 10) << "tip " << tip.z;
+    }
+}
+
+TEST(Cloud, PointsMovedOntoTheOffsetAlongTheirClosestDirection)
+{
+    // L-block, d = 0.1: over the top face z = 1 (x < 0.5), past the convex edge x = 1 at z = 0.5,
+    // and between the walls of the concave edge at x = z = 0.5, where moving away from one wall
+    // to d leaves the point within d of the other: not on the offset, left out.
+    const Mesh m = shapes::l_block();
+    const TriangleTree grid(m);
+    const double d = 0.1;
+    const TrimOptions rule{.distance = d, .slack = 1e-6, .search = 0.01, .gather = 1e-6};
+    const std::vector<glm::dvec3> in = {{0.25, 0.5, 1.13}, {0.25, 0.5, 1.04}, {1.1, 0.5, 0.6}, {0.55, 0.5, 0.55}};
+    const OffsetPoints out = onto_offset(grid, in, rule);
+    ASSERT_EQ(out.position.size(), 3u);
+    EXPECT_NEAR(glm::length(out.position[0] - glm::dvec3(0.25, 0.5, 1.1)), 0, 1e-12);
+    EXPECT_NEAR(glm::length(out.position[1] - glm::dvec3(0.25, 0.5, 1.1)), 0, 1e-12);
+    EXPECT_NEAR(out.normal[0].z, 1, 1e-12);
+    const glm::dvec3 corner_dir = glm::normalize(glm::dvec3(0.1, 0, 0.1));
+    EXPECT_NEAR(glm::length(out.position[2] - (glm::dvec3(1, 0.5, 0.5) + d * corner_dir)), 0, 1e-12);
+    for (const auto& p : out.position) EXPECT_NEAR(brute_distance(m, p), d, 1e-12);
 }
 
 TEST(Cloud, BadlyTessellatedCubeSpacingMatchesTheRegularOne)

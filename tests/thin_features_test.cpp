@@ -5,11 +5,13 @@
 // triangles, and be reported as checked.
 
 #include <cmath>
+#include <numbers>
 
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
 #include "check/evaluate.h"
+#include "geom/point_triangle.h"
 #include "pipeline.h"
 #include "shapes.h"
 
@@ -53,21 +55,29 @@ INSTANTIATE_TEST_SUITE_P(Relative, HoleJustWiderThanD, ::testing::Values(0.5, 0.
 TEST(HoleNarrowerThanD, ConeTipOfTheDimpleWithinToleranceWithoutARefinementRound)
 {
     // d = R / 0.72 closes a 24-gon hole over: on each face the offsets of the rim edges dip to a
-    // cone's tip on the axis, sqrt(d^2 - R^2) from the face, where 24 sheets meet (cheese at 5 %).
-    // A fan around the tip spans the cone's curve with chords; the mesh's test points that are
-    // off join the cloud (moved onto the offset) and the ball rolls again, which mends it
-    // without sampling the part again.
+    // cone's tip on the axis, where 24 sheets meet (cheese at 5 %). Without a point at the tip
+    // the mesh cuts it off by 1.5-1.9 t, and neither the check's samples nor the evaluator's hit
+    // the tip itself; refining the part's spacing (a repair round) does not put a point there.
     const double R = 0.03, d = R / 0.72, t = 8e-4;
     const Mesh in = shapes::washer(0.5, R, 0.2, 24);
     const OffsetResult r = offset_mesh(in, {.distance = d, .tolerance = t});
     ASSERT_TRUE(r.ok()) << r.stats.json();
     EXPECT_EQ(r.stats.repair_rounds, 0u);
-    EXPECT_GT(r.stats.points_inserted, 0u);
     const EvalResult e = evaluate_offset(in, r.mesh, {.distance = d, .tolerance = t});
     EXPECT_EQ(e.boundary_edges, 0u);
     EXPECT_EQ(e.self_intersections, 0u);
     EXPECT_LE(e.hausdorff(), t) << e.json();
     EXPECT_NEAR(r.stats.check_output_deviation, e.out_to_true, 0.25 * t) << e.json();
+    // The tips themselves, which the evaluator's samples need not hit: within t of the mesh.
+    // The rim edges are at the apothem from the axis.
+    const double a = R * std::cos(std::numbers::pi / 24), h = std::sqrt(d * d - a * a);
+    for (const glm::dvec3 tip : {glm::dvec3(0, 0, 0.2 + h), glm::dvec3(0, 0, -h)}) {
+        double nearest2 = INFINITY;
+        for (const auto& f : r.mesh.triangles)
+            nearest2 = std::min(nearest2, closest_point_on_triangle(tip, r.mesh.positions[f[0]], r.mesh.positions[f[1]],
+                                                                    r.mesh.positions[f[2]]).distance2);
+        EXPECT_LE(std::sqrt(nearest2), t) << "tip " << tip.z;
+    }
 }
 
 //! Two parallel 48-gon prisms, vertex facing vertex, whose offsets by d pass at \p gap.

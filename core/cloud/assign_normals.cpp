@@ -13,16 +13,19 @@ namespace {
 
 } // namespace
 
-std::vector<glm::dvec3> meeting_normals(const TriangleTree& grid, const glm::dvec3& x, double radius)
+std::vector<glm::dvec3> meeting_normals(const TriangleTree& grid, const glm::dvec3& x, double radius,
+                                        std::vector<uint32_t>* triangles)
 {
     std::vector<glm::dvec3> dirs;
-    grid.for_each_within(x, radius, [&](uint32_t, const ClosestPoint& cp) {
+    if (triangles) triangles->clear();
+    grid.for_each_within(x, radius, [&](uint32_t tri, const ClosestPoint& cp) {
         const glm::dvec3 u = glm::normalize(x - cp.point);
         // Directions closer than kMinCreaseAngle are one sheet: a face split into coplanar
         // triangles, an edge reached through both faces, or a neighbour's near miss.
         for (const auto& v : dirs)
             if (glm::dot(u, v) > std::cos(kMinCreaseAngle)) return;
         dirs.push_back(u);
+        if (triangles) triangles->push_back(tri);
     });
     return dirs;
 }

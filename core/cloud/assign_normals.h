@@ -27,7 +27,9 @@ struct NormalResult {
 
 //! Unit normals of the sheets meeting at \p x: one per distinct direction (x - c)/|x - c| over
 //! the triangles within \p radius; directions within kMinCreaseAngle of a listed one are merged.
-std::vector<glm::dvec3> meeting_normals(const TriangleTree& grid, const glm::dvec3& x, double radius);
+//! \p triangles, where given, gets the first triangle of each direction.
+std::vector<glm::dvec3> meeting_normals(const TriangleTree& grid, const glm::dvec3& x, double radius,
+                                        std::vector<uint32_t>* triangles = nullptr);
 
 //! Below this length the mean of the meeting normals has no direction (two sheets face each other).
 inline constexpr double kMinMeanNormal = 1e-3;

@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include <glm/geometric.hpp>
+
 #include "error.h"
 #include "parallel.h"
 
@@ -70,6 +72,33 @@ TrimResult trim_exact(const TriangleTree& grid, const OffsetCloud& cloud, const 
         r.skipped += !surely_valid.empty() && surely_valid[i];
     }
     return r;
+}
+
+OffsetPoints onto_offset(const TriangleTree& grid, const std::vector<glm::dvec3>& points, const TrimOptions& o)
+{
+    const double d = o.distance;
+    std::vector<glm::dvec3> at(points.size()), normal(points.size());
+    std::vector<uint8_t> ok(points.size(), 0);
+    parallel_for(points.size(), [&](size_t b, size_t e) {
+        for (size_t k = b; k < e; ++k) {
+            const glm::dvec3& p = points[k];
+            const double d2 = grid.distance2_within(p, 2 * d);
+            if (!std::isfinite(d2) || d2 <= 0) continue;
+            ClosestPoint best{};
+            best.distance2 = INFINITY;
+            grid.for_each_within(p, std::sqrt(d2) * (1 + 1e-9), [&](uint32_t, const ClosestPoint& cp) {
+                if (cp.distance2 < best.distance2) best = cp;
+            });
+            if (!std::isfinite(best.distance2) || best.distance2 <= 0) continue;
+            normal[k] = glm::normalize(p - best.point);
+            at[k] = best.point + d * normal[k];
+            ok[k] = on_offset(grid, at[k], o);
+        }
+    });
+    OffsetPoints out;
+    for (size_t k = 0; k < points.size(); ++k)
+        if (ok[k]) out.position.push_back(at[k]), out.normal.push_back(normal[k]);
+    return out;
 }
 
 } // namespace meshoffset

@@ -41,6 +41,14 @@ struct TrimResult {
 //! the slack of distance d, so M may lie between them and their base too): one query each.
 std::vector<uint8_t> behind_a_closer_wall(const TriangleTree& grid, const std::vector<glm::dvec3>& points, double distance);
 
+//! The points of the offset nearest to \p points: each moved along the direction from its
+//! closest point on M to distance d. From a point at least d from M that is valid (no feature
+//! is nearer than the one it moved toward); from one closer it may not be, and is left out.
+struct OffsetPoints {
+    std::vector<glm::dvec3> position, normal; // normal: away from the closest point
+};
+OffsetPoints onto_offset(const TriangleTree& grid, const std::vector<glm::dvec3>& points, const TrimOptions& options);
+
 //! \param surely_valid empty, or one byte per point: 1 = already known valid (prefilter)
 TrimResult trim_exact(const TriangleTree& grid, const OffsetCloud& cloud, const ValidMask& surely_valid,
                       const TrimOptions& options);

@@ -301,16 +301,49 @@ namespace {
 //! tangent over a slot of exactly 2d): the bisection stops where the facing sheet is at
 //! d + gather, so it falls just outside the first radius. Facing means what it means in that
 //! rule: within kMinCreaseAngle of opposite.
-std::vector<glm::dvec3> meeting_at(const TriangleTree& grid, const glm::dvec3& x, double d, double gather)
+std::vector<glm::dvec3> meeting_at(const TriangleTree& grid, const glm::dvec3& x, double d, double gather,
+                                   std::vector<uint32_t>* triangles = nullptr)
 {
-    auto dirs = meeting_normals(grid, x, d + gather);
+    auto dirs = meeting_normals(grid, x, d + gather, triangles);
     if (dirs.size() != 1) return dirs;
-    for (const auto& u : meeting_normals(grid, x, d + 2 * gather))
-        if (glm::dot(u, dirs[0]) < -std::cos(kMinCreaseAngle)) { // facing, as the opposed rule has it
-            dirs.push_back(u);
+    std::vector<uint32_t> wider;
+    const auto around = meeting_normals(grid, x, d + 2 * gather, &wider);
+    for (size_t k = 0; k < around.size(); ++k)
+        if (glm::dot(around[k], dirs[0]) < -std::cos(kMinCreaseAngle)) { // facing, as the opposed rule has it
+            dirs.push_back(around[k]);
+            if (triangles) triangles->push_back(wider[k]);
             break;
         }
     return dirs;
+}
+
+//! The point at distance \p d from all three triangles, by Newton's method from \p x (each
+//! distance has the unit direction from its closest point as gradient); false where the
+//! directions are nearly coplanar or it does not converge within \p reach of \p x.
+bool meet_of_three(const TriangleTree& grid, const uint32_t tri[3], double d, double precision, double reach,
+                   glm::dvec3& x)
+{
+    const glm::dvec3 start = x;
+    for (int it = 0; it < 12; ++it) {
+        glm::dvec3 n[3];
+        double f[3], worst = 0;
+        for (int k = 0; k < 3; ++k) {
+            const ClosestPoint cp = grid.closest_on(x, tri[k]);
+            const double r = std::sqrt(cp.distance2);
+            if (r <= 0) return false;
+            n[k] = (x - cp.point) / r;
+            f[k] = r - d;
+            worst = std::max(worst, std::abs(f[k]));
+        }
+        if (worst <= precision) return true;
+        // J has the rows n[k]; J^-1 the columns cross(n1, n2), cross(n2, n0), cross(n0, n1) / det.
+        const glm::dvec3 c0 = glm::cross(n[1], n[2]), c1 = glm::cross(n[2], n[0]), c2 = glm::cross(n[0], n[1]);
+        const double det = glm::dot(n[0], c0);
+        if (std::abs(det) < std::pow(std::sin(kMinCreaseAngle), 2)) return false;
+        x -= (f[0] * c0 + f[1] * c1 + f[2] * c2) / det;
+        if (glm::length(x - start) > reach) return false;
+    }
+    return false;
 }
 
 void record_meet(const std::vector<glm::dvec3>& dirs, glm::dvec3& sum, uint8_t& count)
@@ -321,6 +354,11 @@ void record_meet(const std::vector<glm::dvec3>& dirs, glm::dvec3& sum, uint8_t& 
 }
 
 } // namespace
+
+// Creases that converge on a corner (the rim cylinders of a hole narrower than 2d, over its
+// axis) end in sheets too narrow for the dense samples some way before it: the nearest crease
+// point may be more than a spacing away.
+constexpr double kCornerReachOfSearch = 3;
 
 TrimPoints find_corner_points(const TriangleTree& grid, TrimPoints& creases, const TrimPointOptions& o)
 {
@@ -334,12 +372,13 @@ TrimPoints find_corner_points(const TriangleTree& grid, TrimPoints& creases, con
         int n = 0;
     };
     std::vector<Found> found(creases.size());
-    const double fill = 0.5 * o.search;
+    const double fill = 0.5 * o.search, reach = kCornerReachOfSearch * o.search;
     parallel_for(creases.size(), [&](size_t b, size_t e) {
         for (size_t i = b; i < e; ++i) {
             BoundarySearch search(grid, rule); // fresh for each point, as in find_trim_points
             const glm::dvec3 x = creases.position[i];
-            const auto dirs = meeting_at(grid, x, o.distance, gather);
+            std::vector<uint32_t> pair;
+            const auto dirs = meeting_at(grid, x, o.distance, gather, &pair);
             record_meet(dirs, creases.meet_sum[i], creases.meet_count[i]);
             if (dirs.size() != 2) continue;
             const glm::dvec3 c = glm::cross(dirs[0], dirs[1]);
@@ -357,15 +396,25 @@ TrimPoints find_corner_points(const TriangleTree& grid, TrimPoints& creases, con
                         f.p[f.n++] = half;
                     }
                 }
-                const glm::dvec3 far = x + sgn * o.search * t;
+                const glm::dvec3 far = x + sgn * reach * t;
                 uint32_t far_by = TriangleTree::kNoTriangle;
                 if (search.valid(far, far_by)) continue;
-                double lo = 0, hi = o.search; // lo valid, hi invalid
+                double lo = 0, hi = reach; // lo valid, hi invalid
                 search.narrow([&](double s) { return x + sgn * s * t; }, lo, hi, far_by, 1.0, o.precision);
                 // Only a corner if three sheets meet there; else the line just left the crease
                 // (a curved crease, or the end of a sheet).
-                const glm::dvec3 q = x + sgn * lo * t;
-                const auto at_q = meeting_at(grid, q, o.distance, gather);
+                glm::dvec3 q = x + sgn * lo * t;
+                auto at_q = meeting_at(grid, q, o.distance, gather);
+                // A curved crease (two cylinders, a cylinder and a plane) leaves its tangent: the
+                // line reaches the third sheet off the corner. Newton on the three finds it.
+                const uint32_t three[3] = {pair[0], pair[1], far_by};
+                glm::dvec3 m = q;
+                if (at_q.size() < 3 && far_by != TriangleTree::kNoTriangle && far_by != pair[0] &&
+                    far_by != pair[1] && meet_of_three(grid, three, o.distance, 0.1 * o.precision, o.search, m) &&
+                    search.valid(m)) {
+                    auto at_m = meeting_at(grid, m, o.distance, gather);
+                    if (at_m.size() >= 3) q = m, at_q = std::move(at_m);
+                }
                 if (at_q.size() >= 3) {
                     Found& f = found[i];
                     record_meet(at_q, f.sum[f.n], f.count[f.n]);

@@ -37,8 +37,10 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
                                  const OffsetCloud& cloud, const TrimResult& trim, const TrimPointOptions& options);
 
 //! Corner and fill points: where a third sheet cuts a crease, the crease ends. From every crease
-//! point with two meeting sheets, the crease line (tangent to both) is followed by `search` both
-//! ways; where it turns invalid, bisection finds the corner; the points half a search along it
+//! point with two meeting sheets, the crease line (tangent to both) is followed by three times
+//! `search` both ways; where it turns invalid, bisection finds where the third sheet cuts it,
+//! and Newton's method on the three sheets the corner (a curved crease leaves its tangent before
+//! it ends); the points half a search along it
 //! that still lie on the crease are added too, so no gap along a crease exceeds the spacing (DESIGN.md: the crease is where accuracy
 //! is won or lost, and a corner is where three creases end).
 //! Also records the meeting sheets of every crease point in creases.meet_*, and of every point
