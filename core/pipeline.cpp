@@ -242,7 +242,9 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
     crease_points.meet_count.insert(crease_points.meet_count.end(), corners.meet_count.begin(), corners.meet_count.end());
     {
         std::vector<uint8_t> keep(crease_points.size(), 1);
-        const std::vector<uint8_t> closer = behind_a_closer_wall(grid, crease_points.position, s.distance);
+        // Within the gather distance: a corner is solved to d from its three sheets, and those
+        // may be the ones it is in front of, while the wall it is behind is a hair farther.
+        const std::vector<uint8_t> closer = behind_a_closer_wall(grid, crease_points.position, s.distance + gather);
         keep_outside(solid, crease_points.position, crease_points.sheet, keep, &closer, clearance);
         size_t at = 0;
         for (size_t i = 0; i < keep.size(); ++i)
