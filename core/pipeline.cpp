@@ -465,7 +465,8 @@ OffsetResult offset_outward(const Mesh& mesh, const OffsetOptions& o, const Hook
             StageTimer timer(st, hooks.progress);
             timer.begin("check");
             const CheckOptions co{.distance = st.distance, .tolerance = st.tolerance, .complement = complement,
-                                  .reference = &cloud.reference, .reference_normal = &cloud.reference_normal};
+                                  .reference = &cloud.reference, .reference_normal = &cloud.reference_normal,
+                                  .gather = cloud.sheets.gather, .reference_gap = cloud.sheets.dense_spacing};
             st.reference_points = cloud.reference.size();
             CheckResult c = check_offset(mesh, grid, res.mesh, co);
             if (!c.inside_components.empty()) {

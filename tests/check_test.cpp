@@ -325,4 +325,31 @@ TEST(CheckOffset, TheReferenceSideAgreesWithEveryTriangle)
     EXPECT_NEAR(r.reference_deviation, worst, 1e-12);
 }
 
+TEST(CheckOffset, FindsAWallOnTheMidPlaneOfASlotExactlyTwoDWide)
+{
+    // Every point of the slot's mid-plane x = 0.5 is at d from both walls, so the output side's
+    // |dist - d| sees nothing wrong with a wall there; it lies inside the offset solid (the
+    // solid on both sides of it), as the trim's rule says: walls facing each other at d. The
+    // reference points (on the true offset, here the top face's offset z = 0.9) bound how far.
+    const Mesh in = shapes::slot_block(0.2);
+    const TriangleTree grid(in);
+    const double d = 0.1, t = 1e-3;
+    Mesh wall;
+    wall.positions = {{0.5, 0.3, 0.6}, {0.5, 0.7, 0.6}, {0.5, 0.7, 0.75}, {0.5, 0.3, 0.75}};
+    wall.triangles = {{0, 1, 2}, {0, 2, 3}};
+    std::vector<glm::dvec3> reference, normal;
+    for (int i = 0; i <= 10; ++i)
+        for (int j = 0; j <= 10; ++j) reference.push_back({0.1 * i, 0.1 * j, 0.9}), normal.push_back({0, 0, 1});
+    CheckOptions o{.distance = d, .tolerance = t, .reference = &reference, .reference_normal = &normal};
+    const CheckResult blind = check_offset(in, grid, wall, o);
+    EXPECT_LE(blind.output_deviation, 1e-12); // the distances alone do not see it
+    o.gather = 4e-6, o.reference_gap = 0.05;
+    const CheckResult r = check_offset(in, grid, wall, o);
+    EXPECT_FALSE(r.passed(t));
+    EXPECT_GT(r.interior_points, 0u);
+    // Its lower edge is 0.3 below the nearest reference points; less the gap.
+    EXPECT_NEAR(r.output_deviation, 0.3 - 0.05, 1e-9);
+    EXPECT_NEAR(r.output_where.z, 0.6, 1e-12);
+}
+
 } // namespace

@@ -52,6 +52,12 @@ TEST(TriangleTree, AgreesWithBruteForce)
         if (exact <= 0.1) EXPECT_NEAR(std::sqrt(d2), exact, 1e-12);
         else EXPECT_TRUE(std::isinf(d2));
         EXPECT_EQ(grid.any_closer(p, 0.1), exact < 0.1);
+        // The check's one-pass query: the same distance, and facing walls as the trim's rule.
+        bool opposed = false;
+        const double both = grid.distance2_and_facing(p, 0.1, 0.08, std::cos(0.035), opposed);
+        if (exact <= 0.1) EXPECT_NEAR(std::sqrt(both), exact, 1e-12);
+        else EXPECT_TRUE(std::isinf(both));
+        EXPECT_EQ(opposed, !grid.clear_and_unopposed(p, 0, 0.08, std::cos(0.035)));
     }
 }
 

@@ -196,6 +196,22 @@ TEST(Pipeline, SlotOfExactlyTwoDIsFilledWithoutGap)
     }
 }
 
+TEST(Pipeline, SlotOfExactlyTwoDIsNeverPassedWithAWallInside)
+{
+    // Some samplings leave a wall on the slot's mid-plane (seed 6: genus 1, 14.7 t off by eval),
+    // every point of it at d from M. Such a mesh must be refused, not written as passing.
+    const Mesh in = shapes::slot_block(0.2);
+    const double d = 0.1, t = 1e-3 * bounding_box(in).diagonal();
+    for (const uint64_t seed : {4, 5, 6, 7, 8}) {
+        SCOPED_TRACE(seed);
+        const OffsetResult r = offset_mesh(in, {.distance = d, .tolerance = t, .seed = seed});
+        if (!r.ok()) continue;
+        const EvalResult e = evaluate_offset(in, r.mesh, {.distance = d, .tolerance = t});
+        EXPECT_EQ(e.genus, 0);
+        EXPECT_LE(e.hausdorff(), t) << e.json();
+    }
+}
+
 TEST(Pipeline, SlotAHairWiderThanTwoDKeepsItsSlit)
 {
     // d just below half the width leaves a slit of 2e-3, 2e-4 and 2e-5 (t = 1.6e-3, spacing

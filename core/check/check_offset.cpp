@@ -7,6 +7,7 @@
 
 #include "check/crossing_pairs.h"
 #include "error.h"
+#include "geom/meeting.h"
 #include "geom/triangle_samples.h"
 #include "geom/winding.h"
 #include "index/point_grid.h"
@@ -27,34 +28,55 @@ constexpr size_t kInsideProbes = 3;
 constexpr double kCloseOfTolerance = 0.85;
 constexpr int kCloseGrid = 6;
 
+//! Lower bounds of how far the given points lie from the offset's surface: their distance to
+//! the nearest reference point, less how far a point of it may be from the nearest one.
+std::vector<double> off_by_at_least(const PointGrid& reference, const std::vector<glm::dvec3>& points, double gap,
+                                    double d)
+{
+    std::vector<double> off(points.size(), 0);
+    parallel_for(points.size(), [&](size_t b, size_t e) {
+        for (size_t k = b; k < e; ++k) off[k] = std::max(0.0, reference.nearest_within(points[k], 4 * d) - gap);
+    }, 16);
+    return off;
+}
+
 //! Output side: |dist(p, M) - d| at the test points of every triangle; the largest and the
-//! failures into r.
-void output_side(const TriangleTree& grid, const Mesh& m, double d, double t, CheckResult& r)
+//! failures into r. Test points within t of d that lie between facing walls (gather > 0) go
+//! into \p interior with their index, for the reference points to bound.
+void output_side(const TriangleTree& grid, const Mesh& m, double d, double t, double gather, CheckResult& r,
+                 std::vector<std::pair<size_t, glm::dvec3>>& interior, std::vector<double>& dev_out)
 {
     // Each vertex once; each edge midpoint once from the triangle that runs the edge from its
     // lower index (both do where a mesh is inconsistent, which only repeats work).
     const size_t nv = m.positions.size(), nt = m.triangles.size();
-    auto deviation = [&](const glm::dvec3& p) {
-        double d2 = grid.distance2_within(p, d + 2 * t);
+    const double cos_facing = std::cos(kMinCreaseAngle);
+    auto deviation = [&](const glm::dvec3& p, uint8_t& between) {
+        bool opposed = false;
+        double d2 = gather > 0 ? grid.distance2_and_facing(p, d + 2 * t, d + gather, cos_facing, opposed)
+                               : grid.distance2_within(p, d + 2 * t);
         if (!std::isfinite(d2)) d2 = grid.distance2_within(p, 2 * d);
-        return std::isfinite(d2) ? std::abs(std::sqrt(d2) - d) : d;
+        if (!std::isfinite(d2)) return d;
+        const double excess = std::sqrt(d2) - d;
+        between = opposed && excess >= -t;
+        return std::abs(excess);
     };
     std::vector<double> dev(nv + 4 * nt, 0);
     std::vector<glm::dvec3> at(nv + 4 * nt);
+    std::vector<uint8_t> between(nv + 4 * nt, 0);
     parallel_for(nv, [&](size_t b, size_t e) {
-        for (size_t i = b; i < e; ++i) at[i] = m.positions[i], dev[i] = deviation(at[i]);
+        for (size_t i = b; i < e; ++i) at[i] = m.positions[i], dev[i] = deviation(at[i], between[i]);
     });
     parallel_for(nt, [&](size_t b, size_t e) {
         for (size_t f = b; f < e; ++f) {
             const auto& tri = m.triangles[f];
             const size_t base = nv + 4 * f;
             at[base] = (m.positions[tri[0]] + m.positions[tri[1]] + m.positions[tri[2]]) / 3.0;
-            dev[base] = deviation(at[base]);
+            dev[base] = deviation(at[base], between[base]);
             for (int k = 0; k < 3; ++k) {
                 const uint32_t a = tri[k], c = tri[(k + 1) % 3];
                 if (a > c) continue;
                 at[base + 1 + k] = 0.5 * (m.positions[a] + m.positions[c]);
-                dev[base + 1 + k] = deviation(at[base + 1 + k]);
+                dev[base + 1 + k] = deviation(at[base + 1 + k], between[base + 1 + k]);
             }
         }
     });
@@ -68,21 +90,23 @@ void output_side(const TriangleTree& grid, const Mesh& m, double d, double t, Ch
         if (worst > kCloseOfTolerance * t) close.push_back(f);
     }
     constexpr size_t kGridPoints = grid_points(kCloseGrid);
-    dev.resize(nv + 4 * nt + kGridPoints * close.size(), 0), at.resize(dev.size());
+    dev.resize(nv + 4 * nt + kGridPoints * close.size(), 0), at.resize(dev.size()), between.resize(dev.size(), 0);
     parallel_for(close.size(), [&](size_t b, size_t e) {
         for (size_t c = b; c < e; ++c) {
             const auto& tri = m.triangles[close[c]];
             size_t k = nv + 4 * nt + kGridPoints * c;
             for_grid_points(m.positions[tri[0]], m.positions[tri[1]], m.positions[tri[2]], kCloseGrid, [&](const glm::dvec3& p) {
-                at[k] = p, dev[k] = deviation(p), ++k;
+                at[k] = p, dev[k] = deviation(p, between[k]), ++k;
                 return true;
             });
         }
     }, 16);
     for (size_t i = 0; i < dev.size(); ++i) {
+        if (between[i]) interior.push_back({i, at[i]});
         if (dev[i] > r.output_deviation) r.output_deviation = dev[i], r.output_where = at[i];
         if (dev[i] > t) r.failures.push_back(at[i]), r.off_output.push_back(at[i]);
     }
+    dev_out = std::move(dev);
 }
 
 //! Inside the solid: a component whose points all keep their distance to M near d never
@@ -162,13 +186,29 @@ CheckResult check_offset(const Mesh& input, const TriangleTree& grid, const Mesh
     const std::vector<glm::dvec3> none;
     const auto& ref = o.reference ? *o.reference : none;
 
-    output_side(grid, m, d, t, r);
+    std::vector<std::pair<size_t, glm::dvec3>> interior;
+    std::vector<double> dev;
+    output_side(grid, m, d, t, ref.empty() ? 0 : o.gather, r, interior, dev);
     inside_side(input, m, o.complement, r);
     // One binning of the triangles for the reference side and the crossing pairs.
     const TriangleBins bins = bin_triangles(m, t);
     const auto pairs = crossing_pairs(m, &bins);
     std::vector<uint32_t> far;
-    if (!ref.empty() && nt > 0) far = far_points(m, bins, PointGrid(ref, bins.cell), t);
+    if (!ref.empty() && nt > 0) {
+        const PointGrid ref_grid(ref, bins.cell);
+        far = far_points(m, bins, ref_grid, t);
+        // A test point inside the offset solid (a wall on a slot's mid-plane) keeps its distance
+        // d to M; how far it is from the surface, the reference points bound from below.
+        std::vector<glm::dvec3> where(interior.size());
+        for (size_t k = 0; k < interior.size(); ++k) where[k] = interior[k].second;
+        const std::vector<double> off = off_by_at_least(ref_grid, where, o.reference_gap, d);
+        for (size_t k = 0; k < interior.size(); ++k) {
+            if (off[k] <= std::max(t, dev[interior[k].first])) continue;
+            ++r.interior_points;
+            if (off[k] > r.output_deviation) r.output_deviation = off[k], r.output_where = where[k];
+            if (dev[interior[k].first] <= t) r.failures.push_back(where[k]);
+        }
+    }
 
     // Reference side: every point of the true offset within t of the mesh.
     if (!ref.empty() && nt == 0) {

@@ -28,6 +28,13 @@ struct CheckOptions {
     //! failure only where the offset solid does not come back within t in front of it
     //! (dist(p + t n, M) >= d): a slit or tube of the offset narrower than t may be closed.
     const std::vector<glm::dvec3>* reference_normal = nullptr;
+    //! Where given (> 0), the trim's rule for the inside of the offset solid: a test point with
+    //! two walls of M within d + gather in nearly opposite directions lies inside it (the mid-plane
+    //! of a slot exactly 2d wide), however near d its distance. It is off by at least its
+    //! distance to the nearest reference point less \p reference_gap, how far a point of the
+    //! offset may be from the nearest reference point (the dense spacing).
+    double gather = 0;
+    double reference_gap = 0;
 };
 
 struct CheckResult {
@@ -43,6 +50,7 @@ struct CheckResult {
     std::vector<uint32_t> crossing_faces; // the triangles of those pairs, sorted, each once
     std::vector<uint32_t> missed_reference; // reference points farther than t, by index, sorted
     std::vector<glm::dvec3> off_output;     // the mesh's test points off by more than t, in mesh order
+    size_t interior_points = 0;             // test points between facing walls, off by more than t
     //! Where the check failed: test points off by more than t, reference points farther than t,
     //! centroids of crossing triangles. Sorted by position in the mesh / reference.
     std::vector<glm::dvec3> failures;

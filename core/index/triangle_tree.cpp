@@ -195,6 +195,27 @@ double TriangleTree::distance2_within(const glm::dvec3& p, double radius) const
     return best;
 }
 
+double TriangleTree::distance2_and_facing(const glm::dvec3& p, double radius, double facing, double cos_limit,
+                                          bool& opposed) const
+{
+    constexpr int kMax = 16;
+    glm::dvec3 dirs[kMax];
+    int n = 0;
+    opposed = false;
+    const double f2 = facing * facing;
+    double r2 = radius * radius, best = std::numeric_limits<double>::infinity();
+    visit(p, r2, [&](uint32_t, const ClosestPoint& cp) {
+        if (cp.distance2 < best && cp.distance2 <= r2) best = cp.distance2, r2 = std::max(best, std::min(f2, r2));
+        if (opposed || cp.distance2 > f2 || cp.distance2 == 0) return false;
+        const glm::dvec3 u = (p - cp.point) / std::sqrt(cp.distance2);
+        for (int i = 0; i < n; ++i)
+            if (glm::dot(u, dirs[i]) < -cos_limit) opposed = true;
+        if (n < kMax) dirs[n++] = u;
+        return false;
+    });
+    return best;
+}
+
 bool TriangleTree::clear_and_unopposed(const glm::dvec3& p, double limit, double radius, double cos_limit,
                                        uint32_t* witness) const
 {

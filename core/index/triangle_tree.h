@@ -34,6 +34,9 @@ public:
     //! or kNoTriangle where two walls face each other (a search line asks it first next time).
     bool clear_and_unopposed(const glm::dvec3& p, double limit, double radius, double cos_limit,
                              uint32_t* witness = nullptr) const;
+    //! distance2_within(p, radius), and in the same pass whether two triangles within \p facing
+    //! (<= radius) are reached in nearly opposite directions, as clear_and_unopposed has it.
+    double distance2_and_facing(const glm::dvec3& p, double radius, double facing, double cos_limit, bool& opposed) const;
     //! The closest point of triangle \p t to \p p, as every query here computes it.
     ClosestPoint closest_on(const glm::dvec3& p, uint32_t t) const;
     //! The trim's three-way test in one pass: 0 if a triangle is closer than \p deep, else 1
