@@ -195,22 +195,41 @@ double TriangleTree::distance2_within(const glm::dvec3& p, double radius) const
     return best;
 }
 
+namespace {
+
+//! The directions from the closest points met so far, for the rule that two walls facing each
+//! other make a point interior: faces() says whether \p u is nearly opposite one of them.
+class FacingDirections {
+public:
+    explicit FacingDirections(double cos_limit) : cos_limit_(cos_limit) {}
+    bool faces(const glm::dvec3& p, const ClosestPoint& cp)
+    {
+        const glm::dvec3 u = (p - cp.point) / std::sqrt(cp.distance2);
+        for (int i = 0; i < n_; ++i)
+            if (glm::dot(u, dirs_[i]) < -cos_limit_) return true;
+        if (n_ < kMax) dirs_[n_++] = u;
+        return false;
+    }
+
+private:
+    static constexpr int kMax = 16;
+    glm::dvec3 dirs_[kMax];
+    int n_ = 0;
+    double cos_limit_;
+};
+
+} // namespace
+
 double TriangleTree::distance2_and_facing(const glm::dvec3& p, double radius, double facing, double cos_limit,
                                           bool& opposed) const
 {
-    constexpr int kMax = 16;
-    glm::dvec3 dirs[kMax];
-    int n = 0;
+    FacingDirections dirs(cos_limit);
     opposed = false;
     const double f2 = facing * facing;
     double r2 = radius * radius, best = std::numeric_limits<double>::infinity();
     visit(p, r2, [&](uint32_t, const ClosestPoint& cp) {
         if (cp.distance2 < best && cp.distance2 <= r2) best = cp.distance2, r2 = std::max(best, std::min(f2, r2));
-        if (opposed || cp.distance2 > f2 || cp.distance2 == 0) return false;
-        const glm::dvec3 u = (p - cp.point) / std::sqrt(cp.distance2);
-        for (int i = 0; i < n; ++i)
-            if (glm::dot(u, dirs[i]) < -cos_limit) opposed = true;
-        if (n < kMax) dirs[n++] = u;
+        if (!opposed && cp.distance2 <= f2 && cp.distance2 > 0) opposed = dirs.faces(p, cp);
         return false;
     });
     return best;
@@ -219,9 +238,7 @@ double TriangleTree::distance2_and_facing(const glm::dvec3& p, double radius, do
 bool TriangleTree::clear_and_unopposed(const glm::dvec3& p, double limit, double radius, double cos_limit,
                                        uint32_t* witness) const
 {
-    constexpr int kMax = 16;
-    glm::dvec3 dirs[kMax];
-    int n = 0;
+    FacingDirections dirs(cos_limit);
     const double l2 = limit * limit, r2 = radius * radius;
     double reach2 = std::max(r2, l2);
     const bool stopped = visit(p, reach2, [&](uint32_t t, const ClosestPoint& cp) {
@@ -229,15 +246,9 @@ bool TriangleTree::clear_and_unopposed(const glm::dvec3& p, double limit, double
             if (witness) *witness = t;
             return true;
         }
-        if (cp.distance2 > r2 || cp.distance2 == 0) return false;
-        const glm::dvec3 u = (p - cp.point) / std::sqrt(cp.distance2);
-        for (int i = 0; i < n; ++i)
-            if (glm::dot(u, dirs[i]) < -cos_limit) {
-                if (witness) *witness = kNoTriangle;
-                return true;
-            }
-        if (n < kMax) dirs[n++] = u;
-        return false;
+        if (cp.distance2 > r2 || cp.distance2 == 0 || !dirs.faces(p, cp)) return false;
+        if (witness) *witness = kNoTriangle;
+        return true;
     });
     return !stopped;
 }
@@ -268,9 +279,7 @@ bool TriangleTree::behind_within(const glm::dvec3& p, double radius) const
 int TriangleTree::trim_class(const glm::dvec3& p, double deep, double limit, double radius, double cos_limit,
                              double behind, bool* behind_found) const
 {
-    constexpr int kMax = 16;
-    glm::dvec3 dirs[kMax];
-    int n = 0;
+    FacingDirections dirs(cos_limit);
     bool near = false;
     const double d2 = deep * deep, l2 = limit * limit, r2 = radius * radius;
     double reach2 = std::max(r2, l2);
@@ -281,12 +290,7 @@ int TriangleTree::trim_class(const glm::dvec3& p, double deep, double limit, dou
         if (cp.distance2 < d2) return true;
         if (cp.distance2 < l2) near = true;
         if (!found && behind_found && cp.distance2 < b2) found = is_behind(mesh_, t, p, cp);
-        if (!near && cp.distance2 <= r2 && cp.distance2 > 0) {
-            const glm::dvec3 u = (p - cp.point) / std::sqrt(cp.distance2);
-            for (int i = 0; i < n; ++i)
-                if (glm::dot(u, dirs[i]) < -cos_limit) near = true;
-            if (n < kMax) dirs[n++] = u;
-        }
+        if (!near && cp.distance2 <= r2 && cp.distance2 > 0) near = dirs.faces(p, cp);
         if (near) reach2 = d2;
         return false;
     });
