@@ -110,7 +110,7 @@ std::string OffsetStats::json() const
         {"checked", checked}, {"check_passed", check_passed}, {"check_deviation", check_deviation},
         {"check_deviation_of_tolerance", tolerance > 0 ? check_deviation / tolerance : 0.0},
         {"check_output_deviation", check_output_deviation}, {"check_reference_deviation", check_reference_deviation},
-        {"check_where", {check_where[0], check_where[1], check_where[2]}}, {"crossing_pairs", crossing_pairs},
+        {"check_where", {check_where[0], check_where[1], check_where[2]}}, {"crossing_pairs", crossing_pairs}, {"interior_points", interior_points},
         {"inside_shells_dropped", inside_shells_dropped}, {"repatched_faces", repatched_faces}, {"points_inserted", points_inserted}, {"repair_rounds", repair_rounds}, {"kept_round", kept_round},
         {"reference_points", reference_points}, {"seconds", seconds}, {"stages", nlohmann::ordered_json::array()}};
     for (const auto& st : stages)
@@ -367,7 +367,7 @@ void record_check(const CheckResult& c, double tolerance, OffsetStats& st)
     st.check_output_deviation = c.output_deviation, st.check_reference_deviation = c.reference_deviation;
     const glm::dvec3 w = c.where();
     st.check_where[0] = w.x, st.check_where[1] = w.y, st.check_where[2] = w.z;
-    st.crossing_pairs = c.crossing_pairs;
+    st.crossing_pairs = c.crossing_pairs, st.interior_points = c.interior_points;
 }
 
 //! Spacing caps for the next round: the input faces whose sheets can reach a failure (within

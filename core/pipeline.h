@@ -49,6 +49,7 @@ struct OffsetStats {
     double check_deviation = 0, check_output_deviation = 0, check_reference_deviation = 0;
     double check_where[3] = {0, 0, 0};
     size_t crossing_pairs = 0, inside_shells_dropped = 0, reference_points = 0;
+    size_t interior_points = 0; // the check's test points between facing walls, off by more than t
     size_t repatched_faces = 0; // crossing triangles (and neighbours) taken out and patched again
     size_t points_inserted = 0; // points of the offset the mesh missed or bridged, added for a second ball
     size_t repair_rounds = 0, kept_round = 0; // rounds after the first; the one whose mesh was kept
