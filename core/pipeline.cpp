@@ -306,12 +306,8 @@ PatchResult close_holes(const Mesh& mesh, const TriangleTree& grid, OffsetStats&
     // offset) is refined onto it: a point moved along its closest-point direction to distance
     // d from M lies on the offset.
     auto onto_offset = [&](const glm::dvec3& p) {
-        glm::dvec3 best = p;
-        double best2 = 1e300;
-        grid.for_each_within(p, 2 * st.distance, [&](uint32_t, const ClosestPoint& cp) {
-            if (cp.distance2 < best2) best2 = cp.distance2, best = cp.point;
-        });
-        return best2 > 0 && best2 < 1e300 ? best + st.distance * (p - best) / std::sqrt(best2) : p;
+        const ClosestPoint c = grid.closest_within(p, 2 * st.distance);
+        return c.distance2 > 0 && std::isfinite(c.distance2) ? c.point + st.distance * (p - c.point) / std::sqrt(c.distance2) : p;
     };
     PatchResult closed = patch_holes(mesh, {.thin = kThinHoleOfTolerance * st.tolerance, .deviation = off_offset,
                                                 .project = onto_offset, .max_deviation = st.tolerance});
@@ -370,6 +366,20 @@ void record_check(const CheckResult& c, double tolerance, OffsetStats& st)
     st.crossing_pairs = c.crossing_pairs, st.interior_points = c.interior_points;
 }
 
+//! The points, in order, less each one within \p cell of one kept before it.
+std::vector<glm::dvec3> one_per_cell(const std::vector<glm::dvec3>& points, double cell)
+{
+    std::vector<glm::dvec3> kept;
+    const PointGrid cells(points, cell);
+    std::vector<uint8_t> covered(points.size(), 0);
+    for (size_t i = 0; i < points.size(); ++i) {
+        if (covered[i]) continue;
+        kept.push_back(points[i]);
+        cells.within(points[i], cell, [&](uint32_t j) { covered[j] = 1; });
+    }
+    return kept;
+}
+
 //! Spacing caps for the next round: the input faces whose sheets can reach a failure (within
 //! d plus kRepairReachOfSpacing r of it), with their edges and vertices, get kRepairShrink of the
 //! spacing they had. The deviation of a chord goes with the square of its length, and a
@@ -383,17 +393,7 @@ Refinement refine_at(const Mesh& mesh, const TriangleTree& grid, const CloudResu
     refine.vertex.resize(mesh.positions.size(), kUnlimited);
     std::vector<uint8_t> hit(mesh.triangles.size(), 0);
     // One failure per cell of the spacing is enough to find the faces around it.
-    std::vector<glm::dvec3> seeds;
-    {
-        PointGrid cells(failures, st.spacing);
-        std::vector<uint8_t> covered(failures.size(), 0);
-        for (size_t i = 0; i < failures.size(); ++i) {
-            if (covered[i]) continue;
-            seeds.push_back(failures[i]);
-            cells.within(failures[i], st.spacing, [&](uint32_t j) { covered[j] = 1; });
-        }
-    }
-    for (const auto& p : seeds)
+    for (const auto& p : one_per_cell(failures, st.spacing))
         grid.for_each_within(p, st.distance + kRepairReachOfSpacing * st.spacing, [&](uint32_t f, const ClosestPoint&) { hit[f] = 1; });
     for (uint32_t f = 0; f < mesh.triangles.size(); ++f) {
         if (!hit[f]) continue;
@@ -409,15 +409,7 @@ Refinement refine_at(const Mesh& mesh, const TriangleTree& grid, const CloudResu
 void push_onto_offset(const TriangleTree& grid, const std::vector<glm::dvec3>& points, const SheetCloud& s,
                       double cell, OrientedCloud& into)
 {
-    std::vector<glm::dvec3> pick;
-    PointGrid cells(points, cell);
-    std::vector<uint8_t> covered(points.size(), 0);
-    for (size_t i = 0; i < points.size(); ++i) {
-        if (covered[i]) continue;
-        pick.push_back(points[i]);
-        cells.within(points[i], cell, [&](uint32_t j) { covered[j] = 1; });
-    }
-    const OffsetPoints on = onto_offset(grid, pick, {.distance = s.distance, .slack = s.trim_slack, .search = s.spacing, .gather = s.gather});
+    const OffsetPoints on = onto_offset(grid, one_per_cell(points, cell), {.distance = s.distance, .slack = s.trim_slack, .search = s.spacing, .gather = s.gather});
     for (size_t k = 0; k < on.position.size(); ++k) into.push(on.position[k], on.normal[k], 0, s.spacing);
 }
 

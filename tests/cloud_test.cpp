@@ -54,6 +54,14 @@ TEST(TriangleTree, AgreesWithBruteForce)
         EXPECT_EQ(grid.any_closer(p, 0.1), exact < 0.1);
         // The check's one-pass query: the same distance, and facing walls as the trim's rule.
         bool opposed = false;
+        const ClosestPoint c = grid.closest_within(p, 0.1);
+        if (exact <= 0.1) {
+            EXPECT_NEAR(std::sqrt(c.distance2), exact, 1e-12);
+            EXPECT_NEAR(brute_distance(m, c.point), 0, 1e-12); // a point of M
+            EXPECT_NEAR(glm::length(c.point - p), exact, 1e-12);
+        } else {
+            EXPECT_TRUE(std::isinf(c.distance2));
+        }
         const double both = grid.distance2_and_facing(p, 0.1, 0.08, std::cos(0.035), opposed);
         if (exact <= 0.1) EXPECT_NEAR(std::sqrt(both), exact, 1e-12);
         else EXPECT_TRUE(std::isinf(both));

@@ -42,9 +42,13 @@ std::vector<double> off_by_at_least(const PointGrid& reference, const std::vecto
 
 //! Output side: |dist(p, M) - d| at the test points of every triangle; the largest and the
 //! failures into r. Test points within t of d that lie between facing walls (gather > 0) go
-//! into \p interior with their index, for the reference points to bound.
+//! into \p interior with their deviation, for the reference points to bound.
+struct Interior {
+    std::vector<glm::dvec3> at;
+    std::vector<double> deviation;
+};
 void output_side(const TriangleTree& grid, const Mesh& m, double d, double t, double gather, CheckResult& r,
-                 std::vector<std::pair<size_t, glm::dvec3>>& interior, std::vector<double>& dev_out)
+                 Interior& interior)
 {
     // Each vertex once; each edge midpoint once from the triangle that runs the edge from its
     // lower index (both do where a mesh is inconsistent, which only repeats work).
@@ -102,11 +106,10 @@ void output_side(const TriangleTree& grid, const Mesh& m, double d, double t, do
         }
     }, 16);
     for (size_t i = 0; i < dev.size(); ++i) {
-        if (between[i]) interior.push_back({i, at[i]});
+        if (between[i]) interior.at.push_back(at[i]), interior.deviation.push_back(dev[i]);
         if (dev[i] > r.output_deviation) r.output_deviation = dev[i], r.output_where = at[i];
         if (dev[i] > t) r.failures.push_back(at[i]), r.off_output.push_back(at[i]);
     }
-    dev_out = std::move(dev);
 }
 
 //! Inside the solid: a component whose points all keep their distance to M near d never
@@ -186,9 +189,8 @@ CheckResult check_offset(const Mesh& input, const TriangleTree& grid, const Mesh
     const std::vector<glm::dvec3> none;
     const auto& ref = o.reference ? *o.reference : none;
 
-    std::vector<std::pair<size_t, glm::dvec3>> interior;
-    std::vector<double> dev;
-    output_side(grid, m, d, t, ref.empty() ? 0 : o.gather, r, interior, dev);
+    Interior interior;
+    output_side(grid, m, d, t, ref.empty() ? 0 : o.gather, r, interior);
     inside_side(input, m, o.complement, r);
     // One binning of the triangles for the reference side and the crossing pairs.
     const TriangleBins bins = bin_triangles(m, t);
@@ -199,14 +201,13 @@ CheckResult check_offset(const Mesh& input, const TriangleTree& grid, const Mesh
         far = far_points(m, bins, ref_grid, t);
         // A test point inside the offset solid (a wall on a slot's mid-plane) keeps its distance
         // d to M; how far it is from the surface, the reference points bound from below.
-        std::vector<glm::dvec3> where(interior.size());
-        for (size_t k = 0; k < interior.size(); ++k) where[k] = interior[k].second;
-        const std::vector<double> off = off_by_at_least(ref_grid, where, o.reference_gap, d);
-        for (size_t k = 0; k < interior.size(); ++k) {
-            if (off[k] <= std::max(t, dev[interior[k].first])) continue;
+        const std::vector<double> off = off_by_at_least(ref_grid, interior.at, o.reference_gap, d);
+        for (size_t k = 0; k < off.size(); ++k) {
+            const double dev = interior.deviation[k];
+            if (off[k] <= std::max(t, dev)) continue;
             ++r.interior_points;
-            if (off[k] > r.output_deviation) r.output_deviation = off[k], r.output_where = where[k];
-            if (dev[interior[k].first] <= t) r.failures.push_back(where[k]);
+            if (off[k] > r.output_deviation) r.output_deviation = off[k], r.output_where = interior.at[k];
+            if (dev <= t) r.failures.push_back(interior.at[k]); // else it failed already
         }
     }
 

@@ -81,17 +81,10 @@ OffsetPoints onto_offset(const TriangleTree& grid, const std::vector<glm::dvec3>
     std::vector<uint8_t> ok(points.size(), 0);
     parallel_for(points.size(), [&](size_t b, size_t e) {
         for (size_t k = b; k < e; ++k) {
-            const glm::dvec3& p = points[k];
-            const double d2 = grid.distance2_within(p, 2 * d);
-            if (!std::isfinite(d2) || d2 <= 0) continue;
-            ClosestPoint best{};
-            best.distance2 = INFINITY;
-            grid.for_each_within(p, std::sqrt(d2) * (1 + 1e-9), [&](uint32_t, const ClosestPoint& cp) {
-                if (cp.distance2 < best.distance2) best = cp;
-            });
-            if (!std::isfinite(best.distance2) || best.distance2 <= 0) continue;
-            normal[k] = glm::normalize(p - best.point);
-            at[k] = best.point + d * normal[k];
+            const ClosestPoint c = grid.closest_within(points[k], 2 * d);
+            if (!std::isfinite(c.distance2) || c.distance2 <= 0) continue;
+            normal[k] = glm::normalize(points[k] - c.point);
+            at[k] = c.point + d * normal[k];
             ok[k] = on_offset(grid, at[k], o);
         }
     });

@@ -195,6 +195,18 @@ double TriangleTree::distance2_within(const glm::dvec3& p, double radius) const
     return best;
 }
 
+ClosestPoint TriangleTree::closest_within(const glm::dvec3& p, double radius) const
+{
+    double r2 = radius * radius;
+    ClosestPoint best{};
+    best.distance2 = std::numeric_limits<double>::infinity();
+    visit(p, r2, [&](uint32_t, const ClosestPoint& cp) {
+        if (cp.distance2 <= r2 && cp.distance2 < best.distance2) best = cp, r2 = cp.distance2;
+        return false;
+    });
+    return best;
+}
+
 namespace {
 
 //! The directions from the closest points met so far, for the rule that two walls facing each

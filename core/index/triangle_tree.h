@@ -26,6 +26,9 @@ public:
     bool any_closer(const glm::dvec3& p, double radius) const;
     //! Squared distance to the nearest triangle within \p radius, or +inf when none is.
     double distance2_within(const glm::dvec3& p, double radius) const;
+    //! The closest point of the nearest triangle within \p radius (the first met of equally
+    //! near ones); distance2 +inf when none is.
+    ClosestPoint closest_within(const glm::dvec3& p, double radius) const;
     //! One pass for the validity rule: false as soon as a triangle is closer than \p limit;
     //! otherwise false if two triangles within \p radius (>= limit) are reached in nearly
     //! opposite directions ((p - c1).(p - c2) < -cos_limit |p - c1| |p - c2|: p lies between
