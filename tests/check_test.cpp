@@ -97,6 +97,12 @@ TEST(CrossingPairs, AgreesWithEveryPairOnAJitteredTorus)
     const size_t expected = brute_force_pairs(m);
     EXPECT_GT(expected, 0u);
     EXPECT_EQ(crossing_pairs(m).size(), expected);
+    // Bins grown by a margin (the check's, for its reference side) hold entries that only the
+    // grown boxes reach; the pairs come from the others alone, and must all be found there.
+    for (double margin : {0.01, 0.05, 0.2}) {
+        const TriangleBins bins = bin_triangles(m, margin);
+        EXPECT_EQ(crossing_pairs(m, &bins).size(), expected) << margin;
+    }
 }
 
 TEST(CrossingPairs, FindsTwoCrossingTrianglesAndOnesSharingAVertex)

@@ -138,20 +138,42 @@ void inside_side(const Mesh& input, const Mesh& m, bool complement, CheckResult&
 }
 
 //! The reference points farther than t from every triangle, by index: cell by cell, the points
-//! of a cell against the triangles that come within t of it (\p bins, grown by t), the one
-//! the point before found first.
-std::vector<uint32_t> far_points(const Mesh& m, const TriangleBins& bins, const PointGrid& points, double t)
+//! of a cell against the triangles that come within t of it (\p bins, grown by t), the one the
+//! point before found first.
+std::vector<uint32_t> far_points(const Mesh& m, const TriangleBins& bins, const std::vector<glm::dvec3>& points, double t)
 {
     MO_ASSERT(bins.margin >= t);
+    const size_t n = points.size(), cells = bins.cells();
+    // The points by cell: a counting sort on each point's run (points come sheet by sheet, so
+    // a point's cell is mostly the one before).
+    std::vector<uint32_t> run(n);
+    parallel_for(n, [&](size_t b, size_t e) {
+        uint64_t last_key = ~uint64_t(0);
+        size_t r = cells;
+        for (size_t k = b; k < e; ++k) {
+            const uint64_t key = PointGrid::cell_key(PointGrid::cell_of(points[k], bins.cell));
+            if (key != last_key) r = bins.run_of(key), last_key = key;
+            run[k] = uint32_t(r);
+        }
+    });
+    std::vector<uint32_t> first(cells + 2, 0), order(n);
+    for (uint32_t r : run) ++first[r + 1];
+    for (size_t r = 0; r <= cells; ++r) first[r + 1] += first[r];
+    {
+        std::vector<uint32_t> at(first.begin(), first.end() - 1);
+        for (size_t k = 0; k < n; ++k) order[at[run[k]]++] = uint32_t(k);
+    }
     const auto &lo = bins.lo, &hi = bins.hi;
     const double t2 = t * t;
-    std::vector<uint8_t> near(points.size(), 0);
-    parallel_for(bins.cells(), [&](size_t b, size_t e) {
+    std::vector<uint8_t> near(n, 0);
+    parallel_for(cells, [&](size_t b, size_t e) {
         for (size_t r = b; r < e; ++r) {
-            const auto [first, last] = points.cell_slots(bins.entries[bins.runs[r]].first);
-            size_t hit = bins.runs[r];
-            for (uint32_t k = first; k < last; ++k) {
-                const glm::dvec3& p = points.position(k);
+            // The cell's core entries (triangles whose own box touches it) are the likelier
+            // hits: they come last in its run, so they are tried first.
+            size_t hit = bins.runs[r + 1] - 1;
+            for (uint32_t slot = first[r]; slot < first[r + 1]; ++slot) {
+                const uint32_t k = order[slot];
+                const glm::dvec3& p = points[k];
                 auto within_t = [&](size_t at) {
                     const uint32_t f = uint32_t(bins.entries[at].second);
                     if (p.x < lo[f].x - t || p.y < lo[f].y - t || p.z < lo[f].z - t || p.x > hi[f].x + t ||
@@ -164,7 +186,7 @@ std::vector<uint32_t> far_points(const Mesh& m, const TriangleBins& bins, const 
                     near[k] = 1;
                     continue;
                 }
-                for (size_t at = bins.runs[r]; at < bins.runs[r + 1]; ++at)
+                for (size_t at = bins.runs[r + 1]; at-- > bins.runs[r];)
                     if (at != hit && within_t(at)) {
                         near[k] = 1, hit = at;
                         break;
@@ -173,9 +195,8 @@ std::vector<uint32_t> far_points(const Mesh& m, const TriangleBins& bins, const 
         }
     }, 16);
     std::vector<uint32_t> far;
-    for (size_t k = 0; k < near.size(); ++k)
-        if (!near[k]) far.push_back(points.index(k));
-    std::sort(far.begin(), far.end());
+    for (size_t k = 0; k < n; ++k)
+        if (!near[k]) far.push_back(uint32_t(k));
     return far;
 }
 
@@ -197,11 +218,11 @@ CheckResult check_offset(const Mesh& input, const TriangleTree& grid, const Mesh
     const auto pairs = crossing_pairs(m, &bins);
     std::vector<uint32_t> far;
     if (!ref.empty() && nt > 0) {
-        const PointGrid ref_grid(ref, bins.cell);
-        far = far_points(m, bins, ref_grid, t);
+        far = far_points(m, bins, ref, t);
         // A test point inside the offset solid (a wall on a slot's mid-plane) keeps its distance
         // d to M; how far it is from the surface, the reference points bound from below.
-        const std::vector<double> off = off_by_at_least(ref_grid, interior.at, o.reference_gap, d);
+        const std::vector<double> off =
+            interior.at.empty() ? std::vector<double>{} : off_by_at_least(PointGrid(ref, bins.cell), interior.at, o.reference_gap, d);
         for (size_t k = 0; k < off.size(); ++k) {
             const double dev = interior.deviation[k];
             if (off[k] <= std::max(t, dev)) continue;

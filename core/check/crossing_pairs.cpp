@@ -39,8 +39,12 @@ std::vector<std::pair<uint32_t, uint32_t>> box_pairs(const Mesh& m, const Triang
     std::vector<std::vector<std::pair<uint32_t, uint32_t>>> found(bins.cells());
     parallel_for(bins.cells(), [&](size_t b, size_t e) {
         for (size_t r = b; r < e; ++r) {
-            const uint64_t key = entries[runs[r]].first;
-            for (size_t p = runs[r]; p < runs[r + 1]; ++p)
+            const uint64_t key = bins.keys[r];
+            // Boxes not grown overlap only where both touch the cell: its core entries.
+            size_t begin = runs[r];
+            if (grow == 0)
+                while (begin < runs[r + 1] && entries[begin].second < TriangleBins::kCore) ++begin;
+            for (size_t p = begin; p < runs[r + 1]; ++p)
                 for (size_t q = p + 1; q < runs[r + 1]; ++q) {
                     const uint32_t i = uint32_t(entries[p].second), j = uint32_t(entries[q].second);
                     const glm::dvec3 olo = glm::max(lo[i], lo[j]), ohi = glm::min(hi[i], hi[j]);
@@ -61,12 +65,21 @@ std::vector<std::pair<uint32_t, uint32_t>> box_pairs(const Mesh& m, const Triang
 
 } // namespace
 
+size_t TriangleBins::run_of(uint64_t key) const
+{
+    const auto it = std::lower_bound(keys.begin(), keys.end(), key);
+    return it != keys.end() && *it == key ? size_t(it - keys.begin()) : keys.size();
+}
+
 TriangleBins bin_triangles(const Mesh& m, double margin)
 {
     TriangleBins bins;
     bins.margin = margin;
     const size_t nt = m.triangles.size();
-    if (nt == 0) return bins;
+    if (nt == 0) {
+        bins.runs.push_back(0);
+        return bins;
+    }
     double mean_edge = 0;
     bins.lo.resize(nt), bins.hi.resize(nt);
     for (size_t i = 0; i < nt; ++i) {
@@ -77,15 +90,38 @@ TriangleBins bin_triangles(const Mesh& m, double margin)
     }
     mean_edge /= double(nt);
     bins.cell = std::max({kCellOfMeanEdge * mean_edge, kMinCellOfDiagonal * bounding_box(m).diagonal(), 1e-300});
-    for (uint32_t i = 0; i < nt; ++i) {
-        const glm::ivec3 lo = PointGrid::cell_of(bins.lo[i] - margin, bins.cell), hi = PointGrid::cell_of(bins.hi[i] + margin, bins.cell);
-        for (int z = lo.z; z <= hi.z; ++z)
-            for (int y = lo.y; y <= hi.y; ++y)
-                for (int x = lo.x; x <= hi.x; ++x) bins.entries.push_back({PointGrid::cell_key({x, y, z}), i});
-    }
+    // Counted, then written in place in parallel: the entries are most of the check's memory
+    // traffic outside its distance queries.
+    auto cells_of = [&](size_t i, double grow) {
+        return std::make_pair(PointGrid::cell_of(bins.lo[i] - grow, bins.cell), PointGrid::cell_of(bins.hi[i] + grow, bins.cell));
+    };
+    std::vector<size_t> first(nt + 1, 0);
+    parallel_for(nt, [&](size_t b, size_t e) {
+        for (size_t i = b; i < e; ++i) {
+            const auto [lo, hi] = cells_of(i, margin);
+            first[i + 1] = size_t(hi.x - lo.x + 1) * size_t(hi.y - lo.y + 1) * size_t(hi.z - lo.z + 1);
+        }
+    });
+    for (size_t i = 0; i < nt; ++i) first[i + 1] += first[i];
+    bins.entries.resize(first[nt]);
+    parallel_for(nt, [&](size_t b, size_t e) {
+        for (size_t i = b; i < e; ++i) {
+            const auto [lo, hi] = cells_of(i, margin);
+            const auto [core_lo, core_hi] = cells_of(i, 0);
+            size_t at = first[i];
+            for (int z = lo.z; z <= hi.z; ++z)
+                for (int y = lo.y; y <= hi.y; ++y)
+                    for (int x = lo.x; x <= hi.x; ++x) {
+                        const bool core = x >= core_lo.x && y >= core_lo.y && z >= core_lo.z && x <= core_hi.x &&
+                                          y <= core_hi.y && z <= core_hi.z;
+                        bins.entries[at++] = {PointGrid::cell_key({x, y, z}), i + (core ? TriangleBins::kCore : 0)};
+                    }
+        }
+    });
     parallel_sort_pairs(bins.entries);
     for (size_t k = 0; k < bins.entries.size(); ++k)
-        if (k == 0 || bins.entries[k].first != bins.entries[k - 1].first) bins.runs.push_back(k);
+        if (k == 0 || bins.entries[k].first != bins.entries[k - 1].first)
+            bins.runs.push_back(k), bins.keys.push_back(bins.entries[k].first);
     bins.runs.push_back(bins.entries.size());
     return bins;
 }

@@ -19,9 +19,15 @@ struct TriangleBins {
     double cell = 0;
     double margin = 0;
     std::vector<glm::dvec3> lo, hi; // each triangle's box, not grown
-    std::vector<std::pair<uint64_t, uint64_t>> entries; // (cell key, triangle), sorted
+    //! (cell key, triangle + kCore where the box not grown touches the cell too), sorted: a
+    //! run's core entries come last.
+    std::vector<std::pair<uint64_t, uint64_t>> entries;
     std::vector<size_t> runs; // where each cell's run starts in entries; entries.size() last
-    size_t cells() const { return runs.empty() ? 0 : runs.size() - 1; }
+    std::vector<uint64_t> keys; // each run's cell key, ascending
+    static constexpr uint64_t kCore = uint64_t(1) << 32;
+    size_t cells() const { return keys.size(); }
+    //! The run of the cell with key \p key, or cells() when no triangle comes near it.
+    size_t run_of(uint64_t key) const;
 };
 //! Cells of about two mean edges, so that a cell holds a handful of triangles.
 TriangleBins bin_triangles(const Mesh& mesh, double margin);
