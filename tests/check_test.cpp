@@ -15,6 +15,7 @@
 #include "check/check_offset.h"
 #include "check/crossing_pairs.h"
 #include "check/evaluate.h"
+#include "geom/intersect.h"
 #include "geom/point_triangle.h"
 #include "geom/predicates.h"
 #include "geom/fast_winding.h"
@@ -65,6 +66,32 @@ TEST(Orient3d, AgreesWithIntegerArithmeticOnNearlyCoplanarPoints)
         disagreements += orient3d(a, b, c, d) != exact;
     }
     EXPECT_GT(zeros, 1000);
+    EXPECT_EQ(disagreements, 0);
+}
+
+TEST(SegmentCrossesTriangle, AgreesWithTheExactSignsOnSegmentsGrazingThePlane)
+{
+    // Both ends over the triangle, within a few roundings of its plane, on either side: the
+    // one-normal shortcut must leave every case it cannot be sure of to the exact signs.
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> coord(-1, 1), inside(0.05, 0.45), off(-4e-16, 4e-16);
+    int crossings = 0, disagreements = 0;
+    for (int n = 0; n < 20000; ++n) {
+        const glm::dvec3 a(coord(rng), coord(rng), coord(rng)), b(coord(rng), coord(rng), coord(rng)),
+            c(coord(rng), coord(rng), coord(rng));
+        const glm::dvec3 unit = glm::normalize(glm::cross(b - a, c - a));
+        auto over = [&] { return a + inside(rng) * (b - a) + inside(rng) * (c - a) + off(rng) * unit; };
+        const glm::dvec3 p = over(), q = over();
+        const int sp = orient3d(a, b, c, p), sq = orient3d(a, b, c, q);
+        bool exact = false;
+        if (sp != 0 && sq != 0 && sp != sq) {
+            const int s0 = orient3d(p, q, a, b);
+            exact = s0 != 0 && orient3d(p, q, b, c) == s0 && orient3d(p, q, c, a) == s0;
+        }
+        crossings += exact;
+        disagreements += segment_crosses_triangle(p, q, a, b, c) != exact;
+    }
+    EXPECT_GT(crossings, 1000);
     EXPECT_EQ(disagreements, 0);
 }
 

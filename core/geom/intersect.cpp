@@ -14,6 +14,17 @@ bool segment_crosses_triangle(const glm::dvec3& p, const glm::dvec3& q, const gl
 {
     // p and q strictly on opposite sides of the plane, and the line pq passing each edge of the
     // triangle on the same side: exact signs, so touching (a zero) is never a crossing.
+    // Most segments tested (an edge of a neighbour in the fan of a shared corner) lie well to one
+    // side: one normal for both ends settles that first. The computed n . (x - a) is within
+    // 13 u |b - a| |c - a| |x - a| of the exact determinant (u = 2^-53: rounding of the
+    // differences, the cross product and the dot product); beyond 32 u its sign is exact.
+    {
+        const glm::dvec3 e1 = b - a, e2 = c - a, n = glm::cross(e1, e2), wp = p - a, wq = q - a;
+        const double hp = glm::dot(n, wp), hq = glm::dot(n, wq);
+        constexpr double k = 32 * 1.1102230246251565e-16;
+        const double scale2 = k * k * glm::dot(e1, e1) * glm::dot(e2, e2);
+        if (hp * hq > 0 && hp * hp > scale2 * glm::dot(wp, wp) && hq * hq > scale2 * glm::dot(wq, wq)) return false;
+    }
     const int sp = orient3d(a, b, c, p), sq = orient3d(a, b, c, q);
     if (sp == 0 || sq == 0 || sp == sq) return false;
     const int s0 = orient3d(p, q, a, b);
