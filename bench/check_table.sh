@@ -20,10 +20,11 @@ echo "exit: 0 written and within t; 9 refused as defective (--keep-defective wro
 echo "6 input refused before any work. deviation: the check's largest |dist - d| (in t) on the kept"
 echo "round; Hausdorff: meshoffset eval on the written mesh (in t); rounds: repair rounds of the kept"
 echo "mesh. Wall times are whole-command seconds, with the check and with --no-check, run back to back;"
-echo "check stages: the seconds of the check itself (every round), against the wall time without it."
+echo "check stages: the seconds of the check itself (every round), against the wall time without it;"
+echo "local repair: the seconds of the repairs at its failures (their checks included)."
 echo
-echo "| model | d | exit | deviation (t) | eval Hausdorff (t) | crossing pairs | rounds | wall s | wall s --no-check | check stages s | check / no-check wall |"
-echo "|---|---|---|---|---|---|---|---|---|---|---|"
+echo "| model | d | exit | deviation (t) | eval Hausdorff (t) | crossing pairs | rounds | wall s | wall s --no-check | check stages s | check / no-check wall | local repair s |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
 fi
 for pct in "${percents[@]}"; do
     for f in ${MODELS:-../shared/models/*.off ../shared/models/*.obj ../shared/models-wild/*.stl ../shared/models-wild/*.off}; do
@@ -51,11 +52,12 @@ cross = str(ev.get("self_intersections", "-"))
 rounds = str(st.get("repair_rounds", "-"))
 wall, plain = float(wall), float(plain)
 check_s = sum(s["seconds"] for s in st.get("stages", []) if s["name"].endswith("check"))
+repair_s = sum(s["seconds"] for s in st.get("stages", []) if s["name"] == "local repair")
 share = f"{check_s / plain * 100:.0f} %" if st and plain > 0 else "-"
 note = ""
 if rc == "6":
     note = " (" + open(err).read().strip().split(": ", 1)[-1][:60] + ")"
-print(f"| {name} | {pct} % | {rc}{note} | {dev} | {haus} | {cross} | {rounds} | {wall:.1f} | {plain:.1f} | {check_s:.2f} | {share} |")
+print(f"| {name} | {pct} % | {rc}{note} | {dev} | {haus} | {cross} | {rounds} | {wall:.1f} | {plain:.1f} | {check_s:.2f} | {share} | {repair_s:.2f} |")
 PY
     done
 done

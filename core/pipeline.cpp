@@ -469,6 +469,19 @@ OffsetResult offset_outward(const Mesh& mesh, const OffsetOptions& o, const Hook
                 const MeshReport rep = validate_mesh(res.mesh);
                 st.triangles = res.mesh.num_triangles(), st.components = rep.components;
             }
+            auto summary = [&](const CheckResult& r) {
+                std::ostringstream msg;
+                msg.precision(3);
+                msg << "deviation " << r.deviation() / st.tolerance << " t, " << r.crossing_pairs << " crossing pairs";
+                if (!r.passed(st.tolerance)) msg << ", " << r.failures.size() << " failing places";
+                return msg.str();
+            };
+            timer.end(c.failures.size(), summary(c));
+            // What follows repairs at the check's failures (each try checked again): its own line,
+            // so that the check's seconds are the check's.
+            const bool repair = c.crossing_pairs > 0 ||
+                                (!c.passed(st.tolerance) && (!c.missed_reference.empty() || !c.off_output.empty()));
+            if (repair) timer.begin("local repair");
             // Crossing triangles are mostly slivers folded over one another among the crease
             // points of a hole's patch (homer at 1 %: four triangles 1e-4 across); sampling
             // again only moves them. They are taken out, with a ring of their neighbours the
@@ -502,8 +515,10 @@ OffsetResult offset_outward(const Mesh& mesh, const OffsetOptions& o, const Hook
                 for (uint32_t i : c.missed_reference) more.push(cloud.reference[i], cloud.reference_normal[i], 0, st.spacing);
                 push_onto_offset(grid, c.off_output, cloud.sheets, kProjectedOfSpacing * st.spacing, more);
                 const size_t inserted = more.size() - res.cloud.size();
-                // Quietly: its seconds count in the check's line, which is open.
+                // Quietly: its seconds count in the repair's line, which is open, and its stages
+                // are not listed again.
                 OffsetResult again = triangulate(std::move(more), st, grid, Hooks{.prefilter = hooks.prefilter});
+                again.stats.stages = st.stages, again.stats.seconds = st.seconds;
                 CheckResult c2 = check_offset(mesh, grid, again.mesh, co);
                 if (!c2.inside_components.empty() || !again.watertight() || c2.crossing_pairs > c.crossing_pairs ||
                     c2.deviation() >= c.deviation())
@@ -513,12 +528,8 @@ OffsetResult offset_outward(const Mesh& mesh, const OffsetOptions& o, const Hook
             }
             record_check(c, st.tolerance, st);
             failures = c.failures.size();
+            if (repair) timer.end(failures, summary(c));
             last_check_failures = std::move(c.failures);
-            std::ostringstream msg;
-            msg.precision(3);
-            msg << "deviation " << c.deviation() / st.tolerance << " t, " << c.crossing_pairs << " crossing pairs";
-            if (!st.check_passed) msg << ", " << failures << " failing places";
-            timer.end(failures, msg.str());
         }
         // Another round only after a failed check, and while the failures at least halve:
         // refinement that does not help is cost (a round costs a whole offset, and more: its
