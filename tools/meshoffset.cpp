@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <filesystem>
 #include <iostream>
@@ -487,8 +488,27 @@ void add_result_options(CLI::App* sub, Args& a, const char* render_help)
 
 } // namespace
 
+namespace {
+
+// Page faults: on the virtual machines measured each costs some 15 us, and the pipeline's large
+// arrays, allocated stage after stage, made them a quarter to a third of the run (rotor at
+// 1 %: 3.0 s against 2.0 s). glibc reads its allocator's tunables only as a program starts: with
+// none given, the tool starts itself again with transparent huge pages for the heap (one fault
+// per 2 MiB), large blocks from the heap and freed memory kept there for reuse. Any
+// GLIBC_TUNABLES of the caller's, even empty, is left as it is.
+void restart_with_allocator_tunables(char** argv)
+{
+    if (std::getenv("GLIBC_TUNABLES")) return;
+    setenv("GLIBC_TUNABLES", "glibc.malloc.hugetlb=1:glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold=1073741824", 1);
+    execv("/proc/self/exe", argv);
+    unsetenv("GLIBC_TUNABLES"); // not restarted: go on as we are
+}
+
+} // namespace
+
 int main(int argc, char** argv)
 {
+    restart_with_allocator_tunables(argv);
     CLI::App app{"meshoffset: the offset of a closed triangle mesh at distance d (outward, or inward when d < 0),\n"
                  "with sharp creases kept; also hollowing and thickening of open sheets. Samples the offset\n"
                  "sheets, trims them exactly, and triangulates the cloud by rolling a ball inside the offset\n"
