@@ -5,6 +5,7 @@
 #include "index/key_set.h"
 #include "geom/intersect.h"
 #include "geom/triangle_samples.h"
+#include "parallel.h"
 #include "types/topology.h"
 
 #include <algorithm>
@@ -24,14 +25,15 @@ uint64_t undirected(uint32_t a, uint32_t b) { return (uint64_t(std::min(a, b)) <
 
 //! Empty when no triangulation avoids the mesh's existing edges (which would make them
 //! non-manifold).
+template <class HasEdge>
 std::vector<std::array<uint32_t, 3>> min_area_fill(const Mesh& m, const std::vector<uint32_t>& loop,
-                                                   const KeySet& edges, const glm::dvec3& facing)
+                                                   const HasEdge& has_edge, const glm::dvec3& facing)
 {
     const size_t n = loop.size();
     // A chord between non-neighbours of the loop must be a new edge.
     auto chord_ok = [&](size_t i, size_t j) {
         if (j == i + 1 || (i == 0 && j == n - 1)) return true;
-        return !edges.count(undirected(loop[i], loop[j]));
+        return !has_edge(loop[i], loop[j]);
     };
     std::vector<double> cost(n * n, 0);
     std::vector<size_t> split(n * n, 0);
@@ -241,37 +243,38 @@ size_t refine_patches(Mesh& m, size_t first, const PatchOptions& o)
 
 size_t cancel_opposite_faces(Mesh& mesh)
 {
-    // (sorted corners, face, orientation): a face and its reverse sort to the same corners
-    // with opposite parity of the permutation.
-    struct Entry {
-        std::array<uint32_t, 3> key;
-        uint32_t face;
-        bool odd;
-    };
-    std::vector<Entry> entries;
-    entries.reserve(mesh.triangles.size());
-    for (uint32_t f = 0; f < mesh.triangles.size(); ++f) {
-        std::array<uint32_t, 3> k = mesh.triangles[f];
-        bool odd = false;
-        for (int i = 0; i < 2; ++i)
-            for (int j = 0; j < 2 - i; ++j)
-                if (k[j] > k[j + 1]) std::swap(k[j], k[j + 1]), odd = !odd;
-        entries.push_back({k, f, odd});
-    }
-    std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) { return a.key < b.key || (a.key == b.key && a.face < b.face); });
-    std::vector<uint8_t> drop(mesh.triangles.size(), 0);
+    // (sorted corners, face) and the parity of the sorting permutation: a face and its reverse
+    // sort to the same corners with opposite parity. Sorted in parallel, by corners then face.
+    const size_t nt = mesh.triangles.size();
+    std::vector<std::pair<uint64_t, uint64_t>> keys(nt);
+    std::vector<uint8_t> odd(nt, 0);
+    parallel_for(nt, [&](size_t b, size_t e) {
+        for (size_t f = b; f < e; ++f) {
+            std::array<uint32_t, 3> k = mesh.triangles[f];
+            for (int i = 0; i < 2; ++i)
+                for (int j = 0; j < 2 - i; ++j)
+                    if (k[j] > k[j + 1]) std::swap(k[j], k[j + 1]), odd[f] ^= 1;
+            keys[f] = {(uint64_t(k[0]) << 32) | k[1], (uint64_t(k[2]) << 32) | f};
+        }
+    });
+    parallel_sort_pairs(keys);
+    auto same_corners = [&](size_t x, size_t y) { return keys[x].first == keys[y].first && keys[x].second >> 32 == keys[y].second >> 32; };
+    std::vector<uint8_t> drop(nt, 0);
     size_t cancelled = 0;
-    std::vector<uint32_t> even, odd;
-    for (size_t b = 0, e; b < entries.size(); b = e) {
-        for (e = b + 1; e < entries.size() && entries[e].key == entries[b].key;) ++e;
+    std::vector<uint32_t> even_faces, odd_faces;
+    for (size_t b = 0, e; b < nt; b = e) {
+        for (e = b + 1; e < nt && same_corners(e, b);) ++e;
         if (e - b < 2) continue; // the common case: no face shares its corners
-        even.clear(), odd.clear();
-        for (size_t k = b; k < e; ++k) (entries[k].odd ? odd : even).push_back(entries[k].face);
-        for (size_t i = 0; i < std::min(even.size(), odd.size()); ++i) drop[even[i]] = drop[odd[i]] = 1, ++cancelled;
+        even_faces.clear(), odd_faces.clear();
+        for (size_t k = b; k < e; ++k) {
+            const auto f = uint32_t(keys[k].second);
+            (odd[f] ? odd_faces : even_faces).push_back(f);
+        }
+        for (size_t i = 0; i < std::min(even_faces.size(), odd_faces.size()); ++i) drop[even_faces[i]] = drop[odd_faces[i]] = 1, ++cancelled;
     }
     if (!cancelled) return 0;
     size_t at = 0;
-    for (size_t f = 0; f < mesh.triangles.size(); ++f)
+    for (size_t f = 0; f < nt; ++f)
         if (!drop[f]) mesh.triangles[at++] = mesh.triangles[f];
     mesh.triangles.resize(at);
     return cancelled;
@@ -279,55 +282,85 @@ size_t cancel_opposite_faces(Mesh& mesh)
 
 size_t split_pinched_vertices(Mesh& mesh)
 {
-    const MeshTopology topo = build_topology(mesh);
-    size_t copies = 0;
+    const VertexFaces around = vertex_faces(mesh);
     const size_t nv = mesh.positions.size();
-    std::vector<uint32_t> parent;
-    for (uint32_t v = 0; v < nv; ++v) {
-        const uint32_t b = topo.vertex_offsets[v], n = topo.vertex_offsets[v + 1] - b;
-        if (n < 2) continue;
-        parent.resize(n);
-        for (uint32_t i = 0; i < n; ++i) parent[i] = i;
-        auto find = [&](uint32_t x) {
-            while (parent[x] != x) x = parent[x] = parent[parent[x]];
-            return x;
-        };
-        for (uint32_t i = 0; i < n; ++i) {
-            const uint32_t f = topo.vertex_faces[b + i];
-            for (uint32_t e : topo.face_edges[f]) {
-                const auto& ed = topo.edges[e];
-                if (e == kNone || ed.face_count != 2 || (ed.v[0] != v && ed.v[1] != v)) continue;
-                const uint32_t g = ed.faces[0] == f ? ed.faces[1] : ed.faces[0];
-                for (uint32_t k = 0; k < n; ++k)
-                    if (topo.vertex_faces[b + k] == g) parent[find(k)] = find(i);
+    // Each vertex's faces fall into fans: two are joined across an edge at the vertex that
+    // has exactly two faces. Found for every vertex at once, read-only; then the pinched ones
+    // are split one after another. fan: per slot of `around`, the fan's first slot.
+    std::vector<uint32_t> fan(around.faces.size(), 0);
+    std::vector<uint8_t> pinched(nv, 0);
+    parallel_for(nv, [&](size_t b, size_t e) {
+        std::vector<uint32_t> parent, low;
+        for (size_t v = b; v < e; ++v) {
+            const uint32_t first = around.offsets[v], n = around.offsets[v + 1] - first;
+            if (n < 2) continue;
+            parent.resize(n);
+            for (uint32_t i = 0; i < n; ++i) parent[i] = i;
+            auto find = [&](uint32_t x) {
+                while (parent[x] != x) x = parent[x] = parent[parent[x]];
+                return x;
+            };
+            // How many half-edges v-w the faces around v have (a face with a repeated index
+            // may have two), and one face other than f's that has one.
+            auto across = [&](uint32_t i, uint32_t w, uint32_t& other) {
+                uint32_t count = 0;
+                for (uint32_t k = 0; k < n; ++k) {
+                    const auto& g = mesh.triangles[around.faces[first + k]];
+                    for (int j = 0; j < 3; ++j) {
+                        const uint32_t a = g[j], c = g[(j + 1) % 3];
+                        if (a != c && ((a == v && c == w) || (a == w && c == uint32_t(v)))) {
+                            ++count;
+                            if (k != i) other = k;
+                        }
+                    }
+                }
+                return count;
+            };
+            for (uint32_t i = 0; i < n; ++i)
+                for (uint32_t w : mesh.triangles[around.faces[first + i]]) {
+                    if (w == v) continue;
+                    uint32_t other = kNone;
+                    if (across(i, w, other) == 2 && other != kNone) parent[find(other)] = find(i);
+                }
+            // Each slot by its fan's lowest slot: the fans, whatever the order of the joins.
+            low.assign(n, kNone);
+            for (uint32_t i = 0; i < n; ++i) {
+                uint32_t& l = low[find(i)];
+                if (l == kNone) l = i;
+                fan[first + i] = l;
+                pinched[v] |= l != 0;
             }
         }
+    });
+    size_t copies = 0;
+    for (uint32_t v = 0; v < nv; ++v) {
+        if (!pinched[v]) continue;
+        const uint32_t first = around.offsets[v], n = around.offsets[v + 1] - first;
         // Every fan but the one holding the first face gets its own copy of the vertex.
-        std::vector<std::pair<uint32_t, uint32_t>> fan_vertex; // (root, vertex)
-        const uint32_t keep = find(0);
+        std::vector<std::pair<uint32_t, uint32_t>> fan_vertex; // (fan, vertex)
         for (uint32_t i = 0; i < n; ++i) {
-            const uint32_t root = find(i);
-            if (root == keep) continue;
+            const uint32_t f = fan[first + i];
+            if (f == 0) continue;
             uint32_t id = kNone;
             for (const auto& [r, vid] : fan_vertex)
-                if (r == root) id = vid;
+                if (r == f) id = vid;
             if (id == kNone) {
                 id = uint32_t(mesh.positions.size());
                 mesh.positions.push_back(mesh.positions[v]);
-                fan_vertex.push_back({root, id});
+                fan_vertex.push_back({f, id});
                 ++copies;
             }
-            for (auto& x : mesh.triangles[topo.vertex_faces[b + i]])
+            for (auto& x : mesh.triangles[around.faces[first + i]])
                 if (x == v) x = id;
         }
         // Move each copy a hair into its own fan, so that a reader that welds equal positions
         // does not pinch the fans together again.
-        for (const auto& [root, id] : fan_vertex) {
+        for (const auto& [f, id] : fan_vertex) {
             glm::dvec3 c(0);
             int count = 0;
             for (uint32_t i = 0; i < n; ++i)
-                if (find(i) == root)
-                    for (uint32_t x : mesh.triangles[topo.vertex_faces[b + i]])
+                if (fan[first + i] == f)
+                    for (uint32_t x : mesh.triangles[around.faces[first + i]])
                         if (x != id) c += mesh.positions[x], ++count;
             if (count) mesh.positions[id] += kPinchNudge * (c / double(count) - mesh.positions[id]);
         }
@@ -339,13 +372,19 @@ PatchResult patch_holes(const Mesh& mesh, const PatchOptions& o)
 {
     PatchResult res;
     res.mesh = mesh;
-    KeySet directed, edges;
-    auto key = [](uint32_t a, uint32_t b) { return (uint64_t(a) << 32) | b; };
-    for (const auto& t : mesh.triangles)
-        for (int i = 0; i < 3; ++i) {
-            directed.insert(key(t[i], t[(i + 1) % 3]));
-            edges.insert(undirected(t[i], t[(i + 1) % 3]));
+    // The mesh's own edges, through the faces around each vertex (no table of every edge); the
+    // patches' edges, few, in a set.
+    const VertexFaces around = vertex_faces(mesh);
+    auto runs = [&](uint32_t a, uint32_t b) { // some face of the mesh runs a -> b
+        for (uint32_t k = around.offsets[a]; k < around.offsets[a + 1]; ++k) {
+            const auto& t = mesh.triangles[around.faces[k]];
+            for (int i = 0; i < 3; ++i)
+                if (t[i] == a && t[(i + 1) % 3] == b) return true;
         }
+        return false;
+    };
+    KeySet added;
+    auto has_edge = [&](uint32_t a, uint32_t b) { return runs(a, b) || runs(b, a) || added.count(undirected(a, b)); };
     // Fills a loop, keeping `edges` up to date; false when it cannot be filled.
     auto fill = [&](const std::vector<uint32_t>& loop) {
         if (loop.size() < 3) return false;
@@ -360,7 +399,7 @@ PatchResult patch_holes(const Mesh& mesh, const PatchOptions& o)
         // the loop's centre; the one that crosses the mesh around the hole least is kept
         // (a twisted loop may have no triangulation that faces one way).
         std::vector<std::vector<std::array<uint32_t, 3>>> candidates = {
-            min_area_fill(res.mesh, loop, edges, facing), min_area_fill(res.mesh, loop, edges, glm::dvec3(0))};
+            min_area_fill(res.mesh, loop, has_edge, facing), min_area_fill(res.mesh, loop, has_edge, glm::dvec3(0))};
         glm::dvec3 centre(0);
         for (uint32_t v : loop) centre += res.mesh.positions[v];
         centre /= double(loop.size());
@@ -386,19 +425,23 @@ PatchResult patch_holes(const Mesh& mesh, const PatchOptions& o)
         if (thin_only && (best_hits > 0 || !within_loop(res.mesh, loop, tris, o.thin))) return false;
         for (const auto& t : tris) {
             res.mesh.triangles.push_back(t);
-            for (int i = 0; i < 3; ++i) edges.insert(undirected(t[i], t[(i + 1) % 3]));
+            for (int i = 0; i < 3; ++i) added.insert(undirected(t[i], t[(i + 1) % 3]));
         }
         ++res.holes_patched;
         res.largest_patched = std::max(res.largest_patched, loop.size());
         return true;
     };
     // Boundary half-edge a->b (no b->a); the hole loop walks them. Ordered map: deterministic.
+    const size_t nt = mesh.triangles.size();
+    std::vector<uint8_t> open(3 * nt, 0);
+    parallel_for(nt, [&](size_t b, size_t e) {
+        for (size_t f = b; f < e; ++f)
+            for (int i = 0; i < 3; ++i) open[3 * f + i] = !runs(mesh.triangles[f][(i + 1) % 3], mesh.triangles[f][i]);
+    });
     std::map<uint32_t, std::vector<uint32_t>> next;
-    for (const auto& t : mesh.triangles)
-        for (int i = 0; i < 3; ++i) {
-            const uint32_t a = t[i], b = t[(i + 1) % 3];
-            if (!directed.count(key(b, a))) next[a].push_back(b);
-        }
+    for (size_t f = 0; f < nt; ++f)
+        for (int i = 0; i < 3; ++i)
+            if (open[3 * f + i]) next[mesh.triangles[f][i]].push_back(mesh.triangles[f][(i + 1) % 3]);
     for (auto& [v, list] : next) std::sort(list.begin(), list.end());
     while (!next.empty()) {
         const uint32_t start = next.begin()->first;

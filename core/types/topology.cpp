@@ -46,33 +46,35 @@ MeshTopology build_topology(const Mesh& mesh)
         i = j;
     }
 
-    topo.vertex_offsets.assign(mesh.positions.size() + 1, 0);
+    VertexFaces around = vertex_faces(mesh);
+    topo.vertex_offsets = std::move(around.offsets);
+    topo.vertex_faces = std::move(around.faces);
+    return topo;
+}
+
+VertexFaces vertex_faces(const Mesh& mesh)
+{
+    VertexFaces vf;
+    const size_t nf = mesh.triangles.size();
+    // A repeated index must not list the face twice around one vertex.
+    auto first_of = [&](const std::array<uint32_t, 3>& t, int i) {
+        for (int k = 0; k < i; ++k)
+            if (t[k] == t[i]) return false;
+        return true;
+    };
+    vf.offsets.assign(mesh.positions.size() + 1, 0);
     for (const auto& t : mesh.triangles)
-        for (uint32_t v : t) ++topo.vertex_offsets[v + 1];
-    for (size_t v = 0; v < mesh.positions.size(); ++v)
-        topo.vertex_offsets[v + 1] += topo.vertex_offsets[v];
-    topo.vertex_faces.resize(topo.vertex_offsets.back());
-    std::vector<uint32_t> fill(topo.vertex_offsets.begin(), topo.vertex_offsets.end() - 1);
+        for (int i = 0; i < 3; ++i)
+            if (first_of(t, i)) ++vf.offsets[t[i] + 1];
+    for (size_t v = 0; v < mesh.positions.size(); ++v) vf.offsets[v + 1] += vf.offsets[v];
+    vf.faces.resize(vf.offsets.back());
+    std::vector<uint32_t> fill(vf.offsets.begin(), vf.offsets.end() - 1);
     for (uint32_t f = 0; f < nf; ++f) {
         const auto& t = mesh.triangles[f];
-        for (int i = 0; i < 3; ++i) {
-            // A repeated index must not list the face twice around one vertex.
-            bool seen = false;
-            for (int k = 0; k < i; ++k) seen |= t[k] == t[i];
-            if (!seen) topo.vertex_faces[fill[t[i]]++] = f;
-        }
+        for (int i = 0; i < 3; ++i)
+            if (first_of(t, i)) vf.faces[fill[t[i]]++] = f;
     }
-    // Faces with a repeated index leave unused slots; compact them away.
-    std::vector<uint32_t> offsets(mesh.positions.size() + 1, 0);
-    std::vector<uint32_t> faces;
-    faces.reserve(topo.vertex_faces.size());
-    for (size_t v = 0; v < mesh.positions.size(); ++v) {
-        for (uint32_t k = topo.vertex_offsets[v]; k < fill[v]; ++k) faces.push_back(topo.vertex_faces[k]);
-        offsets[v + 1] = static_cast<uint32_t>(faces.size());
-    }
-    topo.vertex_offsets = std::move(offsets);
-    topo.vertex_faces = std::move(faces);
-    return topo;
+    return vf;
 }
 
 std::vector<uint8_t> generous_vertices(const Mesh& mesh, const MeshTopology& topo)

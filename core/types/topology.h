@@ -33,6 +33,14 @@ struct MeshTopology {
 //! Build adjacency. Triangles with a repeated index are skipped for edges.
 MeshTopology build_topology(const Mesh& mesh);
 
+//! The faces around each vertex alone (no edges: a fraction of build_topology's work), CSR in
+//! face order: faces of v are faces[offsets[v] .. offsets[v + 1]), a face with a repeated
+//! index listed once.
+struct VertexFaces {
+    std::vector<uint32_t> offsets, faces;
+};
+VertexFaces vertex_faces(const Mesh& mesh);
+
 //! Vertices whose faces do not form one fan, or that end an edge without exactly two faces:
 //! their neighbourhood is no disk, and they get whole spheres (offset_sheets).
 std::vector<uint8_t> generous_vertices(const Mesh& mesh, const MeshTopology& topo);
