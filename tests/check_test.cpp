@@ -95,17 +95,12 @@ TEST(SegmentCrossesTriangle, AgreesWithTheExactSignsOnSegmentsGrazingThePlane)
     EXPECT_EQ(disagreements, 0);
 }
 
-//! Every pair tested, no grid: the oracle for crossing_pairs().
+//! Every pair tested by the exact rule, no grid and no flat fans: the oracle for crossing_pairs().
 size_t brute_force_pairs(const Mesh& m)
 {
     size_t n = 0;
     for (uint32_t i = 0; i < m.triangles.size(); ++i)
-        for (uint32_t j = i + 1; j < m.triangles.size(); ++j) {
-            Mesh two;
-            two.positions = m.positions;
-            two.triangles = {m.triangles[i], m.triangles[j]};
-            n += crossing_pairs(two).size();
-        }
+        for (uint32_t j = i + 1; j < m.triangles.size(); ++j) n += faces_cross(m.positions, m.triangles[i], m.triangles[j]);
     return n;
 }
 
@@ -130,6 +125,30 @@ TEST(CrossingPairs, AgreesWithEveryPairOnAJitteredTorus)
         const TriangleBins bins = bin_triangles(m, margin);
         EXPECT_EQ(crossing_pairs(m, &bins).size(), expected) << margin;
     }
+}
+
+TEST(CrossingPairs, AFanFoldedOverItselfIsTestedAndAFlatOneNeedNotBe)
+{
+    // Pairs sharing a vertex whose fan is flat are not tested. Four faces around the origin,
+    // one cycle: turning 170, 170, -40 and 60 degrees the second face's wedge covers part of
+    // the fourth's, and the ring's heights make them pierce each other; turning 170, 170, 10
+    // and 10 it is flat.
+    auto fan = [](const std::array<double, 4>& degrees) {
+        Mesh m;
+        m.positions = {{0, 0, 0}};
+        const std::array<double, 4> z = {0, -0.6, 0.3, 0.3};
+        for (int k = 0; k < 4; ++k) {
+            const double a = degrees[k] * std::numbers::pi / 180;
+            m.positions.push_back({std::cos(a), std::sin(a), z[k]});
+        }
+        m.triangles = {{0, 1, 2}, {0, 2, 3}, {0, 3, 4}, {0, 4, 1}};
+        return m;
+    };
+    const Mesh folded = fan({0, 170, 340, 300}), flat = fan({0, 170, 340, 350});
+    EXPECT_GT(brute_force_pairs(folded), 0u);
+    EXPECT_EQ(crossing_pairs(folded).size(), brute_force_pairs(folded));
+    EXPECT_EQ(brute_force_pairs(flat), 0u);
+    EXPECT_EQ(crossing_pairs(flat).size(), 0u);
 }
 
 TEST(CrossingPairs, FindsTwoCrossingTrianglesAndOnesSharingAVertex)

@@ -10,6 +10,7 @@
 #include "geom/intersect.h"
 #include "index/point_grid.h"
 #include "parallel.h"
+#include "types/topology.h"
 
 namespace meshoffset {
 namespace {
@@ -61,6 +62,65 @@ std::vector<std::pair<uint32_t, uint32_t>> box_pairs(const Mesh& m, const Triang
     std::sort(pairs.begin(), pairs.end());
     pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end()); // cells whose keys alias
     return pairs;
+}
+
+//! Per vertex: its faces form one fan whose projection along their summed normal is one to
+//! one (every face's angle at the vertex positive, the wedges one cycle going once around), so
+//! no two of them cross: if two did, a shared point would project into both wedges, which
+//! meet only at the vertex. Computed angles are within 1e-13 of the exact ones; a wedge must
+//! turn by more than 1e-9, and the exact sum of a cycle's wedges is a whole number of turns.
+std::vector<uint8_t> flat_fans(const Mesh& m)
+{
+    const VertexFaces around = vertex_faces(m);
+    const size_t nv = m.positions.size();
+    std::vector<uint8_t> flat(nv, 0);
+    parallel_for(nv, [&](size_t b, size_t e) {
+        std::vector<std::pair<uint32_t, uint32_t>> wedge; // (from, to) around the vertex
+        for (size_t v = b; v < e; ++v) {
+            const uint32_t first = around.offsets[v], n = around.offsets[v + 1] - first;
+            if (n < 3) continue;
+            wedge.clear();
+            glm::dvec3 normal(0);
+            bool plain = true;
+            for (uint32_t k = first; k < first + n && plain; ++k) {
+                const auto& t = m.triangles[around.faces[k]];
+                const int i = t[0] == v ? 0 : t[1] == v ? 1 : 2;
+                const uint32_t a = t[(i + 1) % 3], c = t[(i + 2) % 3];
+                plain = a != v && c != v && a != c;
+                wedge.push_back({a, c});
+                normal += glm::cross(m.positions[a] - m.positions[v], m.positions[c] - m.positions[v]);
+            }
+            const double len = glm::length(normal);
+            if (!plain || !(len > 0) || !std::isfinite(len)) continue;
+            const glm::dvec3 unit = normal / len, p = m.positions[v];
+            auto onto_plane = [&](uint32_t w) {
+                const glm::dvec3 x = m.positions[w] - p;
+                return x - glm::dot(x, unit) * unit;
+            };
+            double turn = 0;
+            bool positive = true;
+            for (const auto& [a, c] : wedge) {
+                const glm::dvec3 x = onto_plane(a), y = onto_plane(c);
+                const double angle = std::atan2(glm::dot(glm::cross(x, y), unit), glm::dot(x, y));
+                positive &= angle > 1e-9;
+                turn += angle;
+            }
+            if (!positive || std::abs(turn - 2 * 3.14159265358979323846) > 0.1) continue;
+            // One cycle: from the first wedge, each wedge's end starts exactly one next wedge,
+            // and n steps come back.
+            uint32_t at = 0, steps = 0;
+            bool cycle = true;
+            do {
+                uint32_t next = kNone;
+                for (uint32_t k = 0; k < n; ++k)
+                    if (wedge[k].first == wedge[at].second) cycle &= next == kNone, next = k;
+                cycle &= next != kNone;
+                at = next, ++steps;
+            } while (cycle && at != 0 && steps <= n);
+            flat[v] = cycle && at == 0 && steps == n;
+        }
+    });
+    return flat;
 }
 
 } // namespace
@@ -129,8 +189,16 @@ TriangleBins bin_triangles(const Mesh& m, double margin)
 std::vector<std::pair<uint32_t, uint32_t>> crossing_pairs(const Mesh& m, const TriangleBins* bins)
 {
     const TriangleBins own = bins ? TriangleBins{} : bin_triangles(m, 0);
-    return box_pairs(m, bins ? *bins : own, 0,
-                     [&](uint32_t i, uint32_t j) { return faces_cross(m.positions, m.triangles[i], m.triangles[j]); });
+    // Nearly every pair whose boxes overlap shares a vertex; where that vertex's fan is flat,
+    // the two cannot cross.
+    const std::vector<uint8_t> flat = flat_fans(m);
+    return box_pairs(m, bins ? *bins : own, 0, [&](uint32_t i, uint32_t j) {
+        const auto &t = m.triangles[i], &u = m.triangles[j];
+        for (uint32_t a : t)
+            for (uint32_t b : u)
+                if (a == b && flat[a]) return false;
+        return faces_cross(m.positions, t, u);
+    });
 }
 
 std::vector<std::pair<uint32_t, uint32_t>> crossing_or_stacked_pairs(const Mesh& m, double gap)
