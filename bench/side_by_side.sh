@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Two builds of meshoffset side by side (run by hand): each model offset by OLD and then by NEW,
 # back to back, so that the machine's load is shared alike; exit code, faces written, the
-# check's deviation (in t), wall seconds and peak memory of each, and NEW's wall over OLD's.
+# check's deviation (in t), wall seconds and peak memory of each, NEW's wall over OLD's, and
+# whether the two wrote the same file byte for byte.
 # Usage: OLD=/path/to/old/meshoffset bash bench/side_by_side.sh [PERCENT ...] > result.md
 #        MODELS="a.off b.stl" ... (only these files; default every sample and wild mesh)
 set -euo pipefail
@@ -15,8 +16,8 @@ trap 'rm -rf "$tmp"' EXIT
 echo "Machine: $(nproc) cores, $(awk '/MemTotal/ {printf "%.0f GiB", $2/1048576}' /proc/meminfo), $(date -u +%Y-%m-%d)."
 echo "OLD: $old, NEW: $new"
 echo
-echo "| model | d | exit old / new | faces old / new | deviation (t) old / new | wall s old / new | new / old wall | peak MB old / new |"
-echo "|---|---|---|---|---|---|---|---|"
+echo "| model | d | exit old / new | faces old / new | deviation (t) old / new | wall s old / new | new / old wall | peak MB old / new | same output |"
+echo "|---|---|---|---|---|---|---|---|---|"
 run() { # bin model pct tag -> tag.rc tag.json tag.time
     local rc=0
     /usr/bin/time -f "%e %M" -o "$tmp/$4.time" "$1" offset "$2" "$tmp/$4.ply" -d "$3%" -q --keep-defective \
@@ -29,14 +30,16 @@ field() { # tag key
 for pct in "${percents[@]}"; do
     for f in ${MODELS:-../shared/models/*.off ../shared/models/*.obj ../shared/models-wild/*.stl ../shared/models-wild/*.off}; do
         [ -e "$f" ] || continue
-        rm -f "$tmp"/*.json
+        rm -f "$tmp"/*.json "$tmp"/*.ply
         run "$old" "$f" "$pct" old
         run "$new" "$f" "$pct" new
         read -r wo mo < <(tail -1 "$tmp/old.time")
         read -r wn mn < <(tail -1 "$tmp/new.time")
         dev_o=$(field old check_deviation_of_tolerance) dev_n=$(field new check_deviation_of_tolerance)
-        printf '| %s | %s %% | %s / %s | %s / %s | %.2f / %.2f | %s / %s | %.2f | %d / %d |\n' "$(basename "$f")" "$pct" \
+        same=no
+        cmp -s "$tmp/old.ply" "$tmp/new.ply" && same=yes
+        printf '| %s | %s %% | %s / %s | %s / %s | %.2f / %.2f | %s / %s | %.2f | %d / %d | %s |\n' "$(basename "$f")" "$pct" \
             "$(cat "$tmp/old.rc")" "$(cat "$tmp/new.rc")" "$(field old triangles)" "$(field new triangles)" \
-            "${dev_o/-/0}" "${dev_n/-/0}" "$wo" "$wn" "$(echo "$wn / $wo" | bc -l)" $((mo / 1024)) $((mn / 1024))
+            "${dev_o/-/0}" "${dev_n/-/0}" "$wo" "$wn" "$(echo "$wn / $wo" | bc -l)" $((mo / 1024)) $((mn / 1024)) "$same"
     done
 done
