@@ -34,10 +34,7 @@ constexpr double kMinSheetNormalDot = 0.26;
 // and its normal is more than 60 degrees off each vertex's.
 constexpr double kFacingAwayDot = 0.5;
 // Slabs of about this many points are pivoted in parallel; fewer, larger slabs leave fewer seams.
-// A cloud of at least twice the least is cut in two all the same: one slab leaves a small
-// part's ball pivoting on one thread (part.off at 2 %: a third of its wall, 1.0x on two).
 constexpr size_t kPointsPerSlab = 20000;
-constexpr size_t kLeastPointsPerSlab = 5000;
 constexpr size_t kMaxSlabs = 64;
 // Half-width of the unused strip between slabs, in ball radii (a pivot reaches 2 rho).
 constexpr double kSeamGap = 1.0;
@@ -310,7 +307,7 @@ BallPivotResult ball_pivot_interior(const OrientedCloud& cloud, const BallPivotO
     // over the whole cloud closes the seams. The slab count comes from the cloud, never from
     // the thread count, so the output is the same for any number of threads.
     const size_t n = cloud.size();
-    const size_t slabs = std::clamp<size_t>(std::max(n / kPointsPerSlab, n / kLeastPointsPerSlab >= 2 ? size_t(2) : size_t(1)), 1, kMaxSlabs);
+    const size_t slabs = std::clamp<size_t>(n / kPointsPerSlab, 1, kMaxSlabs);
     const PointGrid grid(cloud.position, 2 * std::max(options.radius, options.max_radius));
     std::vector<glm::dvec3> inner(n);
     for (size_t i = 0; i < n; ++i) inner[i] = -cloud.normal[i]; // ball on the inner side
