@@ -37,10 +37,17 @@ constexpr double kGatherOfPrecision = 4;
 // Crease points found are thinned to this fraction of the spacing before they are followed to
 // corners: half the decimation's crease spacing (r / 3), so it still chooses.
 constexpr double kCreaseThinOfSpacing = 1.0 / 6;
+// Creases that turn by less than this times t / r are meshed straight across, not searched
+// for: a triangle spans at most twice the ball radius, 3 r, so a chord across such a crease
+// lies within 3 r * angle / 4 <= 0.75 * this * t of it, and a typical one (about r) within a
+// third of that.
+constexpr double kShallowCreaseOfTolerance = 0.5;
 // Hole patching closes a long loop when its patch stays within this fraction of t of it.
 constexpr double kThinHoleOfTolerance = 0.5;
 // The last ball-pivoting pass uses this multiple of the first radius.
 constexpr double kLastBallOfFirst = 2;
+// In repair rounds the ball shrinks with the spacing, down to this fraction of the first.
+constexpr double kSmallestBallOfFirst = 0.25;
 // Repair: rounds of refinement after a failed check, each halving the spacing of the input
 // faces whose sheets come within d + kRepairReachOfSpacing r of a failure, while the count of
 // failing places at least halves, or does not grow while the refinement stays local (the round's
@@ -100,7 +107,7 @@ std::string OffsetStats::json() const
         {"ball_radius", ball_radius}, {"spacing_capped", spacing_capped}, {"refined_faces", refined_faces},
         {"finest_spacing", finest_spacing}, {"dense_points", dense_points}, {"valid_points", valid_points},
         {"near_points", near_points}, {"crease_points", crease_points}, {"crease_seeds", crease_seeds},
-        {"crease_bisections", crease_bisections}, {"dropped_opposed", dropped_opposed},
+        {"crease_bisections", crease_bisections}, {"shallow_seeds", shallow_seeds}, {"dropped_opposed", dropped_opposed},
         {"solid_faces_off", solid_faces_off}, {"solid_faces_crossed", solid_faces_crossed},
         {"closer_points", closer_points}, {"inside_points", inside_points}, {"cloud_points", cloud_points}, {"prefilter", prefilter},
         {"prefilter_valid", prefilter_valid}, {"triangles", triangles}, {"failed_edges", failed_edges},
@@ -226,10 +233,11 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
         find_trim_points(mesh, topo, grid, cloud, trim,
                          {.distance = s.distance, .slack = s.trim_slack, .search = s.final,
                           .precision = kCreasePrecisionOfTolerance * s.tolerance, .gather = gather,
-                          .thin = kCreaseThinOfSpacing, .face_spacing = &local.face, .edge_spacing = &local.edge,
+                          .thin = kCreaseThinOfSpacing, .shallow = kShallowCreaseOfTolerance * s.tolerance / s.final,
+                          .face_spacing = &local.face, .edge_spacing = &local.edge,
                           .vertex_spacing = &local.vertex, .seed = o.seed});
     TrimPoints crease_points = creases.points;
-    st.crease_seeds = creases.searched, st.crease_bisections = creases.bisections;
+    st.crease_seeds = creases.searched, st.crease_bisections = creases.bisections, st.shallow_seeds = creases.shallow;
     timer.end(creases.points.size(), std::to_string(creases.points.size()) + " crease points");
 
     timer.begin("crease corners");
@@ -326,7 +334,11 @@ PatchResult close_holes(const Mesh& mesh, const TriangleTree& grid, OffsetStats&
 }
 
 //! Interior ball pivoting and hole patching of one cloud (the cloud's stats carried on).
-OffsetResult triangulate(OrientedCloud cloud, OffsetStats stats, const TriangleTree& grid, const Hooks& hooks)
+//! With \p small_balls (a repair round) the ball is smaller where the cloud was sampled finer:
+//! a window between two walls a little less than 2d apart, narrower than the ball, is spanned
+//! by it (a membrane inside the solid) however fine the points there.
+OffsetResult triangulate(OrientedCloud cloud, OffsetStats stats, const TriangleTree& grid, const Hooks& hooks,
+                         bool small_balls = false)
 {
     OffsetResult res;
     res.stats = std::move(stats);
@@ -335,12 +347,15 @@ OffsetResult triangulate(OrientedCloud cloud, OffsetStats stats, const TriangleT
 
     timer.begin("interior ball pivoting");
     const auto off_offset = off_offset_of(grid, st.distance);
+    std::vector<double> scale;
+    if (small_balls)
+        for (double r : cloud.spacing) scale.push_back(std::clamp(r / st.spacing, kSmallestBallOfFirst, 1.0));
     // Later passes grow the ball to twice its radius, not to 0.75 d: the large balls made big,
     // badly placed triangles and left twisted holes (double torus: 1 crossing pair and a 20-edge
     // hole before, none and 8 edges after); what they miss, hole patching closes better.
     const BallPivotResult bpa = ball_pivot_interior(
         cloud, {.radius = st.ball_radius, .max_radius = std::min(kMaxBallOfDistance * st.distance, kLastBallOfFirst * st.ball_radius), .passes = 3,
-                      .deviation = off_offset, .max_deviation = st.tolerance});
+                      .deviation = off_offset, .max_deviation = st.tolerance, .scale = small_balls ? &scale : nullptr});
     st.failed_edges = bpa.failed_edges;
     timer.end(bpa.mesh.num_triangles(), std::to_string(bpa.mesh.num_triangles()) + " triangles, " +
                                             std::to_string(bpa.failed_edges) + " failed edges");
@@ -449,7 +464,7 @@ OffsetResult offset_outward(const Mesh& mesh, const OffsetOptions& o, const Hook
     const TriangleTree grid(mesh);
     for (size_t round = 0;; ++round) {
         CloudResult cloud = make_offset_cloud(mesh, o, hooks, false, refine, complement);
-        OffsetResult res = triangulate(std::move(cloud.cloud), std::move(cloud.stats), grid, hooks);
+        OffsetResult res = triangulate(std::move(cloud.cloud), std::move(cloud.stats), grid, hooks, round > 0);
         OffsetStats& st = res.stats;
         size_t failures = 0;
         std::vector<glm::dvec3> last_check_failures;
@@ -517,7 +532,7 @@ OffsetResult offset_outward(const Mesh& mesh, const OffsetOptions& o, const Hook
                 const size_t inserted = more.size() - res.cloud.size();
                 // Quietly: its seconds count in the repair's line, which is open, and its stages
                 // are not listed again.
-                OffsetResult again = triangulate(std::move(more), st, grid, Hooks{.prefilter = hooks.prefilter});
+                OffsetResult again = triangulate(std::move(more), st, grid, Hooks{.prefilter = hooks.prefilter}, round > 0);
                 again.stats.stages = st.stages, again.stats.seconds = st.seconds;
                 CheckResult c2 = check_offset(mesh, grid, again.mesh, co);
                 if (!c2.inside_components.empty() || !again.watertight() || c2.crossing_pairs > c.crossing_pairs ||

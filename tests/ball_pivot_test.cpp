@@ -57,3 +57,57 @@ TEST(BallPivot, BothWallsOfASlitNarrowerThanTheBallCapAreTriangulated)
         EXPECT_GT(nrm.z * c.normal[t[0]].z, 0);
     }
 }
+
+TEST(BallPivot, ASmallerBallWhereThePointsAreFinerEntersAFinThatTheBallSpans)
+{
+    // The plane z = 0 with a fin 0.1 wide and 0.1 high standing on it along y (the solid below
+    // the plane and inside the fin), every point 0.025 from its neighbours. A ball of radius
+    // 0.08 does not fit into the fin and rolls across its foot; half of it fits.
+    const double h = 0.025, w = 0.1, top = 0.1, x0 = 0.5 - 0.5 * w, x1 = 0.5 + 0.5 * w;
+    const int ny = 16;
+    OrientedCloud c;
+    uint64_t k = 0;
+    auto jitter = [&] { return 0.3 * h * (hash01(7, k++) - 0.5); };
+    const glm::dvec3 up(0, 0, 1);
+    for (int j = 0; j < ny; ++j) {
+        const double y = j * h;
+        for (int i = 0; i * h <= 0.5 + 1e-9; ++i) {
+            const double x = 0.25 + i * h;
+            if (x > x0 - 0.5 * h && x < x1 + 0.5 * h) continue; // the fin's foot and its two walls
+            c.push({x + jitter(), y + jitter(), 0}, up, 0, h);
+        }
+        for (const double wx : {x0, x1}) {
+            const glm::dvec3 side(wx < 0.5 ? -1 : 1, 0, 0);
+            const int rows = int(std::lround(top / h));
+            for (int r = 0; r <= rows; ++r) {
+                const bool edge = r == 0 || r == rows;
+                c.push({wx, y + jitter(), r * h + (edge ? 0 : jitter())}, edge ? glm::normalize(side + up) : side,
+                       edge ? 1 : 0, h);
+            }
+        }
+        for (double x = x0 + h; x < x1 - 0.5 * h; x += h) c.push({x + jitter(), y + jitter(), top}, up, 0, h);
+    }
+    auto across_foot = [&](const BallPivotResult& r) {
+        size_t n = 0;
+        for (const auto& t : r.mesh.triangles) {
+            const glm::dvec3 m = (r.mesh.positions[t[0]] + r.mesh.positions[t[1]] + r.mesh.positions[t[2]]) / 3.0;
+            n += m.x > x0 + 0.5 * h && m.x < x1 - 0.5 * h && m.z < 0.5 * top && m.y > 2 * h && m.y < (ny - 3) * h;
+        }
+        return n;
+    };
+    auto on_walls = [&](const BallPivotResult& r) {
+        size_t n = 0;
+        for (const auto& t : r.mesh.triangles) {
+            bool all = true;
+            for (uint32_t v : t) all &= r.mesh.positions[v].x == x0 || r.mesh.positions[v].x == x1;
+            n += all;
+        }
+        return n;
+    };
+    const BallPivotResult big = ball_pivot_interior(c, {.radius = 0.08, .passes = 1});
+    EXPECT_GT(across_foot(big), 10u);
+    const std::vector<double> half(c.size(), 0.5);
+    const BallPivotResult small = ball_pivot_interior(c, {.radius = 0.08, .passes = 1, .scale = &half});
+    EXPECT_EQ(across_foot(small), 0u);
+    EXPECT_GT(on_walls(small), size_t(2 * ny * top / h)); // both walls meshed, about 2 (top / h) (ny - 1) each
+}

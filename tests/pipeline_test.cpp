@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include <glm/geometric.hpp>
+#include <glm/vec2.hpp>
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
@@ -289,6 +290,70 @@ TEST(Pipeline, NarrowerSlotMergesWithCreasePointsAlongTheMeetingLine)
     EXPECT_LT(ys.front(), c.stats.spacing);
     EXPECT_GT(ys.back(), 1 - c.stats.spacing);
     for (size_t i = 1; i < ys.size(); ++i) EXPECT_LE(ys[i] - ys[i - 1], c.stats.spacing);
+}
+
+//! A unit block whose top is two faces falling to a valley along y at x = 0.5, z = 1, each
+//! tilted by half of \p turn: at the valley the surface turns by `turn`, and so does the
+//! offset's crease above it, at z = 1 + d / cos(turn / 2).
+Mesh valley_block(double turn)
+{
+    const double h = 0.5 * std::tan(0.5 * turn);
+    const glm::dvec2 profile[5] = {{0, 0}, {1, 0}, {1, 1 + h}, {0.5, 1}, {0, 1 + h}}; // (x, z), counter-clockwise
+    Mesh m;
+    for (int y = 0; y < 2; ++y)
+        for (const glm::dvec2& p : profile) m.positions.push_back({p.x, double(y), p.y});
+    for (uint32_t k = 0; k < 5; ++k) {
+        const uint32_t j = (k + 1) % 5;
+        m.triangles.push_back({k, k + 5, j + 5});
+        m.triangles.push_back({k, j + 5, j});
+    }
+    for (const uint32_t k : {4u, 0u, 1u}) {
+        const uint32_t j = k == 4 ? 0 : k + 1; // fans from the valley vertex 3
+        m.triangles.push_back({3, k, j});
+        m.triangles.push_back({8, j + 5, k + 5});
+    }
+    return m;
+}
+
+TEST(Pipeline, AShallowCreaseIsMeshedStraightAcrossAndASharpOneKeepsItsPoints)
+{
+    const double d = 0.1, t = 1e-3;
+    auto valley_points = [&](const CloudResult& c, double turn) {
+        const double z = 1 + d / std::cos(0.5 * turn);
+        std::vector<double> ys;
+        for (size_t i = 0; i < c.cloud.size(); ++i) {
+            const glm::dvec3 p = c.cloud.position[i];
+            if (c.cloud.is_crease[i] && std::abs(p.x - 0.5) < t && std::abs(p.z - z) < t) ys.push_back(p.y);
+        }
+        std::sort(ys.begin(), ys.end());
+        return ys;
+    };
+    {
+        // 2.6 degrees, above the 2 at which sheets count as one (kMinCreaseAngle), so the
+        // evaluation measures the crease; a chord across it of 3 r is within 3 r * turn / 4.
+        const double turn = 0.045;
+        const Mesh in = valley_block(turn);
+        const CloudResult c = make_offset_cloud(in, {.distance = d, .tolerance = t});
+        EXPECT_GT(c.stats.shallow_seeds, 100u);
+        // Away from its ends, where the end faces' rim cylinders meet it.
+        for (const double y : valley_points(c, turn)) EXPECT_TRUE(y < 0.1 || y > 0.9) << y;
+        const OffsetResult r = offset_mesh(in, {.distance = d, .tolerance = t});
+        ASSERT_TRUE(r.ok()) << r.stats.json();
+        const EvalResult e = evaluate_offset(in, r.mesh, {.distance = d});
+        EXPECT_GT(e.crease_samples, 100u);
+        EXPECT_LE(e.crease_error, 0.75 * r.stats.spacing * turn) << e.json();
+        EXPECT_LE(e.hausdorff(), t) << e.json();
+        EXPECT_EQ(e.self_intersections, 0u);
+    }
+    {
+        const double turn = 0.4;
+        const CloudResult c = make_offset_cloud(valley_block(turn), {.distance = d, .tolerance = t});
+        const std::vector<double> ys = valley_points(c, turn);
+        ASSERT_GT(ys.size(), 10u);
+        EXPECT_LT(ys.front(), c.stats.spacing);
+        EXPECT_GT(ys.back(), 1 - c.stats.spacing);
+        for (size_t i = 1; i < ys.size(); ++i) EXPECT_LE(ys[i] - ys[i - 1], c.stats.spacing);
+    }
 }
 
 } // namespace

@@ -109,6 +109,24 @@ private:
                                TriangleTree::kNoTriangle};
 };
 
+//! A bound on the turning angle of the crease that the invalid seed \p x, on a plane sheet of
+//! normal \p n, finds against the triangle \p by that makes it invalid; above pi where there is
+//! none. At the seed the two sheets' normals are n and the direction from by's closest point.
+//! Where that point is on an edge or corner of by, the direction turns on the way to the
+//! crease, by up to distance / d, and the crease is about depth / sin(angle) away (depth: how
+//! much closer than d by is), at most \p search.
+double shallow_crease(const TriangleTree& grid, const glm::dvec3& x, const glm::dvec3& n, uint32_t by, double d,
+                      double search)
+{
+    if (by == TriangleTree::kNoTriangle) return 4;
+    const ClosestPoint c = grid.closest_on(x, by);
+    const double r = std::sqrt(c.distance2);
+    if (!(r > 0)) return 4;
+    const double angle = std::acos(std::clamp(glm::dot(n, (x - c.point) / r), -1.0, 1.0));
+    if (c.feature == TriangleFeature::face) return angle;
+    return angle + std::min(search, std::max(0.0, d - r) / std::max(std::sin(angle), 1e-12)) / d;
+}
+
 } // namespace
 
 namespace {
@@ -149,7 +167,7 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
 
     // Crossing segments chunk by chunk, put in seed order afterwards: the same at any thread count.
     struct Chunk {
-        size_t begin = 0, searched = 0;
+        size_t begin = 0, searched = 0, shallow = 0;
         std::vector<Segment> found;
     };
     std::vector<Chunk> chunks;
@@ -167,6 +185,18 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
             const glm::dvec3 base = cloud.base[i], n = cloud.normal[i];
             uint32_t seed_by = TriangleTree::kNoTriangle;
             bool seed_asked = false;
+            // Plane seeds only: a cylinder or sphere seed is mostly invalid by a rounding error
+            // at the seam where its patch meets a face's (their normal cones meet exactly), and
+            // at the slot of exactly 2d the searches from such seeds found the corner where its
+            // two folds meet (two of three seeds left a handle there without them).
+            if (o.shallow > 0 && sh.kind == SheetKind::plane) {
+                seed_asked = true;
+                if (search.valid(cloud.position[i], seed_by)) continue;
+                if (shallow_crease(grid, cloud.position[i], n, seed_by, d, o.search) <= o.shallow) {
+                    ++out.shallow;
+                    continue;
+                }
+            }
             auto try_segment = [&](Segment g) {
                 if (!search.valid(g.at(1.0, d))) return;
                 // The seed is invalid (trim_exact said so); which triangle makes it so is asked
@@ -260,6 +290,7 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
     std::vector<Segment> found;
     for (Chunk& ch : chunks) {
         res.searched += ch.searched;
+        res.shallow += ch.shallow;
         found.insert(found.end(), ch.found.begin(), ch.found.end());
     }
     res.bisections = found.size();

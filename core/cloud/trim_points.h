@@ -21,6 +21,10 @@ struct TrimPointOptions {
     // find_trim_points thins what it finds to this fraction of the local spacing (the sheet's,
     // from the arrays where given, else `search`); 0 keeps every point.
     double thin = 0;
+    // A plane seed whose crease turns by at most this angle (radians, a bound from the seed) is
+    // not searched from: meshed straight across, such a crease costs at most (triangle size) *
+    // angle / 4. 0 searches from every seed.
+    double shallow = 0;
     const std::vector<double>* face_spacing = nullptr;
     const std::vector<double>* edge_spacing = nullptr;
     const std::vector<double>* vertex_spacing = nullptr;
@@ -30,6 +34,7 @@ struct TrimPointOptions {
 struct TrimPointResult {
     TrimPoints points;
     size_t searched = 0;   // invalid points whose segments were tried (the near ones)
+    size_t shallow = 0;    // near points not searched from: their crease is shallower than options.shallow
     size_t bisections = 0; // segments found crossing the trim boundary (each bisected)
 };
 

@@ -151,13 +151,13 @@ private:
     }
 
     //! No point inside the ball but those of a sheet facing away (above).
-    bool empty_ball(const glm::dvec3& z, uint32_t a, uint32_t b, uint32_t c) const
+    bool empty_ball(const glm::dvec3& z, double rho, uint32_t a, uint32_t b, uint32_t c) const
     {
         bool empty = true;
-        const double lim = rho_ * rho_ * (1 - kInside);
+        const double lim = rho * rho * (1 - kInside);
         glm::dvec3 n = glm::cross(p_[b] - p_[a], p_[c] - p_[a]);
         if (glm::dot(n, z - p_[a]) < 0) n = -n; // towards the ball's centre: the inner side
-        grid_.within(z, rho_, [&](uint32_t i) {
+        grid_.within(z, rho, [&](uint32_t i) {
             if (i == a || i == b || i == c) return;
             const glm::dvec3 v = p_[i] - z;
             if (glm::dot(v, v) >= lim) return;
@@ -212,10 +212,16 @@ private:
             }
     }
 
+    double scaled(uint32_t a, uint32_t b) const
+    {
+        return o_.scale ? rho_ * std::min((*o_.scale)[a], (*o_.scale)[b]) : rho_;
+    }
+
     bool seed(uint32_t s)
     {
+        const double rho = scaled(s, s);
         std::vector<uint32_t> nb;
-        grid_.within(p_[s], 2 * rho_, [&](uint32_t i) {
+        grid_.within(p_[s], 2 * rho, [&](uint32_t i) {
             if (i != s && !used_[i] && allowed_[i]) nb.push_back(i);
         });
         std::sort(nb.begin(), nb.end(), [&](uint32_t x, uint32_t y) {
@@ -227,8 +233,8 @@ private:
                 uint32_t a = s, b = nb[i], c = nb[j];
                 if (glm::dot(glm::cross(p_[b] - p_[a], p_[c] - p_[a]), n_[a]) < 0) std::swap(b, c);
                 if (!compatible(a, b, c)) continue;
-                const auto z = ball_centre(p_[a], p_[b], p_[c], rho_);
-                if (!z || !empty_ball(*z, a, b, c) || !close_enough(a, b, c)) continue;
+                const auto z = ball_centre(p_[a], p_[b], p_[c], rho);
+                if (!z || !empty_ball(*z, rho, a, b, c) || !close_enough(a, b, c)) continue;
                 add_triangle(a, b, c);
                 return true;
             }
@@ -239,7 +245,9 @@ private:
     std::optional<uint32_t> pivot(const FrontEdge& e) const
     {
         const glm::dvec3 A = p_[e.a], B = p_[e.b], m = 0.5 * (A + B);
-        const auto z0 = ball_centre(A, B, p_[e.opposite], rho_);
+        double rho = scaled(e.a, e.b);
+        auto z0 = ball_centre(A, B, p_[e.opposite], rho);
+        if (!z0 && rho < rho_) z0 = ball_centre(A, B, p_[e.opposite], rho = rho_);
         if (!z0) return std::nullopt;
         const glm::dvec3 axis = glm::normalize(B - A);
         glm::dvec3 x = *z0 - m;
@@ -247,10 +255,10 @@ private:
         const glm::dvec3 y = glm::cross(axis, x); // rolling away from `opposite`
         double best = 1e300;
         std::optional<uint32_t> hit;
-        grid_.within(m, 2 * rho_, [&](uint32_t k) {
+        grid_.within(m, 2 * rho, [&](uint32_t k) {
             if (k == e.a || k == e.b || k == e.opposite) return;
             // New triangle (b, a, k): the edge reversed.
-            const auto z = ball_centre(B, A, p_[k], rho_);
+            const auto z = ball_centre(B, A, p_[k], rho);
             if (!z) return;
             const glm::dvec3 v = *z - m;
             double ang = std::atan2(glm::dot(v, y), glm::dot(v, x));
@@ -262,8 +270,8 @@ private:
             }
         });
         if (!hit || !allowed_[*hit]) return std::nullopt;
-        const auto z = ball_centre(B, A, p_[*hit], rho_);
-        if (!empty_ball(*z, e.a, e.b, *hit)) return std::nullopt;
+        const auto z = ball_centre(B, A, p_[*hit], rho);
+        if (!empty_ball(*z, rho, e.a, e.b, *hit)) return std::nullopt;
         return hit;
     }
 

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <vector>
 
 #include "types/clouds.h"
 #include "types/mesh.h"
@@ -20,6 +21,11 @@ struct BallPivotOptions {
     //! max_deviation of it; the first radius is small enough by construction (the spacing).
     std::function<double(const glm::dvec3&)> deviation;
     double max_deviation = 0;
+    //! Optional, one per point in (0, 1]: the ball is smaller by this factor where the points
+    //! are (the lesser of an edge's two, a seed's own), so that it fits into a feature that the
+    //! cloud was sampled finer for. Where the neighbouring triangle is too wide for the smaller
+    //! ball, the pass's own radius pivots.
+    const std::vector<double>* scale = nullptr;
 };
 
 struct BallPivotResult {
