@@ -24,6 +24,7 @@
 #include "cloud/trim_exact.h"
 #include "cloud/trim_points.h"
 #include "types/topology.h"
+#include "parallel.h"
 #include "input/validate_mesh.h"
 
 namespace meshoffset {
@@ -129,6 +130,24 @@ SheetCloud make_sheet_cloud(const Mesh& mesh, const OffsetOptions& o)
 {
     return make_offset_cloud(mesh, o, {}, true).sheets;
 }
+
+namespace {
+
+//! The points, in order, less each one within \p cell of one kept before it.
+std::vector<glm::dvec3> one_per_cell(const std::vector<glm::dvec3>& points, double cell)
+{
+    std::vector<glm::dvec3> kept;
+    const PointGrid cells(points, cell);
+    std::vector<uint8_t> covered(points.size(), 0);
+    for (size_t i = 0; i < points.size(); ++i) {
+        if (covered[i]) continue;
+        kept.push_back(points[i]);
+        cells.within(points[i], cell, [&](uint32_t j) { covered[j] = 1; });
+    }
+    return kept;
+}
+
+} // namespace
 
 CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Hooks& hooks)
 {
@@ -279,6 +298,26 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
         // way it faces.
         res.reference = oriented.cloud.position;
         res.reference_normal = oriented.cloud.normal;
+        for (const uint8_t c : oriented.cloud.is_crease) res.reference_corner.push_back(c == 2);
+        // The creases not searched for are held to t all the same: the points of the offset
+        // nearest to their seeds, one to a cell of r, lie next to them.
+        std::vector<glm::dvec3> shallow;
+        for (const uint32_t i : creases.shallow_seeds) shallow.push_back(cloud.position[i]);
+        const OffsetPoints near_shallow = onto_offset(grid, one_per_cell(shallow, s.final),
+                                                      {.distance = s.distance, .slack = s.trim_slack, .search = s.final, .gather = gather});
+        // Valid by distance, and outside the solid: asked where a wall of M is behind the point
+        // (a slit cut into the solid) or where shells overlap or faces are off the solid.
+        const std::vector<uint8_t> behind = behind_a_closer_wall(grid, near_shallow.position, s.distance + gather);
+        std::vector<uint8_t> outside(near_shallow.position.size(), 1);
+        parallel_for(outside.size(), [&](size_t b, size_t e) {
+            for (size_t k = b; k < e; ++k)
+                if (!solid.trivial() || behind[k]) outside[k] = !solid.inside(near_shallow.position[k]);
+        });
+        for (size_t k = 0; k < outside.size(); ++k)
+            if (outside[k]) {
+                res.reference.push_back(near_shallow.position[k]), res.reference_normal.push_back(near_shallow.normal[k]);
+                res.reference_corner.push_back(0);
+            }
     }
     res.face_spacing = std::move(local.face), res.edge_spacing = std::move(local.edge);
     res.vertex_spacing = std::move(local.vertex);
@@ -381,20 +420,6 @@ void record_check(const CheckResult& c, double tolerance, OffsetStats& st)
     st.crossing_pairs = c.crossing_pairs, st.interior_points = c.interior_points;
 }
 
-//! The points, in order, less each one within \p cell of one kept before it.
-std::vector<glm::dvec3> one_per_cell(const std::vector<glm::dvec3>& points, double cell)
-{
-    std::vector<glm::dvec3> kept;
-    const PointGrid cells(points, cell);
-    std::vector<uint8_t> covered(points.size(), 0);
-    for (size_t i = 0; i < points.size(); ++i) {
-        if (covered[i]) continue;
-        kept.push_back(points[i]);
-        cells.within(points[i], cell, [&](uint32_t j) { covered[j] = 1; });
-    }
-    return kept;
-}
-
 //! Spacing caps for the next round: the input faces whose sheets can reach a failure (within
 //! d plus kRepairReachOfSpacing r of it), with their edges and vertices, get kRepairShrink of the
 //! spacing they had. The deviation of a chord goes with the square of its length, and a
@@ -473,6 +498,7 @@ OffsetResult offset_outward(const Mesh& mesh, const OffsetOptions& o, const Hook
             timer.begin("check");
             const CheckOptions co{.distance = st.distance, .tolerance = st.tolerance, .complement = complement,
                                   .reference = &cloud.reference, .reference_normal = &cloud.reference_normal,
+                                  .reference_corner = &cloud.reference_corner,
                                   .gather = cloud.sheets.gather, .reference_gap = cloud.sheets.dense_spacing};
             st.reference_points = cloud.reference.size();
             CheckResult c = check_offset(mesh, grid, res.mesh, co);

@@ -80,6 +80,7 @@ struct CloudResult {
     // Points of the true offset (valid dense samples, crease points) and their outward normals,
     // for the check; empty unless OffsetOptions::check.
     std::vector<glm::dvec3> reference, reference_normal;
+    std::vector<uint8_t> reference_corner; // 1 for corner points
     std::vector<double> face_spacing, edge_spacing, vertex_spacing; // what was used, world units
     SheetCloud sheets;   // its cloud only with sheets_only (make_sheet_cloud)
 };

@@ -377,6 +377,26 @@ TEST(CheckOffset, TheReferenceSideAgreesWithEveryTriangle)
     EXPECT_NEAR(r.reference_deviation, worst, 1e-12);
 }
 
+TEST(CheckOffset, ACornerPointIsNotLetOffByANormalThatPointsBackIntoTheSolid)
+{
+    // A reference point 2 t from the cube's offset (inside it, over the top face) whose normal
+    // points down: the offset solid is within t in front of it, as in front of a point on a
+    // slit thinner than t, which may be closed. As a corner point it counts: the mean of three
+    // sheets' directions can point back into the solid where the outside is wide open.
+    const CubeOffset c;
+    const double t = c.options.tolerance, d = c.options.distance;
+    const std::vector<glm::dvec3> reference = {{0.5, 0.5, 1 + d - 2 * t}}, normal = {{0, 0, -1}};
+    const std::vector<uint8_t> sheet_point = {0}, corner = {1};
+    CheckOptions o{.distance = d, .tolerance = t, .reference = &reference, .reference_normal = &normal,
+                   .reference_corner = &sheet_point};
+    const CheckResult let_off = check_offset(c.input, c.grid, c.offset.mesh, o);
+    EXPECT_EQ(let_off.reference_deviation, 0);
+    o.reference_corner = &corner;
+    const CheckResult r = check_offset(c.input, c.grid, c.offset.mesh, o);
+    EXPECT_FALSE(r.passed(t));
+    EXPECT_NEAR(r.reference_deviation, 2 * t, 0.5 * t);
+}
+
 TEST(CheckOffset, FindsAWallOnTheMidPlaneOfASlotExactlyTwoDWide)
 {
     // Every point of the slot's mid-plane x = 0.5 is at d from both walls, so the output side's

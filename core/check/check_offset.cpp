@@ -245,7 +245,8 @@ CheckResult check_offset(const Mesh& input, const TriangleTree& grid, const Mesh
         parallel_for(far.size(), [&](size_t b, size_t e) {
             for (size_t k = b; k < e; ++k) {
                 const glm::dvec3& p = ref[far[k]];
-                if (o.reference_normal && grid.any_closer(p + t * (*o.reference_normal)[far[k]], d)) continue;
+                const bool corner = o.reference_corner && (*o.reference_corner)[far[k]];
+                if (o.reference_normal && !corner && grid.any_closer(p + t * (*o.reference_normal)[far[k]], d)) continue;
                 double d2 = INFINITY;
                 for (double reach = 4 * t; !std::isfinite(d2) && reach < 4 * d; reach *= 4) d2 = out_grid.distance2_within(p, reach);
                 gap[k] = std::isfinite(d2) ? std::sqrt(d2) : 4 * d;

@@ -28,6 +28,12 @@ struct CheckOptions {
     //! failure only where the offset solid does not come back within t in front of it
     //! (dist(p + t n, M) >= d): a slit or tube of the offset narrower than t may be closed.
     const std::vector<glm::dvec3>* reference_normal = nullptr;
+    //! Where given, nonzero for corner points (three sheets meet): they are never let off that
+    //! way. Their normal is the mean of the three sheets' directions, which can point back into
+    //! the solid where the outside between them is wide open (gears.stl at 1 %: a corner point
+    //! 1.08 t from the mesh let off). A crease point's mean of two lies in the outside between
+    //! them unless the two face each other (a fold, a slit thinner than t, which may be closed).
+    const std::vector<uint8_t>* reference_corner = nullptr;
     //! Where given (> 0), the trim's rule for the inside of the offset solid: a test point with
     //! two walls of M within d + gather in nearly opposite directions lies inside it (the mid-plane
     //! of a slot exactly 2d wide), however near d its distance. It is off by at least its

@@ -167,8 +167,9 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
 
     // Crossing segments chunk by chunk, put in seed order afterwards: the same at any thread count.
     struct Chunk {
-        size_t begin = 0, searched = 0, shallow = 0;
+        size_t begin = 0, searched = 0;
         std::vector<Segment> found;
+        std::vector<uint32_t> shallow;
     };
     std::vector<Chunk> chunks;
     std::mutex chunks_mutex;
@@ -193,7 +194,7 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
                 seed_asked = true;
                 if (search.valid(cloud.position[i], seed_by)) continue;
                 if (shallow_crease(grid, cloud.position[i], n, seed_by, d, o.search) <= o.shallow) {
-                    ++out.shallow;
+                    out.shallow.push_back(uint32_t(i));
                     continue;
                 }
             }
@@ -290,10 +291,11 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
     std::vector<Segment> found;
     for (Chunk& ch : chunks) {
         res.searched += ch.searched;
-        res.shallow += ch.shallow;
+        res.shallow_seeds.insert(res.shallow_seeds.end(), ch.shallow.begin(), ch.shallow.end());
         found.insert(found.end(), ch.found.begin(), ch.found.end());
     }
     res.bisections = found.size();
+    res.shallow = res.shallow_seeds.size();
 
     // Neighbouring seeds find the same crease many times over (on a finely tessellated part,
     // 7x what decimation keeps): the points are thinned to a fraction of the spacing, which the
