@@ -256,7 +256,7 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
                           .face_spacing = &local.face, .edge_spacing = &local.edge,
                           .vertex_spacing = &local.vertex, .seed = o.seed});
     TrimPoints crease_points = creases.points;
-    st.crease_seeds = creases.searched, st.crease_bisections = creases.bisections, st.shallow_seeds = creases.shallow;
+    st.crease_seeds = creases.searched, st.crease_bisections = creases.bisections, st.shallow_seeds = creases.shallow.size();
     timer.end(creases.points.size(), std::to_string(creases.points.size()) + " crease points");
 
     timer.begin("crease corners");
@@ -302,7 +302,7 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
         // The creases not searched for are held to t all the same: the points of the offset
         // nearest to their seeds, one to a cell of r, lie next to them.
         std::vector<glm::dvec3> shallow;
-        for (const uint32_t i : creases.shallow_seeds) shallow.push_back(cloud.position[i]);
+        for (const uint32_t i : creases.shallow) shallow.push_back(cloud.position[i]);
         const OffsetPoints near_shallow = onto_offset(grid, one_per_cell(shallow, s.final),
                                                       {.distance = s.distance, .slack = s.trim_slack, .search = s.final, .gather = gather});
         // Valid by distance, and outside the solid: asked where a wall of M is behind the point

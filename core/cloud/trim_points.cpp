@@ -291,11 +291,10 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
     std::vector<Segment> found;
     for (Chunk& ch : chunks) {
         res.searched += ch.searched;
-        res.shallow_seeds.insert(res.shallow_seeds.end(), ch.shallow.begin(), ch.shallow.end());
+        res.shallow.insert(res.shallow.end(), ch.shallow.begin(), ch.shallow.end());
         found.insert(found.end(), ch.found.begin(), ch.found.end());
     }
     res.bisections = found.size();
-    res.shallow = res.shallow_seeds.size();
 
     // Neighbouring seeds find the same crease many times over (on a finely tessellated part,
     // 7x what decimation keeps): the points are thinned to a fraction of the spacing, which the

@@ -34,8 +34,7 @@ struct TrimPointOptions {
 struct TrimPointResult {
     TrimPoints points;
     size_t searched = 0;   // invalid points whose segments were tried (the near ones)
-    size_t shallow = 0;    // near points not searched from: their crease is shallower than options.shallow
-    std::vector<uint32_t> shallow_seeds; // those points, in order
+    std::vector<uint32_t> shallow; // near points not searched from (their crease is shallower than options.shallow), in order
     size_t bisections = 0; // segments found crossing the trim boundary (each bisected)
 };
 
