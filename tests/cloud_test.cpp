@@ -12,6 +12,7 @@
 #include "index/triangle_tree.h"
 #include "pipeline.h"
 #include "shapes.h"
+#include "cloud/assign_normals.h"
 #include "cloud/spacing.h"
 #include "cloud/trim_exact.h"
 
@@ -187,6 +188,35 @@ TEST(Cloud, StaircaseCornerHasACornerPoint)
     for (size_t i = 0; i < res.cloud.size(); ++i)
         if (res.cloud.is_crease[i]) best = std::min(best, glm::length(res.cloud.position[i] - corner));
     EXPECT_LE(best, t);
+}
+
+TEST(MeetingNormal, TheAxisOfTheNarrowestConeAtACornerTheMeanAtACrease)
+{
+    auto least_cos = [](const std::vector<glm::dvec3>& dirs, const glm::dvec3& n) {
+        double c = 1;
+        for (const auto& u : dirs) c = std::min(c, glm::dot(u, glm::normalize(n)));
+        return c;
+    };
+    // Three square sheets: the cone's axis is their mean, at 54.7 degrees from each.
+    const std::vector<glm::dvec3> box = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    const glm::dvec3 n = meeting_normal(box);
+    EXPECT_NEAR(glm::length(n), std::sqrt(3.0), 1e-12);
+    EXPECT_NEAR(least_cos(box, n), 1 / std::sqrt(3.0), 1e-12);
+    // A knife 5 degrees wide ending on a floor: the mean (2 sin 2.5 deg, 0, 1) is 0.2 degrees
+    // from square to the knife's sides; the narrowest cone's axis is sin 2.5 deg from them.
+    const double a = 2.5 * std::numbers::pi / 180;
+    const std::vector<glm::dvec3> knife = {{std::sin(a), std::cos(a), 0}, {std::sin(a), -std::cos(a), 0}, {0, 0, 1}};
+    const glm::dvec3 mean = knife[0] + knife[1] + knife[2];
+    const glm::dvec3 k = meeting_normal(knife);
+    EXPECT_NEAR(glm::length(k), glm::length(mean), 1e-12);
+    EXPECT_LT(least_cos(knife, mean), 0.004);
+    EXPECT_NEAR(least_cos(knife, k), std::sin(a) / std::sqrt(1 + std::sin(a) * std::sin(a)), 1e-9);
+    // Two sheets: their mean, as it was.
+    const std::vector<glm::dvec3> crease = {knife[0], knife[2]};
+    EXPECT_EQ(meeting_normal(crease), knife[0] + knife[2]);
+    // Sheets facing each other: no direction, left to the caller's length test.
+    const std::vector<glm::dvec3> fold = {{1, 0, 0}, {-1, 0, 0}, {0, 1e-5, 0}};
+    EXPECT_LT(glm::length(meeting_normal(fold)), kMinMeanNormal * 3);
 }
 
 TEST(Cloud, HoleNarrowerThanDHasACornerAtEachDimplesTip)

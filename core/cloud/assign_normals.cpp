@@ -1,6 +1,7 @@
 // DESIGN.md "Beyond the paper": exact crease normals from closest features.
 #include "cloud/assign_normals.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <glm/geometric.hpp>
@@ -30,6 +31,39 @@ std::vector<glm::dvec3> meeting_normals(const TriangleTree& grid, const glm::dve
     return dirs;
 }
 
+glm::dvec3 meeting_normal(const std::vector<glm::dvec3>& dirs)
+{
+    glm::dvec3 sum(0);
+    for (const auto& u : dirs) sum += u;
+    const double length = glm::length(sum);
+    const size_t n = dirs.size();
+    if (n < 3 || length < kMinMeanNormal * double(n)) return sum;
+    // The narrowest cone is fixed by two of the directions (its axis their mean) or by three
+    // (the axis equidistant from them); of the candidates that hold every direction, the one
+    // with the largest least cosine.
+    glm::dvec3 best = sum / length;
+    double best_cos = 1;
+    for (const auto& u : dirs) best_cos = std::min(best_cos, glm::dot(u, best));
+    auto consider = [&](glm::dvec3 axis) {
+        const double len = glm::length(axis);
+        if (!(len > 1e-12)) return;
+        axis /= len;
+        double least = 1;
+        for (const auto& u : dirs) least = std::min(least, glm::dot(u, axis));
+        if (least > best_cos) best = axis, best_cos = least;
+    };
+    for (size_t i = 0; i < n; ++i)
+        for (size_t j = i + 1; j < n; ++j) {
+            consider(dirs[i] + dirs[j]);
+            for (size_t k = j + 1; k < n; ++k) {
+                glm::dvec3 c = glm::cross(dirs[j] - dirs[i], dirs[k] - dirs[i]);
+                if (glm::dot(c, dirs[i]) < 0) c = -c;
+                consider(c);
+            }
+        }
+    return best * length;
+}
+
 NormalResult assign_normals(const TriangleTree& grid, const OffsetCloud& cloud, const ValidMask& valid,
                             const TrimPoints& creases, const NormalOptions& o)
 {
@@ -52,7 +86,7 @@ NormalResult assign_normals(const TriangleTree& grid, const OffsetCloud& cloud, 
                 m = creases.meet_sum[i], count = creases.meet_count[i];
             } else {
                 const auto dirs = meeting_normals(grid, creases.position[i], o.distance + o.gather);
-                for (const auto& u : dirs) m += u;
+                m = meeting_normal(dirs);
                 count = dirs.size();
             }
             if (count == 0 || glm::length(m) < kMinMeanNormal * double(count)) continue;

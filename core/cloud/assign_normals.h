@@ -34,6 +34,15 @@ std::vector<glm::dvec3> meeting_normals(const TriangleTree& grid, const glm::dve
 //! Below this length the mean of the meeting normals has no direction (two sheets face each other).
 inline constexpr double kMinMeanNormal = 1e-3;
 
+//! The normal of a point where the sheets of \p dirs meet, scaled by the length of their sum
+//! (below kMinMeanNormal per sheet it has no direction): for two, their mean; for three or
+//! more, the axis of the narrowest cone around them, whose least angle to any of them is the
+//! largest possible. Ball pivoting keeps a triangle at a crease or corner point only if its
+//! normal is within 90 degrees of the point's; at a corner where two of the sheets nearly face
+//! each other (a knife 5 degrees wide, on the way into a wall a little more than 2d thick)
+//! the mean is nearly square to both, and the triangles on them fail by rounding.
+glm::dvec3 meeting_normal(const std::vector<glm::dvec3>& dirs);
+
 NormalResult assign_normals(const TriangleTree& grid, const OffsetCloud& cloud, const ValidMask& valid,
                             const TrimPoints& creases, const NormalOptions& options);
 

@@ -380,8 +380,7 @@ bool meet_of_three(const TriangleTree& grid, const uint32_t tri[3], double d, do
 
 void record_meet(const std::vector<glm::dvec3>& dirs, glm::dvec3& sum, uint8_t& count)
 {
-    sum = glm::dvec3(0);
-    for (const auto& u : dirs) sum += u;
+    sum = meeting_normal(dirs);
     count = uint8_t(std::min<size_t>(dirs.size(), 255));
 }
 
