@@ -126,6 +126,7 @@ TriangleTree::TriangleTree(const Mesh& mesh) : mesh_(mesh)
     }
     corners_.resize(3 * nt);
     planes_.resize(nt);
+    discs_.resize(nt);
     for (size_t i = 0; i < nt; ++i) {
         for (int j = 0; j < 3; ++j) corners_[3 * i + j] = mesh.positions[mesh.triangles[order_[i]][j]];
         const glm::dvec3 e1 = corners_[3 * i + 1] - corners_[3 * i], e2 = corners_[3 * i + 2] - corners_[3 * i];
@@ -141,6 +142,11 @@ TriangleTree::TriangleTree(const Mesh& mesh) : mesh_(mesh)
         } else {
             planes_[i] = {glm::dvec3(0), 0, 0};
         }
+        const glm::dvec3 centre = (corners_[3 * i] + corners_[3 * i + 1] + corners_[3 * i + 2]) / 3.0;
+        double radius = 0;
+        for (int j = 0; j < 3; ++j) radius = std::max(radius, glm::length(corners_[3 * i + j] - centre));
+        // Rounding of the centre, the radius and the lateral distance is far below 1e-9 of them.
+        discs_[i] = {centre, radius * (1 + 1e-9) + planes_[i].slack};
     }
 }
 
@@ -163,6 +169,12 @@ template <class F> bool TriangleTree::visit(const glm::dvec3& p, double& r2, F&&
             for (uint32_t k = n.first; k < n.first + n.count; ++k) {
                 const double h = std::abs(glm::dot(planes_[k].normal, p) - planes_[k].offset) - planes_[k].slack;
                 if (h > 0 && h * h > r2) continue;
+                // The triangle lies within its disc around the centroid: a point beside the disc
+                // is at least its lateral distance past the rim from it, as well as h.
+                const glm::dvec3 v = p - discs_[k].centre;
+                const glm::dvec3 w = v - glm::dot(v, planes_[k].normal) * planes_[k].normal;
+                const double beside = std::sqrt(glm::dot(w, w)) - discs_[k].radius - 1e-9 * std::sqrt(glm::dot(v, v));
+                if (beside > 0 && beside * beside + (h > 0 ? h * h : 0) > r2) continue;
                 const ClosestPoint cp = closest_point_on_triangle(p, corners_[3 * k], corners_[3 * k + 1], corners_[3 * k + 2]);
                 if (f(order_[k], cp)) return true;
             }
