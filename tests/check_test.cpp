@@ -397,6 +397,27 @@ TEST(CheckOffset, ACornerPointIsNotLetOffByANormalThatPointsBackIntoTheSolid)
     EXPECT_NEAR(r.reference_deviation, 2 * t, 0.5 * t);
 }
 
+TEST(CheckOffset, ATriangleAcrossACreaseIsSampledWhereItsEdgeMidpointsAreHalfAsFar)
+{
+    // An inside corner: floor z = 0 and wall x = 0, the outside where both are positive; the
+    // offset's sheets z = d and x = d meet at a crease. A triangle from a floor point 1.6 t past
+    // the crease to two wall points 20 t up cuts through the outside: along its edges the
+    // deviation is min(x, z) - d, a tent peaking at 1.6 * 20 / 21.6 t = 1.48 t, 0.8 t at the
+    // midpoints, 0.53 t at the centroid, 0 at the corners.
+    const double d = 0.1, t = 1e-3, L = 1;
+    Mesh corner;
+    corner.positions = {{0, -L, 0}, {L, -L, 0}, {L, L, 0}, {0, L, 0}, {0, -L, L}, {0, L, L}};
+    corner.triangles = {{0, 1, 2}, {0, 2, 3}, {0, 3, 5}, {0, 5, 4}};
+    const TriangleTree grid(corner);
+    Mesh cut;
+    cut.positions = {{d + 1.6 * t, 0, d}, {d, -0.01, d + 20 * t}, {d, 0.01, d + 20 * t}};
+    cut.triangles = {{0, 1, 2}};
+    const CheckResult r = check_offset(corner, grid, cut, {.distance = d, .tolerance = t});
+    EXPECT_FALSE(r.passed(t));
+    EXPECT_GT(r.output_deviation, 0.9 * 1.48 * t);
+    EXPECT_LE(r.output_deviation, 1.48 * t + 1e-12);
+}
+
 TEST(CheckOffset, FindsAWallOnTheMidPlaneOfASlotExactlyTwoDWide)
 {
     // Every point of the slot's mid-plane x = 0.5 is at d from both walls, so the output side's

@@ -24,9 +24,13 @@ constexpr size_t kInsideProbes = 3;
 // quadratic that vanishes at its corners (a chord of a smooth sheet), its largest value is at
 // most 16/15 of the largest at the edge midpoints and centroid (an isosceles triangle with its
 // circumcentre inside, in the limit; definite quadratics map to this case affinely, indefinite
-// ones peak on an edge); the most measured is 1.09 (cheburashka at 2 %, by a crease).
-constexpr double kCloseOfTolerance = 0.85;
-constexpr int kCloseGrid = 6;
+// ones peak on an edge). Across a crease it is a tent: the lesser of two affine functions, one
+// vanishing at the corner on one sheet, the other at the two on the other; its peak is at most
+// twice the larger of its values at the edge midpoints (spot inward by 5 %: 0.83 t by a dense
+// grid, 0.51 t at the test points, a crease 13 % along an edge). A grid of 12 steps a side is
+// within 0.917 of a tent's peak (the ridge between two rows next to a corner).
+constexpr double kCloseOfTolerance = 0.5;
+constexpr int kCloseGrid = 12;
 
 //! Lower bounds of how far the given points lie from the offset's surface: their distance to
 //! the nearest reference point, less how far a point of it may be from the nearest one.
