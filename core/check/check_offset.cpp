@@ -109,10 +109,21 @@ void output_side(const TriangleTree& grid, const Mesh& m, double d, double t, do
             });
         }
     }, 16);
+    // A grid counts as one failure, at its worst point: the repair rounds go on while the
+    // failures at least halve, and a triangle's grid would count up to 91 (the feeder body
+    // inward by 1 %: 576 failures where there had been 104, and no second round).
+    const size_t first_grid = nv + 4 * nt;
+    size_t worst = 0;
     for (size_t i = 0; i < dev.size(); ++i) {
         if (between[i]) interior.at.push_back(at[i]), interior.deviation.push_back(dev[i]);
         if (dev[i] > r.output_deviation) r.output_deviation = dev[i], r.output_where = at[i];
-        if (dev[i] > t) r.failures.push_back(at[i]), r.off_output.push_back(at[i]);
+        if (i < first_grid) {
+            if (dev[i] > t) r.failures.push_back(at[i]), r.off_output.push_back(at[i]);
+            continue;
+        }
+        if ((i - first_grid) % kGridPoints == 0 || dev[i] > dev[worst]) worst = i;
+        if ((i - first_grid) % kGridPoints == kGridPoints - 1 && dev[worst] > t)
+            r.failures.push_back(at[worst]), r.off_output.push_back(at[worst]);
     }
 }
 
