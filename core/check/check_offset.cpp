@@ -29,8 +29,14 @@ constexpr size_t kInsideProbes = 3;
 // twice the larger of its values at the edge midpoints (spot inward by 5 %: 0.83 t by a dense
 // grid, 0.51 t at the test points, a crease 13 % along an edge). A grid of 12 steps a side is
 // within 0.917 of a tent's peak (the ridge between two rows next to a corner).
+// Below that, a triangle with a test point off by more than kScreenOfTolerance t gets a grid of
+// kScreenGrid steps first, and the finer one where that grid finds more than t/2: on inward
+// offsets a triangle's peak was up to 3.7x its test points' (cat_01 at 5 %), 1.6x outward.
 constexpr double kCloseOfTolerance = 0.5;
 constexpr int kCloseGrid = 12;
+constexpr double kScreenOfTolerance = 0.3;
+constexpr int kScreenGrid = 6;
+constexpr int kLocalSteps = 3;
 
 //! Lower bounds of how far the given points lie from the offset's surface: their distance to
 //! the nearest reference point, less how far a point of it may be from the nearest one.
@@ -89,41 +95,82 @@ void output_side(const TriangleTree& grid, const Mesh& m, double d, double t, do
         }
     });
     // Between its test points a triangle may stray further (cheburashka at 2 %: 0.99 t at them,
-    // 1.08 t inside for eval's dense samples). Where one comes near t, a finer grid decides.
-    std::vector<uint32_t> close;
+    // 1.08 t inside for eval's dense samples). Where one comes near t, finer grids decide.
+    std::vector<uint32_t> screen, close;
     for (uint32_t f = 0; f < nt; ++f) {
         const size_t base = nv + 4 * f;
         double worst = std::max({dev[base], dev[base + 1], dev[base + 2], dev[base + 3]});
         for (uint32_t v : m.triangles[f]) worst = std::max(worst, dev[v]);
         if (worst > kCloseOfTolerance * t) close.push_back(f);
+        else if (worst > kScreenOfTolerance * t) screen.push_back(f);
     }
-    constexpr size_t kGridPoints = grid_points(kCloseGrid);
-    dev.resize(nv + 4 * nt + kGridPoints * close.size(), 0), at.resize(dev.size()), between.resize(dev.size(), 0);
+    // Grids of `steps` on the given triangles, appended; per triangle where its worst point is
+    // (in dev) and that point's barycentric step (i towards b, j towards c).
+    struct Worst {
+        size_t at;
+        int i, j;
+    };
+    auto grids = [&](const std::vector<uint32_t>& tris, int steps) {
+        const size_t per = grid_points(steps), first = dev.size();
+        dev.resize(first + per * tris.size(), 0), at.resize(dev.size()), between.resize(dev.size(), 0);
+        std::vector<Worst> worst(tris.size());
+        parallel_for(tris.size(), [&](size_t b, size_t e) {
+            for (size_t c = b; c < e; ++c) {
+                const glm::dvec3 A = m.positions[m.triangles[tris[c]][0]], B = m.positions[m.triangles[tris[c]][1]],
+                                 C = m.positions[m.triangles[tris[c]][2]];
+                size_t k = first + per * c;
+                Worst w{k, 0, 0};
+                for (int i = 0; i <= steps; ++i)
+                    for (int j = 0; i + j <= steps; ++j, ++k) {
+                        at[k] = A + (double(i) / steps) * (B - A) + (double(j) / steps) * (C - A);
+                        dev[k] = deviation(at[k], between[k]);
+                        if (dev[k] > dev[w.at]) w = {k, i, j};
+                    }
+                worst[c] = w;
+            }
+        }, 16);
+        return worst;
+    };
+    const size_t first_grid = dev.size();
+    const std::vector<Worst> screened = grids(screen, kScreenGrid);
+    for (size_t c = 0; c < screen.size(); ++c)
+        if (dev[screened[c].at] > kCloseOfTolerance * t) close.push_back(screen[c]);
+    const std::vector<Worst> fine = grids(close, kCloseGrid);
+    // Around the fine grid's worst point, kLocalSteps steps to each of its rows' spacing: a
+    // peak sharper than the grid (cat_01 inward by 5 %: 1.03 t by a grid of 30, below t on the
+    // grid of 12, 0.45 t at the test points) is found there.
+    constexpr int kSide = 2 * kLocalSteps + 1;
+    const size_t first_local = dev.size();
+    dev.resize(first_local + size_t(kSide * kSide) * close.size(), 0), at.resize(dev.size()), between.resize(dev.size(), 0);
     parallel_for(close.size(), [&](size_t b, size_t e) {
         for (size_t c = b; c < e; ++c) {
-            const auto& tri = m.triangles[close[c]];
-            size_t k = nv + 4 * nt + kGridPoints * c;
-            for_grid_points(m.positions[tri[0]], m.positions[tri[1]], m.positions[tri[2]], kCloseGrid, [&](const glm::dvec3& p) {
-                at[k] = p, dev[k] = deviation(p, between[k]), ++k;
-                return true;
-            });
+            const glm::dvec3 A = m.positions[m.triangles[close[c]][0]], B = m.positions[m.triangles[close[c]][1]],
+                             C = m.positions[m.triangles[close[c]][2]];
+            size_t k = first_local + size_t(kSide * kSide) * c;
+            for (int a = -kLocalSteps; a <= kLocalSteps; ++a)
+                for (int q = -kLocalSteps; q <= kLocalSteps; ++q, ++k) {
+                    const double u = (fine[c].i + double(a) / kLocalSteps) / kCloseGrid;
+                    const double v = (fine[c].j + double(q) / kLocalSteps) / kCloseGrid;
+                    at[k] = at[fine[c].at];
+                    if (u < 0 || v < 0 || u + v > 1) continue; // dev 0 at the worst grid point's place
+                    at[k] = A + u * (B - A) + v * (C - A);
+                    dev[k] = deviation(at[k], between[k]);
+                }
         }
     }, 16);
-    // A grid counts as one failure, at its worst point: the repair rounds go on while the
-    // failures at least halve, and a triangle's grid would count up to 91 (the feeder body
-    // inward by 1 %: 576 failures where there had been 104, and no second round).
-    const size_t first_grid = nv + 4 * nt;
-    size_t worst = 0;
     for (size_t i = 0; i < dev.size(); ++i) {
         if (between[i]) interior.at.push_back(at[i]), interior.deviation.push_back(dev[i]);
         if (dev[i] > r.output_deviation) r.output_deviation = dev[i], r.output_where = at[i];
-        if (i < first_grid) {
-            if (dev[i] > t) r.failures.push_back(at[i]), r.off_output.push_back(at[i]);
-            continue;
-        }
-        if ((i - first_grid) % kGridPoints == 0 || dev[i] > dev[worst]) worst = i;
-        if ((i - first_grid) % kGridPoints == kGridPoints - 1 && dev[worst] > t)
-            r.failures.push_back(at[worst]), r.off_output.push_back(at[worst]);
+        if (i < first_grid && dev[i] > t) r.failures.push_back(at[i]), r.off_output.push_back(at[i]);
+    }
+    // A triangle's grids count as one failure, at their worst point: the repair rounds go on
+    // while the failures at least halve, and a grid would count up to 91 (the feeder body
+    // inward by 1 %: 576 failures where there had been 104, and no second round).
+    for (size_t c = 0; c < close.size(); ++c) {
+        size_t w = fine[c].at;
+        for (size_t k = first_local + size_t(kSide * kSide) * c; k < first_local + size_t(kSide * kSide) * (c + 1); ++k)
+            if (dev[k] > dev[w]) w = k;
+        if (dev[w] > t) r.failures.push_back(at[w]), r.off_output.push_back(at[w]);
     }
 }
 
