@@ -2,7 +2,7 @@
 // The check of every output (DESIGN.md "check + repair"): is the mesh the offset, within t?
 // Three sides, each of which a wrong mesh fails:
 //  - every triangle's vertices, edge midpoints and centroid lie at |dist(p, M) - d| <= t (and
-//    a grid of 91 points on a triangle where one of those is off by more than t/2), and
+//    finer grids on a triangle where one of those is off by more than 0.3 t), and
 //    outside the solid (a closed shell inside the solid is no part of the offset);
 //  - every reference point (points of the true offset: the pipeline's valid dense samples and
 //    crease points) lies within t of the mesh, so a capped tube or a patched-over region fails;
