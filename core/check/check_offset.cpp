@@ -29,9 +29,9 @@ constexpr size_t kInsideProbes = 3;
 // twice the larger of its values at the edge midpoints (spot inward by 5 %: 0.83 t by a dense
 // grid, 0.51 t at the test points, a crease 13 % along an edge). A grid of 12 steps a side is
 // within 0.917 of a tent's peak (the ridge between two rows next to a corner).
-// Below that, a triangle with a test point off by more than kScreenOfTolerance t gets a grid of
-// kScreenGrid steps first, and the finer one where that grid finds more than t/2: on inward
-// offsets a triangle's peak was up to 3.7x its test points' (cat_01 at 5 %), 1.6x outward.
+// On an inward offset, below that, a triangle with a test point off by more than
+// kScreenOfTolerance t gets a grid of kScreenGrid steps first, and the finer one where that grid
+// finds more than t/2: there a triangle's peak was up to 3.7x its test points' (cat_01 at 5 %).
 constexpr double kCloseOfTolerance = 0.5;
 constexpr int kCloseGrid = 12;
 constexpr double kScreenOfTolerance = 0.3;
@@ -57,8 +57,8 @@ struct Interior {
     std::vector<glm::dvec3> at;
     std::vector<double> deviation;
 };
-void output_side(const TriangleTree& grid, const Mesh& m, double d, double t, double gather, CheckResult& r,
-                 Interior& interior)
+void output_side(const TriangleTree& grid, const Mesh& m, double d, double t, double gather, bool screen_all,
+                 CheckResult& r, Interior& interior)
 {
     // Each vertex once; each edge midpoint once from the triangle that runs the edge from its
     // lower index (both do where a mesh is inconsistent, which only repeats work).
@@ -102,7 +102,7 @@ void output_side(const TriangleTree& grid, const Mesh& m, double d, double t, do
         double worst = std::max({dev[base], dev[base + 1], dev[base + 2], dev[base + 3]});
         for (uint32_t v : m.triangles[f]) worst = std::max(worst, dev[v]);
         if (worst > kCloseOfTolerance * t) close.push_back(f);
-        else if (worst > kScreenOfTolerance * t) screen.push_back(f);
+        else if (screen_all && worst > kScreenOfTolerance * t) screen.push_back(f);
     }
     // Grids of `steps` on the given triangles, appended; per triangle where its worst point is
     // (in dev) and that point's barycentric step (i towards b, j towards c).
@@ -273,7 +273,10 @@ CheckResult check_offset(const Mesh& input, const TriangleTree& grid, const Mesh
     const auto& ref = o.reference ? *o.reference : none;
 
     Interior interior;
-    output_side(grid, m, d, t, ref.empty() ? 0 : o.gather, r, interior);
+    // Only inward (the complement's offset) has the deviation over a triangle been seen beyond
+    // twice its test points' (outward at most 1.6x over every triangle of part at 1 %, rotor and
+    // homer at 2 %, gears at 10 %); screening outward too cost the check 1.3-2x at 5 and 10 %.
+    output_side(grid, m, d, t, ref.empty() ? 0 : o.gather, o.complement, r, interior);
     inside_side(input, m, o.complement, r);
     // One binning of the triangles for the reference side and the crossing pairs.
     const TriangleBins bins = bin_triangles(m, t);
