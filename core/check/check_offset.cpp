@@ -116,16 +116,16 @@ void output_side(const TriangleTree& grid, const Mesh& m, double d, double t, do
         std::vector<Worst> worst(tris.size());
         parallel_for(tris.size(), [&](size_t b, size_t e) {
             for (size_t c = b; c < e; ++c) {
-                const glm::dvec3 A = m.positions[m.triangles[tris[c]][0]], B = m.positions[m.triangles[tris[c]][1]],
-                                 C = m.positions[m.triangles[tris[c]][2]];
+                const auto& tri = m.triangles[tris[c]];
                 size_t k = first + per * c;
                 Worst w{k, 0, 0};
-                for (int i = 0; i <= steps; ++i)
-                    for (int j = 0; i + j <= steps; ++j, ++k) {
-                        at[k] = A + (double(i) / steps) * (B - A) + (double(j) / steps) * (C - A);
-                        dev[k] = deviation(at[k], between[k]);
-                        if (dev[k] > dev[w.at]) w = {k, i, j};
-                    }
+                for_grid_points(m.positions[tri[0]], m.positions[tri[1]], m.positions[tri[2]], steps,
+                                [&](const glm::dvec3& p, int i, int j) {
+                                    at[k] = p, dev[k] = deviation(p, between[k]);
+                                    if (dev[k] > dev[w.at]) w = {k, i, j};
+                                    ++k;
+                                    return true;
+                                });
                 worst[c] = w;
             }
         }, 16);
