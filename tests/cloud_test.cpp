@@ -108,6 +108,44 @@ TEST(TriangleTree, AgreesWithBruteForceOnSliversAmongSpecks)
     }
 }
 
+TEST(TriangleTree, AGroupOfPointsGetsWhatEachGetsAlone)
+{
+    // The check sends a triangle's test points down the tree together; each must get exactly
+    // its own answer, the distance and the facing walls (the slot's mid-plane x = 0.5, its
+    // walls 0.2 apart, is at 0.1 from both), whichever other points share its pass.
+    const Mesh m = shapes::slot_block(0.2);
+    const TriangleTree tree(m);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(-1, 1);
+    const double radius = 0.102, facing = 0.1 + 4e-6, cos_limit = std::cos(0.035);
+    size_t opposed_seen = 0, inf_seen = 0;
+    for (int cluster = 0; cluster < 200; ++cluster) {
+        // Clusters of various spreads, some centred on the slot's mid-plane.
+        const glm::dvec3 centre = cluster % 4 == 0 ? glm::dvec3(0.5, 0.5 + 0.3 * u(rng), 0.6 + 0.1 * u(rng))
+                                                   : glm::dvec3(0.5 + 0.7 * u(rng), 0.5 + 0.7 * u(rng), 0.5 + 0.7 * u(rng));
+        const double spread = cluster % 3 == 0 ? 1e-3 : cluster % 3 == 1 ? 0.02 : 0.3;
+        const int n = 1 + cluster % TriangleTree::kGroup;
+        glm::dvec3 p[TriangleTree::kGroup];
+        for (int i = 0; i < n; ++i) {
+            p[i] = centre + spread * glm::dvec3(u(rng), u(rng), u(rng));
+            if (cluster % 4 == 0 && i % 2 == 0) p[i].x = 0.5;
+        }
+        double d2[TriangleTree::kGroup];
+        uint8_t opposed[TriangleTree::kGroup];
+        tree.distance2_and_facing_group(p, n, radius, facing, cos_limit, d2, opposed);
+        for (int i = 0; i < n; ++i) {
+            bool alone = false;
+            const double e2 = tree.distance2_and_facing(p[i], radius, facing, cos_limit, alone);
+            if (std::isinf(e2)) EXPECT_TRUE(std::isinf(d2[i]));
+            else EXPECT_EQ(d2[i], e2);
+            EXPECT_EQ(bool(opposed[i]), alone);
+            opposed_seen += alone, inf_seen += std::isinf(e2);
+        }
+    }
+    EXPECT_GT(opposed_seen, 10u); // the cases the test is about occurred
+    EXPECT_GT(inf_seen, 10u);
+}
+
 TEST(Cloud, CubePointsLieOnTheOffsetAndCoverIt)
 {
     const Mesh cube = shapes::cube();

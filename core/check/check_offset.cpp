@@ -60,40 +60,62 @@ struct Interior {
 void output_side(const TriangleTree& grid, const Mesh& m, double d, double t, double gather, bool screen_all,
                  CheckResult& r, Interior& interior)
 {
-    // Each vertex once; each edge midpoint once from the triangle that runs the edge from its
-    // lower index (both do where a mesh is inconsistent, which only repeats work).
     const size_t nv = m.positions.size(), nt = m.triangles.size();
     const double cos_facing = std::cos(kMinCreaseAngle);
-    auto deviation = [&](const glm::dvec3& p, uint8_t& between) {
-        bool opposed = false;
-        double d2 = gather > 0 ? grid.distance2_and_facing(p, d + 2 * t, d + gather, cos_facing, opposed)
-                               : grid.distance2_within(p, d + 2 * t);
-        if (!std::isfinite(d2)) d2 = grid.distance2_within(p, 2 * d);
-        if (!std::isfinite(d2)) return d;
-        const double excess = std::sqrt(d2) - d;
-        between = opposed && excess >= -t;
-        return std::abs(excess);
-    };
     std::vector<double> dev(nv + 4 * nt, 0);
     std::vector<glm::dvec3> at(nv + 4 * nt);
     std::vector<uint8_t> between(nv + 4 * nt, 0);
-    parallel_for(nv, [&](size_t b, size_t e) {
-        for (size_t i = b; i < e; ++i) at[i] = m.positions[i], dev[i] = deviation(at[i], between[i]);
-    });
+    // |dist(p, M) - d| of the points at[k] for the n slots k of \p slot, a few near one
+    // another at a time (one pass down the tree for all of them).
+    auto deviations = [&](const size_t* slot, size_t n) {
+        constexpr int kGroup = TriangleTree::kGroup;
+        for (size_t first = 0; first < n; first += kGroup) {
+            const int g = int(std::min<size_t>(kGroup, n - first));
+            glm::dvec3 p[kGroup];
+            double d2[kGroup];
+            uint8_t opposed[kGroup];
+            for (int i = 0; i < g; ++i) p[i] = at[slot[first + i]];
+            grid.distance2_and_facing_group(p, g, d + 2 * t, gather > 0 ? d + gather : 0, cos_facing, d2, opposed);
+            for (int i = 0; i < g; ++i) {
+                const size_t k = slot[first + i];
+                if (!std::isfinite(d2[i])) d2[i] = grid.distance2_within(p[i], 2 * d);
+                if (!std::isfinite(d2[i])) {
+                    dev[k] = d;
+                    continue;
+                }
+                const double excess = std::sqrt(d2[i]) - d;
+                between[k] = opposed[i] && excess >= -t;
+                dev[k] = std::abs(excess);
+            }
+        }
+    };
+    // Each vertex once, with the first triangle that has it; each edge midpoint once, from the
+    // triangle that runs the edge from its lower index (both do where a mesh is inconsistent,
+    // which only repeats work). A triangle's points go down the tree together.
+    std::vector<uint32_t> owner(nv, UINT32_MAX);
+    for (uint32_t f = nt; f-- > 0;)
+        for (uint32_t v : m.triangles[f]) owner[v] = f;
+    for (size_t v = 0; v < nv; ++v) at[v] = m.positions[v];
     parallel_for(nt, [&](size_t b, size_t e) {
+        size_t slot[TriangleTree::kGroup + 7];
+        size_t n = 0;
         for (size_t f = b; f < e; ++f) {
             const auto& tri = m.triangles[f];
             const size_t base = nv + 4 * f;
-            at[base] = (m.positions[tri[0]] + m.positions[tri[1]] + m.positions[tri[2]]) / 3.0;
-            dev[base] = deviation(at[base], between[base]);
+            at[base] = (m.positions[tri[0]] + m.positions[tri[1]] + m.positions[tri[2]]) / 3.0, slot[n++] = base;
             for (int k = 0; k < 3; ++k) {
                 const uint32_t a = tri[k], c = tri[(k + 1) % 3];
+                if (owner[a] == f) slot[n++] = a;
                 if (a > c) continue;
-                at[base + 1 + k] = 0.5 * (m.positions[a] + m.positions[c]);
-                dev[base + 1 + k] = deviation(at[base + 1 + k], between[base + 1 + k]);
+                at[base + 1 + k] = 0.5 * (m.positions[a] + m.positions[c]), slot[n++] = base + 1 + k;
             }
+            if (n >= size_t(TriangleTree::kGroup) || f + 1 == e) deviations(slot, n), n = 0;
         }
-    });
+    }, 16);
+    std::vector<size_t> lone; // vertices of no triangle (a mesh that was not welded)
+    for (size_t v = 0; v < nv; ++v)
+        if (owner[v] == UINT32_MAX) lone.push_back(v);
+    deviations(lone.data(), lone.size());
     // Between its test points a triangle may stray further (cheburashka at 2 %: 0.99 t at them,
     // 1.08 t inside for eval's dense samples). Where one comes near t, finer grids decide.
     std::vector<uint32_t> screen, close;
@@ -115,17 +137,22 @@ void output_side(const TriangleTree& grid, const Mesh& m, double d, double t, do
         dev.resize(first + per * tris.size(), 0), at.resize(dev.size()), between.resize(dev.size(), 0);
         std::vector<Worst> worst(tris.size());
         parallel_for(tris.size(), [&](size_t b, size_t e) {
+            std::vector<size_t> slots(per);
+            std::vector<std::pair<int, int>> steps_of(per);
             for (size_t c = b; c < e; ++c) {
                 const auto& tri = m.triangles[tris[c]];
-                size_t k = first + per * c;
-                Worst w{k, 0, 0};
+                const size_t k0 = first + per * c;
+                size_t k = k0;
                 for_grid_points(m.positions[tri[0]], m.positions[tri[1]], m.positions[tri[2]], steps,
                                 [&](const glm::dvec3& p, int i, int j) {
-                                    at[k] = p, dev[k] = deviation(p, between[k]);
-                                    if (dev[k] > dev[w.at]) w = {k, i, j};
+                                    at[k] = p, slots[k - k0] = k, steps_of[k - k0] = {i, j};
                                     ++k;
                                     return true;
                                 });
+                deviations(slots.data(), per);
+                Worst w{k0, 0, 0};
+                for (size_t q = 0; q < per; ++q)
+                    if (dev[k0 + q] > dev[w.at]) w = {k0 + q, steps_of[q].first, steps_of[q].second};
                 worst[c] = w;
             }
         }, 16);
@@ -146,16 +173,16 @@ void output_side(const TriangleTree& grid, const Mesh& m, double d, double t, do
         for (size_t c = b; c < e; ++c) {
             const glm::dvec3 A = m.positions[m.triangles[close[c]][0]], B = m.positions[m.triangles[close[c]][1]],
                              C = m.positions[m.triangles[close[c]][2]];
-            size_t k = first_local + size_t(kSide * kSide) * c;
+            size_t k = first_local + size_t(kSide * kSide) * c, slots[kSide * kSide], n = 0;
             for (int a = -kLocalSteps; a <= kLocalSteps; ++a)
                 for (int q = -kLocalSteps; q <= kLocalSteps; ++q, ++k) {
                     const double u = (fine[c].i + double(a) / kLocalSteps) / kCloseGrid;
                     const double v = (fine[c].j + double(q) / kLocalSteps) / kCloseGrid;
                     at[k] = at[fine[c].at];
                     if (u < 0 || v < 0 || u + v > 1) continue; // dev 0 at the worst grid point's place
-                    at[k] = A + u * (B - A) + v * (C - A);
-                    dev[k] = deviation(at[k], between[k]);
+                    at[k] = A + u * (B - A) + v * (C - A), slots[n++] = k;
                 }
+            deviations(slots, n);
         }
     }, 16);
     for (size_t i = 0; i < dev.size(); ++i) {
@@ -218,47 +245,52 @@ std::vector<uint32_t> far_points(const Mesh& m, const TriangleBins& bins, const 
             run[k] = uint32_t(r);
         }
     });
+    // The points themselves in cell order too: read by cell, they are read in sequence.
     std::vector<uint32_t> first(cells + 2, 0), order(n);
+    std::vector<glm::dvec3> sorted(n);
     for (uint32_t r : run) ++first[r + 1];
     for (size_t r = 0; r <= cells; ++r) first[r + 1] += first[r];
     {
         std::vector<uint32_t> at(first.begin(), first.end() - 1);
-        for (size_t k = 0; k < n; ++k) order[at[run[k]]++] = uint32_t(k);
+        for (size_t k = 0; k < n; ++k) {
+            const uint32_t slot = at[run[k]]++;
+            order[slot] = uint32_t(k), sorted[slot] = points[k];
+        }
     }
-    const auto &lo = bins.lo, &hi = bins.hi;
     const double t2 = t * t;
     std::vector<uint8_t> near(n, 0);
+    const auto &lo = bins.lo, &hi = bins.hi;
     parallel_for(cells, [&](size_t b, size_t e) {
         for (size_t r = b; r < e; ++r) {
+            auto within_t = [&](const glm::dvec3& p, size_t at) {
+                const uint32_t f = uint32_t(bins.entries[at].second);
+                if (p.x < lo[f].x - t || p.y < lo[f].y - t || p.z < lo[f].z - t || p.x > hi[f].x + t ||
+                    p.y > hi[f].y + t || p.z > hi[f].z + t)
+                    return false;
+                const auto& tri = m.triangles[f];
+                return closest_point_on_triangle(p, m.positions[tri[0]], m.positions[tri[1]], m.positions[tri[2]]).distance2 < t2;
+            };
             // The cell's core entries (triangles whose own box touches it) are the likelier
             // hits: they come last in its run, so they are tried first.
             size_t hit = bins.runs[r + 1] - 1;
             for (uint32_t slot = first[r]; slot < first[r + 1]; ++slot) {
-                const uint32_t k = order[slot];
-                const glm::dvec3& p = points[k];
-                auto within_t = [&](size_t at) {
-                    const uint32_t f = uint32_t(bins.entries[at].second);
-                    if (p.x < lo[f].x - t || p.y < lo[f].y - t || p.z < lo[f].z - t || p.x > hi[f].x + t ||
-                        p.y > hi[f].y + t || p.z > hi[f].z + t)
-                        return false;
-                    const auto& tri = m.triangles[f];
-                    return closest_point_on_triangle(p, m.positions[tri[0]], m.positions[tri[1]], m.positions[tri[2]]).distance2 < t2;
-                };
-                if (within_t(hit)) {
-                    near[k] = 1;
+                const glm::dvec3& p = sorted[slot];
+                if (within_t(p, hit)) {
+                    near[slot] = 1;
                     continue;
                 }
                 for (size_t at = bins.runs[r + 1]; at-- > bins.runs[r];)
-                    if (at != hit && within_t(at)) {
-                        near[k] = 1, hit = at;
+                    if (at != hit && within_t(p, at)) {
+                        near[slot] = 1, hit = at;
                         break;
                     }
             }
         }
     }, 16);
     std::vector<uint32_t> far;
-    for (size_t k = 0; k < n; ++k)
-        if (!near[k]) far.push_back(uint32_t(k));
+    for (size_t slot = 0; slot < n; ++slot)
+        if (!near[slot]) far.push_back(order[slot]);
+    std::sort(far.begin(), far.end());
     return far;
 }
 

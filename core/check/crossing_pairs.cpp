@@ -1,6 +1,7 @@
 #include "check/crossing_pairs.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include <glm/common.hpp>
@@ -20,7 +21,7 @@ constexpr double kCellOfMeanEdge = 2;
 constexpr double kMinCellOfDiagonal = 1.0 / 4096;
 
 //! Pairs (i < j) whose boxes, grown by \p grow (at most the bins' margin), overlap and for which
-//! \p test holds.
+//! \p test(i, j, triangle i, triangle j) holds.
 template <class Test>
 std::vector<std::pair<uint32_t, uint32_t>> box_pairs(const Mesh& m, const TriangleBins& bins, double grow, const Test& test)
 {
@@ -39,21 +40,34 @@ std::vector<std::pair<uint32_t, uint32_t>> box_pairs(const Mesh& m, const Triang
     const auto& runs = bins.runs;
     std::vector<std::vector<std::pair<uint32_t, uint32_t>>> found(bins.cells());
     parallel_for(bins.cells(), [&](size_t b, size_t e) {
+        // A cell's boxes side by side: its pairs read them many times each.
+        struct Box {
+            glm::dvec3 lo, hi;
+            glm::ivec3 lo_cell;
+            uint32_t id;
+            std::array<uint32_t, 3> tri;
+        };
+        std::vector<Box> box;
         for (size_t r = b; r < e; ++r) {
             const uint64_t key = bins.keys[r];
             // Boxes not grown overlap only where both touch the cell: its core entries.
             size_t begin = runs[r];
             if (grow == 0)
                 while (begin < runs[r + 1] && entries[begin].second < TriangleBins::kCore) ++begin;
-            for (size_t p = begin; p < runs[r + 1]; ++p)
-                for (size_t q = p + 1; q < runs[r + 1]; ++q) {
-                    const uint32_t i = uint32_t(entries[p].second), j = uint32_t(entries[q].second);
-                    const glm::dvec3 olo = glm::max(lo[i], lo[j]), ohi = glm::min(hi[i], hi[j]);
+            box.clear();
+            for (size_t p = begin; p < runs[r + 1]; ++p) {
+                const uint32_t i = uint32_t(entries[p].second);
+                box.push_back({lo[i], hi[i], lo_cell[i], i, m.triangles[i]});
+            }
+            for (size_t p = 0; p < box.size(); ++p)
+                for (size_t q = p + 1; q < box.size(); ++q) {
+                    const Box &u = box[p], &v = box[q];
+                    const glm::dvec3 olo = glm::max(u.lo, v.lo), ohi = glm::min(u.hi, v.hi);
                     if (olo.x > ohi.x || olo.y > ohi.y || olo.z > ohi.z) continue;
                     // A pair whose boxes share several cells is tested in the cell of the low
                     // corner of their overlap only (cells grow with the coordinates).
-                    if (PointGrid::cell_key(glm::max(lo_cell[i], lo_cell[j])) != key) continue;
-                    if (test(i, j)) found[r].push_back({std::min(i, j), std::max(i, j)});
+                    if (PointGrid::cell_key(glm::max(u.lo_cell, v.lo_cell)) != key) continue;
+                    if (test(u.id, v.id, u.tri, v.tri)) found[r].push_back({std::min(u.id, v.id), std::max(u.id, v.id)});
                 }
         }
     }, 16);
@@ -192,8 +206,7 @@ std::vector<std::pair<uint32_t, uint32_t>> crossing_pairs(const Mesh& m, const T
     // Nearly every pair whose boxes overlap shares a vertex; where that vertex's fan is flat,
     // the two cannot cross.
     const std::vector<uint8_t> flat = flat_fans(m);
-    return box_pairs(m, bins ? *bins : own, 0, [&](uint32_t i, uint32_t j) {
-        const auto &t = m.triangles[i], &u = m.triangles[j];
+    return box_pairs(m, bins ? *bins : own, 0, [&](uint32_t, uint32_t, const auto& t, const auto& u) {
         for (uint32_t a : t)
             for (uint32_t b : u)
                 if (a == b && flat[a]) return false;
@@ -203,9 +216,8 @@ std::vector<std::pair<uint32_t, uint32_t>> crossing_pairs(const Mesh& m, const T
 
 std::vector<std::pair<uint32_t, uint32_t>> crossing_or_stacked_pairs(const Mesh& m, double gap)
 {
-    return box_pairs(m, bin_triangles(m, gap), gap, [&](uint32_t i, uint32_t j) {
-        return faces_cross(m.positions, m.triangles[i], m.triangles[j]) ||
-               faces_stacked(m.positions, m.triangles[i], m.triangles[j], gap);
+    return box_pairs(m, bin_triangles(m, gap), gap, [&](uint32_t, uint32_t, const auto& t, const auto& u) {
+        return faces_cross(m.positions, t, u) || faces_stacked(m.positions, t, u, gap);
     });
 }
 

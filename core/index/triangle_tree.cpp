@@ -8,6 +8,8 @@
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
+#include "error.h"
+
 namespace meshoffset {
 namespace {
 
@@ -150,6 +152,69 @@ TriangleTree::TriangleTree(const Mesh& mesh) : mesh_(mesh)
     }
 }
 
+bool TriangleTree::may_reach(size_t k, const glm::dvec3& p, double r2) const
+{
+    const double h = std::abs(glm::dot(planes_[k].normal, p) - planes_[k].offset) - planes_[k].slack;
+    if (h > 0 && h * h > r2) return false;
+    // The triangle lies within its disc around the centroid: a point beside the disc is at
+    // least its lateral distance past the rim from it, as well as h.
+    const glm::dvec3 v = p - discs_[k].centre;
+    const glm::dvec3 w = v - glm::dot(v, planes_[k].normal) * planes_[k].normal;
+    const double beside = std::sqrt(glm::dot(w, w)) - discs_[k].radius - 1e-9 * std::sqrt(glm::dot(v, v));
+    return !(beside > 0 && beside * beside + (h > 0 ? h * h : 0) > r2);
+}
+
+template <class F> void TriangleTree::visit_group(const glm::dvec3* p, int n, double* r2, F&& f) const
+{
+    if (nodes_.empty() || n <= 0) return;
+    struct Entry {
+        uint32_t node, mask;
+        double box2[kGroup];
+    };
+    // Which of the points in \p mask reach node \p i; the least of their box distances.
+    auto open = [&](uint32_t i, uint32_t mask, Entry& e) {
+        e.node = i, e.mask = 0;
+        double least = std::numeric_limits<double>::infinity();
+        for (; mask; mask &= mask - 1) {
+            const int j = __builtin_ctz(mask);
+            e.box2[j] = box_distance2(p[j], nodes_[i].lo, nodes_[i].hi);
+            if (e.box2[j] <= r2[j]) e.mask |= 1u << j, least = std::min(least, e.box2[j]);
+        }
+        return least;
+    };
+    Entry stack[kMaxDepth + 2];
+    int top = 0;
+    open(0, (1u << n) - 1, stack[top]);
+    if (stack[top].mask) ++top;
+    while (top) {
+        const Entry at = stack[--top];
+        uint32_t mask = 0; // those whose r2 shrank since it was pushed drop out
+        for (uint32_t m = at.mask; m; m &= m - 1)
+            if (at.box2[__builtin_ctz(m)] <= r2[__builtin_ctz(m)]) mask |= 1u << __builtin_ctz(m);
+        if (!mask) continue;
+        const Node& nd = nodes_[at.node];
+        if (nd.count) {
+            for (uint32_t k = nd.first; k < nd.first + nd.count; ++k)
+                for (uint32_t m = mask; m; m &= m - 1) {
+                    const int j = __builtin_ctz(m);
+                    if (!may_reach(k, p[j], r2[j])) continue;
+                    f(j, order_[k], closest_point_on_triangle(p[j], corners_[3 * k], corners_[3 * k + 1], corners_[3 * k + 2]));
+                }
+            continue;
+        }
+        Entry l, r;
+        const double dl = open(nd.first, mask, l), dr = open(nd.first + 1, mask, r);
+        // The nearer child on top, as in visit().
+        if (dl <= dr) {
+            if (r.mask) stack[top++] = r;
+            if (l.mask) stack[top++] = l;
+        } else {
+            if (l.mask) stack[top++] = l;
+            if (r.mask) stack[top++] = r;
+        }
+    }
+}
+
 template <class F> bool TriangleTree::visit(const glm::dvec3& p, double& r2, F&& f) const
 {
     if (nodes_.empty()) return false;
@@ -167,14 +232,7 @@ template <class F> bool TriangleTree::visit(const glm::dvec3& p, double& r2, F&&
         const Node& n = nodes_[at.node];
         if (n.count) {
             for (uint32_t k = n.first; k < n.first + n.count; ++k) {
-                const double h = std::abs(glm::dot(planes_[k].normal, p) - planes_[k].offset) - planes_[k].slack;
-                if (h > 0 && h * h > r2) continue;
-                // The triangle lies within its disc around the centroid: a point beside the disc
-                // is at least its lateral distance past the rim from it, as well as h.
-                const glm::dvec3 v = p - discs_[k].centre;
-                const glm::dvec3 w = v - glm::dot(v, planes_[k].normal) * planes_[k].normal;
-                const double beside = std::sqrt(glm::dot(w, w)) - discs_[k].radius - 1e-9 * std::sqrt(glm::dot(v, v));
-                if (beside > 0 && beside * beside + (h > 0 ? h * h : 0) > r2) continue;
+                if (!may_reach(k, p, r2)) continue;
                 const ClosestPoint cp = closest_point_on_triangle(p, corners_[3 * k], corners_[3 * k + 1], corners_[3 * k + 2]);
                 if (f(order_[k], cp)) return true;
             }
@@ -225,7 +283,7 @@ namespace {
 //! other make a point interior: faces() says whether \p u is nearly opposite one of them.
 class FacingDirections {
 public:
-    explicit FacingDirections(double cos_limit) : cos_limit_(cos_limit) {}
+    explicit FacingDirections(double cos_limit = 1) : cos_limit_(cos_limit) {}
     bool faces(const glm::dvec3& p, const ClosestPoint& cp)
     {
         const glm::dvec3 u = (p - cp.point) / std::sqrt(cp.distance2);
@@ -257,6 +315,22 @@ double TriangleTree::distance2_and_facing(const glm::dvec3& p, double radius, do
         return false;
     });
     return best;
+}
+
+void TriangleTree::distance2_and_facing_group(const glm::dvec3* p, int n, double radius, double facing, double cos_limit,
+                                              double* d2, uint8_t* opposed) const
+{
+    MO_ASSERT(n <= kGroup);
+    FacingDirections dirs[kGroup] = {};
+    double r2[kGroup];
+    const double f2 = facing * facing;
+    for (int i = 0; i < n; ++i)
+        dirs[i] = FacingDirections(cos_limit), opposed[i] = 0, r2[i] = radius * radius,
+        d2[i] = std::numeric_limits<double>::infinity();
+    visit_group(p, n, r2, [&](int i, uint32_t, const ClosestPoint& cp) {
+        if (cp.distance2 < d2[i] && cp.distance2 <= r2[i]) d2[i] = cp.distance2, r2[i] = std::max(d2[i], std::min(f2, r2[i]));
+        if (!opposed[i] && cp.distance2 <= f2 && cp.distance2 > 0) opposed[i] = dirs[i].faces(p[i], cp);
+    });
 }
 
 bool TriangleTree::clear_and_unopposed(const glm::dvec3& p, double limit, double radius, double cos_limit,

@@ -40,6 +40,13 @@ public:
     //! distance2_within(p, radius), and in the same pass whether two triangles within \p facing
     //! (<= radius) are reached in nearly opposite directions, as clear_and_unopposed has it.
     double distance2_and_facing(const glm::dvec3& p, double radius, double facing, double cos_limit, bool& opposed) const;
+    //! Points that distance2_and_facing_group() takes at once.
+    static constexpr int kGroup = 16;
+    //! distance2_and_facing() of each of \p n <= kGroup points, into d2[i] and opposed[i], in one
+    //! pass down the tree: points near one another (the check's test points of one triangle)
+    //! share the boxes they open, most of a query's work.
+    void distance2_and_facing_group(const glm::dvec3* p, int n, double radius, double facing, double cos_limit,
+                                    double* d2, uint8_t* opposed) const;
     //! The closest point of triangle \p t to \p p, as every query here computes it.
     ClosestPoint closest_on(const glm::dvec3& p, uint32_t t) const;
     //! The trim's three-way test in one pass: 0 if a triangle is closer than \p deep, else 1
@@ -62,6 +69,11 @@ private:
     //! Calls f(triangle, closest) for triangles whose box is within sqrt(r2) of \p p, nearer
     //! boxes first, until f returns true (then returns true); f may shrink r2 as it goes.
     template <class F> bool visit(const glm::dvec3& p, double& r2, F&& f) const;
+    //! visit() for \p n <= kGroup points at once: a box is opened for the points whose own r2
+    //! reaches it; f(i, triangle, closest) for point i, which may shrink r2[i].
+    template <class F> void visit_group(const glm::dvec3* p, int n, double* r2, F&& f) const;
+    //! Whether the plane and the disc of slot \p k leave it within sqrt(r2) of \p p.
+    bool may_reach(size_t k, const glm::dvec3& p, double r2) const;
 
     struct Node {
         glm::dvec3 lo, hi;
