@@ -129,6 +129,7 @@ TriangleTree::TriangleTree(const Mesh& mesh) : mesh_(mesh)
     corners_.resize(3 * nt);
     planes_.resize(nt);
     discs_.resize(nt);
+    edges_.resize(nt);
     for (size_t i = 0; i < nt; ++i) {
         for (int j = 0; j < 3; ++j) corners_[3 * i + j] = mesh.positions[mesh.triangles[order_[i]][j]];
         const glm::dvec3 e1 = corners_[3 * i + 1] - corners_[3 * i], e2 = corners_[3 * i + 2] - corners_[3 * i];
@@ -149,6 +150,14 @@ TriangleTree::TriangleTree(const Mesh& mesh) : mesh_(mesh)
         for (int j = 0; j < 3; ++j) radius = std::max(radius, glm::length(corners_[3 * i + j] - centre));
         // Rounding of the centre, the radius and the lateral distance is far below 1e-9 of them.
         discs_[i] = {centre, radius * (1 + 1e-9) + planes_[i].slack};
+        edges_[i] = {};
+        if (planes_[i].normal != glm::dvec3(0))
+            for (int j = 0; j < 3; ++j) {
+                const glm::dvec3 a = corners_[3 * i + j], b = corners_[3 * i + (j + 1) % 3], c = corners_[3 * i + (j + 2) % 3];
+                glm::dvec3 m = glm::normalize(glm::cross(b - a, planes_[i].normal));
+                if (glm::dot(m, c - a) > 0) m = -m;
+                edges_[i].normal[j] = m, edges_[i].offset[j] = glm::dot(m, a - centre);
+            }
     }
 }
 
@@ -161,7 +170,15 @@ bool TriangleTree::may_reach(size_t k, const glm::dvec3& p, double r2) const
     const glm::dvec3 v = p - discs_[k].centre;
     const glm::dvec3 w = v - glm::dot(v, planes_[k].normal) * planes_[k].normal;
     const double beside = std::sqrt(glm::dot(w, w)) - discs_[k].radius - 1e-9 * std::sqrt(glm::dot(v, v));
-    return !(beside > 0 && beside * beside + (h > 0 ? h * h : 0) > r2);
+    const double h2 = h > 0 ? h * h : 0;
+    if (beside > 0 && beside * beside + h2 > r2) return false;
+    // Past an edge line by more than the rounding of the normals (their directions are good to
+    // about 1e-12 where the plane is trusted) and of the offsets.
+    const Edges& e = edges_[k];
+    const double out = std::max({glm::dot(e.normal[0], v) - e.offset[0], glm::dot(e.normal[1], v) - e.offset[1],
+                                 glm::dot(e.normal[2], v) - e.offset[2]}) -
+                       1e-9 * (std::sqrt(glm::dot(v, v)) + discs_[k].radius);
+    return !(out > 0 && out * out + h2 > r2);
 }
 
 template <class F> void TriangleTree::visit_group(const glm::dvec3* p, int n, double* r2, F&& f) const

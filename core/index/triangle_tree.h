@@ -101,6 +101,16 @@ private:
         double radius;
     };
     std::vector<Disc> discs_;
+    //! Per slot: the unit normals in its plane of the triangle's three edges, outward, and the
+    //! edges' offsets along them from the disc's centre (all zero where the plane is not
+    //! trusted). A point beside a large triangle (coarse CAD faces: 72 % of the closest points
+    //! a check query computed on the sample part were beyond its radius) is at least as far
+    //! from it as past the farthest edge line.
+    struct Edges {
+        glm::dvec3 normal[3];
+        double offset[3];
+    };
+    std::vector<Edges> edges_;
 };
 
 } // namespace meshoffset
