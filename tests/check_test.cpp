@@ -123,8 +123,23 @@ TEST(CrossingPairs, AgreesWithEveryPairOnAJitteredTorus)
     // grown boxes reach; the pairs come from the others alone, and must all be found there.
     for (double margin : {0.01, 0.05, 0.2}) {
         const TriangleBins bins = bin_triangles(m, margin);
+        EXPECT_FALSE(bins.dense.empty()); // an even surface: binned in a dense array of cells
         EXPECT_EQ(crossing_pairs(m, &bins).size(), expected) << margin;
     }
+    // Two copies far apart span a box of mostly empty cells: binned by a sort of the cells'
+    // keys instead, with one copy at negative coordinates (keys of another order).
+    Mesh two = m;
+    for (const auto& p : m.positions) two.positions.push_back(p + glm::dvec3(-40, 25, -60));
+    for (const auto& t : m.triangles) {
+        const uint32_t n = uint32_t(m.positions.size());
+        two.triangles.push_back({t[0] + n, t[1] + n, t[2] + n});
+    }
+    for (double margin : {0.0, 0.05}) {
+        const TriangleBins bins = bin_triangles(two, margin);
+        EXPECT_TRUE(bins.dense.empty());
+        EXPECT_EQ(crossing_pairs(two, &bins).size(), 2 * expected) << margin;
+    }
+    EXPECT_EQ(brute_force_pairs(two), 2 * expected);
 }
 
 TEST(CrossingPairs, AFanFoldedOverItselfIsTestedAndAFlatOneNeedNotBe)

@@ -233,17 +233,10 @@ std::vector<uint32_t> far_points(const Mesh& m, const TriangleBins& bins, const 
 {
     MO_ASSERT(bins.margin >= t);
     const size_t n = points.size(), cells = bins.cells();
-    // The points by cell: a counting sort on each point's run (points come sheet by sheet, so
-    // a point's cell is mostly the one before).
+    // The points by cell: a counting sort on each point's run.
     std::vector<uint32_t> run(n);
     parallel_for(n, [&](size_t b, size_t e) {
-        uint64_t last_key = ~uint64_t(0);
-        size_t r = cells;
-        for (size_t k = b; k < e; ++k) {
-            const uint64_t key = PointGrid::cell_key(PointGrid::cell_of(points[k], bins.cell));
-            if (key != last_key) r = bins.run_of(key), last_key = key;
-            run[k] = uint32_t(r);
-        }
+        for (size_t k = b; k < e; ++k) run[k] = uint32_t(bins.run_at(points[k]));
     });
     // The points themselves in cell order too: read by cell, they are read in sequence.
     std::vector<uint32_t> first(cells + 2, 0), order(n);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 
 #include <glm/common.hpp>
@@ -19,6 +20,8 @@ namespace {
 // The floor keeps a mesh with a few huge triangles from asking for billions of cells.
 constexpr double kCellOfMeanEdge = 2;
 constexpr double kMinCellOfDiagonal = 1.0 / 4096;
+// Bins in a dense array of cells where the grown boxes span at most this many per triangle.
+constexpr double kDenseCellsOfTriangles = 8;
 
 //! Pairs (i < j) whose boxes, grown by \p grow (at most the bins' margin), overlap and for which
 //! \p test(i, j, triangle i, triangle j) holds.
@@ -139,6 +142,87 @@ std::vector<uint8_t> flat_fans(const Mesh& m)
 
 } // namespace
 
+size_t TriangleBins::run_at(const glm::dvec3& p) const
+{
+    const glm::ivec3 c = PointGrid::cell_of(p, cell);
+    if (dense.empty()) return run_of(PointGrid::cell_key(c));
+    const glm::ivec3 q = c - first_cell;
+    if (q.x < 0 || q.y < 0 || q.z < 0 || q.x >= dims.x || q.y >= dims.y || q.z >= dims.z) return cells();
+    return dense[(size_t(q.x) * size_t(dims.y) + size_t(q.y)) * size_t(dims.z) + size_t(q.z)];
+}
+
+namespace {
+
+//! bin_triangles() where bins.dims is set: each entry counted into its cell of the dense
+//! array, the runs in the order of the cells' keys (as the sort makes them: x, y, z
+//! ascending where the coordinates keep one sign), each run's entries by triangle, the core
+//! ones last.
+template <class CellsOf> void bin_dense(TriangleBins& bins, size_t nt, const CellsOf& cells_of)
+{
+    const glm::ivec3 dims = bins.dims;
+    const size_t total = size_t(dims.x) * size_t(dims.y) * size_t(dims.z);
+    auto index = [&](int x, int y, int z) {
+        return (size_t(x - bins.first_cell.x) * size_t(dims.y) + size_t(y - bins.first_cell.y)) * size_t(dims.z) +
+               size_t(z - bins.first_cell.z);
+    };
+    // Per cell: entries not core, then core; counts first, then where the next one goes.
+    std::vector<uint32_t> rim(total, 0), core(total, 0);
+    auto each = [&](size_t i, auto&& f) {
+        const auto [lo, hi] = cells_of(i, bins.margin);
+        const auto [core_lo, core_hi] = cells_of(i, 0);
+        for (int x = lo.x; x <= hi.x; ++x)
+            for (int y = lo.y; y <= hi.y; ++y)
+                for (int z = lo.z; z <= hi.z; ++z)
+                    f(index(x, y, z), x >= core_lo.x && y >= core_lo.y && z >= core_lo.z && x <= core_hi.x &&
+                                          y <= core_hi.y && z <= core_hi.z);
+    };
+    parallel_for(nt, [&](size_t b, size_t e) {
+        for (size_t i = b; i < e; ++i)
+            each(i, [&](size_t c, bool is_core) { std::atomic_ref(is_core ? core[c] : rim[c]).fetch_add(1, std::memory_order_relaxed); });
+    });
+    // Runs in key order: the cells by PointGrid::cell_key, which orders each coordinate by
+    // its low 21 bits (negative ones after positive ones).
+    auto order_of = [](int first, int n) {
+        std::vector<int> o(static_cast<size_t>(n));
+        for (int k = 0; k < n; ++k) o[size_t(k)] = k;
+        std::stable_sort(o.begin(), o.end(), [&](int a, int b) { return (uint32_t(first + a) & 0x1fffff) < (uint32_t(first + b) & 0x1fffff); });
+        return o;
+    };
+    const std::vector<int> ox = order_of(bins.first_cell.x, dims.x), oy = order_of(bins.first_cell.y, dims.y),
+                           oz = order_of(bins.first_cell.z, dims.z);
+    constexpr uint32_t kNoRun = UINT32_MAX;
+    bins.dense.assign(total, kNoRun);
+    size_t at = 0;
+    for (int x : ox)
+        for (int y : oy)
+            for (int z : oz) {
+                const size_t c = (size_t(x) * size_t(dims.y) + size_t(y)) * size_t(dims.z) + size_t(z);
+                if (rim[c] + core[c] == 0) continue;
+                bins.dense[c] = uint32_t(bins.keys.size());
+                bins.runs.push_back(at);
+                bins.keys.push_back(PointGrid::cell_key(bins.first_cell + glm::ivec3(x, y, z)));
+                const uint32_t r = rim[c], k = core[c];
+                rim[c] = uint32_t(at), core[c] = uint32_t(at + r), at += r + k;
+            }
+    bins.runs.push_back(at);
+    bins.entries.resize(at);
+    parallel_for(nt, [&](size_t b, size_t e) {
+        for (size_t i = b; i < e; ++i)
+            each(i, [&](size_t c, bool is_core) {
+                const uint32_t slot = std::atomic_ref(is_core ? core[c] : rim[c]).fetch_add(1, std::memory_order_relaxed);
+                bins.entries[slot] = {bins.keys[bins.dense[c]], i + (is_core ? TriangleBins::kCore : 0)};
+            });
+    });
+    // Written in any order by the threads: each run sorted (by core, then triangle).
+    parallel_for(bins.cells(), [&](size_t b, size_t e) {
+        for (size_t r = b; r < e; ++r) std::sort(bins.entries.begin() + bins.runs[r], bins.entries.begin() + bins.runs[r + 1]);
+    }, 64);
+    for (uint32_t& r : bins.dense)
+        if (r == kNoRun) r = uint32_t(bins.cells());
+}
+
+} // namespace
+
 size_t TriangleBins::run_of(uint64_t key) const
 {
     const auto it = std::lower_bound(keys.begin(), keys.end(), key);
@@ -154,21 +238,33 @@ TriangleBins bin_triangles(const Mesh& m, double margin)
         bins.runs.push_back(0);
         return bins;
     }
-    double mean_edge = 0;
+    std::vector<double> edge(nt);
     bins.lo.resize(nt), bins.hi.resize(nt);
-    for (size_t i = 0; i < nt; ++i) {
-        const auto& t = m.triangles[i];
-        const glm::dvec3 a = m.positions[t[0]], b = m.positions[t[1]], c = m.positions[t[2]];
-        bins.lo[i] = glm::min(a, glm::min(b, c)), bins.hi[i] = glm::max(a, glm::max(b, c));
-        mean_edge += glm::length(b - a);
-    }
+    parallel_for(nt, [&](size_t b, size_t e) {
+        for (size_t i = b; i < e; ++i) {
+            const auto& t = m.triangles[i];
+            const glm::dvec3 p = m.positions[t[0]], q = m.positions[t[1]], r = m.positions[t[2]];
+            bins.lo[i] = glm::min(p, glm::min(q, r)), bins.hi[i] = glm::max(p, glm::max(q, r));
+            edge[i] = glm::length(q - p);
+        }
+    });
+    double mean_edge = 0;
+    for (double l : edge) mean_edge += l; // in order: the same cells every run
     mean_edge /= double(nt);
-    bins.cell = std::max({kCellOfMeanEdge * mean_edge, kMinCellOfDiagonal * bounding_box(m).diagonal(), 1e-300});
+    const Box box = bounding_box(m);
+    bins.cell = std::max({kCellOfMeanEdge * mean_edge, kMinCellOfDiagonal * box.diagonal(), 1e-300});
     // Counted, then written in place in parallel: the entries are most of the check's memory
     // traffic outside its distance queries.
     auto cells_of = [&](size_t i, double grow) {
         return std::make_pair(PointGrid::cell_of(bins.lo[i] - grow, bins.cell), PointGrid::cell_of(bins.hi[i] + grow, bins.cell));
     };
+    const glm::ivec3 lo_cell = PointGrid::cell_of(box.lo - margin, bins.cell), hi_cell = PointGrid::cell_of(box.hi + margin, bins.cell);
+    const glm::dvec3 extent = glm::dvec3(hi_cell - lo_cell) + 1.0;
+    if (extent.x * extent.y * extent.z <= kDenseCellsOfTriangles * double(nt)) {
+        bins.first_cell = lo_cell, bins.dims = glm::ivec3(extent);
+        bin_dense(bins, nt, cells_of);
+        return bins;
+    }
     std::vector<size_t> first(nt + 1, 0);
     parallel_for(nt, [&](size_t b, size_t e) {
         for (size_t i = b; i < e; ++i) {

@@ -28,6 +28,14 @@ struct TriangleBins {
     size_t cells() const { return keys.size(); }
     //! The run of the cell with key \p key, or cells() when no triangle comes near it.
     size_t run_of(uint64_t key) const;
+    //! The run of the cell that holds \p p, or cells().
+    size_t run_at(const glm::dvec3& p) const;
+
+    //! Where the grown boxes span few enough cells (a surface of even triangles), every cell of
+    //! that box has its run here (cells() for none): found without a search, and the entries
+    //! counted into place without a sort. Empty otherwise.
+    glm::ivec3 first_cell{0}, dims{0};
+    std::vector<uint32_t> dense;
 };
 //! Cells of about two mean edges, so that a cell holds a handful of triangles.
 TriangleBins bin_triangles(const Mesh& mesh, double margin);
