@@ -81,11 +81,26 @@ std::vector<std::pair<uint32_t, uint32_t>> box_pairs(const Mesh& m, const Triang
     return pairs;
 }
 
+//! atan2(y, x) within 1e-5 (a polynomial in the octant's tangent; 1.7e-6 measured).
+double fast_angle(double y, double x)
+{
+    const double ax = std::abs(x), ay = std::abs(y), big = std::max(ax, ay);
+    if (!(big > 0)) return 0;
+    const double z = std::min(ax, ay) / big, z2 = z * z;
+    double a = z * (0.99997726 + z2 * (-0.33262347 + z2 * (0.19354346 + z2 * (-0.11643287 + z2 * (0.05265332 - 0.01172120 * z2)))));
+    if (ay > ax) a = 1.5707963267948966 - a;
+    if (x < 0) a = 3.141592653589793 - a;
+    return y < 0 ? -a : a;
+}
+// Fans of at most this many faces sum fast_angle(): 1e-2 at most off a whole number of turns.
+constexpr uint32_t kFastAngles = 1000;
+
 //! Per vertex: its faces form one fan whose projection along their summed normal is one to
 //! one (every face's angle at the vertex positive, the wedges one cycle going once around), so
 //! no two of them cross: if two did, a shared point would project into both wedges, which
-//! meet only at the vertex. Computed angles are within 1e-13 of the exact ones; a wedge must
-//! turn by more than 1e-9, and the exact sum of a cycle's wedges is a whole number of turns.
+//! meet only at the vertex. A wedge must turn by more than 1e-9 (its sine and cosine are within
+//! 1e-13 of the exact ones), and the exact sum of a cycle's wedges is a whole number of turns,
+//! which a sum of angles each within 1e-5 tells apart.
 std::vector<uint8_t> flat_fans(const Mesh& m)
 {
     const VertexFaces around = vertex_faces(m);
@@ -118,9 +133,11 @@ std::vector<uint8_t> flat_fans(const Mesh& m)
             bool positive = true;
             for (const auto& [a, c] : wedge) {
                 const glm::dvec3 x = onto_plane(a), y = onto_plane(c);
-                const double angle = std::atan2(glm::dot(glm::cross(x, y), unit), glm::dot(x, y));
-                positive &= angle > 1e-9;
-                turn += angle;
+                const double sine = glm::dot(glm::cross(x, y), unit), cosine = glm::dot(x, y);
+                // atan2(sine, cosine) > 1e-9, and the angle for the sum: a polynomial's, within
+                // 1e-5 of it, is as good where the sum must only tell one turn from none or two.
+                positive &= sine > 0 && (cosine <= 0 || sine > 1e-9 * cosine);
+                turn += n <= kFastAngles ? fast_angle(sine, cosine) : std::atan2(sine, cosine);
             }
             if (!positive || std::abs(turn - 2 * 3.14159265358979323846) > 0.1) continue;
             // One cycle: from the first wedge, each wedge's end starts exactly one next wedge,
