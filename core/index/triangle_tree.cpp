@@ -165,20 +165,22 @@ bool TriangleTree::may_reach(size_t k, const glm::dvec3& p, double r2) const
 {
     const double h = std::abs(glm::dot(planes_[k].normal, p) - planes_[k].offset) - planes_[k].slack;
     if (h > 0 && h * h > r2) return false;
-    // The triangle lies within its disc around the centroid: a point beside the disc is at
-    // least its lateral distance past the rim from it, as well as h.
-    const glm::dvec3 v = p - discs_[k].centre;
-    const glm::dvec3 w = v - glm::dot(v, planes_[k].normal) * planes_[k].normal;
-    const double beside = std::sqrt(glm::dot(w, w)) - discs_[k].radius - 1e-9 * std::sqrt(glm::dot(v, v));
     const double h2 = h > 0 ? h * h : 0;
-    if (beside > 0 && beside * beside + h2 > r2) return false;
     // Past an edge line by more than the rounding of the normals (their directions are good to
-    // about 1e-12 where the plane is trusted) and of the offsets.
+    // about 1e-12 where the plane is trusted) and of the offsets; |v|_1 >= |v| without a root.
+    const glm::dvec3 v = p - discs_[k].centre;
+    const double size = std::abs(v.x) + std::abs(v.y) + std::abs(v.z) + discs_[k].radius;
     const Edges& e = edges_[k];
     const double out = std::max({glm::dot(e.normal[0], v) - e.offset[0], glm::dot(e.normal[1], v) - e.offset[1],
                                  glm::dot(e.normal[2], v) - e.offset[2]}) -
-                       1e-9 * (std::sqrt(glm::dot(v, v)) + discs_[k].radius);
-    return !(out > 0 && out * out + h2 > r2);
+                       1e-9 * size;
+    if (out > 0 && out * out + h2 > r2) return false;
+    // The triangle lies within its disc around the centroid: a point beside the disc is at
+    // least its lateral distance past the rim from it, as well as h (beyond a corner, where
+    // the edge lines understate it).
+    const glm::dvec3 w = v - glm::dot(v, planes_[k].normal) * planes_[k].normal;
+    const double beside = std::sqrt(glm::dot(w, w)) - discs_[k].radius - 1e-9 * size;
+    return !(beside > 0 && beside * beside + h2 > r2);
 }
 
 template <class F> void TriangleTree::visit_group(const glm::dvec3* p, int n, double* r2, F&& f) const
