@@ -150,9 +150,14 @@ def main():
     ap.add_argument("--distances", nargs="*", type=float, default=[1, 2, 5])
     ap.add_argument("--no-scaling", action="store_true")
     ap.add_argument("--page-only", action="store_true", help="rewrite docs/benchmarks.md from the recorded JSON")
+    ap.add_argument("--out", default=None,
+                    help="write bench/results/OUT.json and bench/results/OUT.md instead of vdb-compare.json and "
+                         "docs/benchmarks.md (a partial run beside the full one), no images")
     args = ap.parse_args()
+    json_path = os.path.join(ROOT, "bench/results", (args.out or "vdb-compare") + ".json")
+    page_path = os.path.join(ROOT, "bench/results", args.out + ".md") if args.out else os.path.join(ROOT, "docs/benchmarks.md")
     if args.page_only:
-        write_page(json.load(open(os.path.join(ROOT, "bench/results/vdb-compare.json"))))
+        write_page(json.load(open(json_path)), page_path)
         return
     models = args.models or [os.path.join(ROOT, "samples/part.off")] + sorted(
         os.path.join(ROOT, "../shared/models", f) for f in os.listdir(os.path.join(ROOT, "../shared/models"))
@@ -165,14 +170,19 @@ def main():
                "cpu": next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "?"),
                "cases": [], "scaling": []}
     for model in models:
-        if not info(model).get("closed_manifold"):
-            continue
+        # Defective inputs (several shells, non-manifold, cracks) are offset too: meshoffset
+        # repairs them; a part it refuses is listed as refused.
         name = os.path.basename(model)
         diag = info(model)["diagonal"]
         for d_pct in args.distances:
             d = d_pct / 100 * diag
             case = {"model": name, "d_pct": d_pct}
-            o, out = ours(model, d_pct, tmp)
+            try:
+                o, out = ours(model, d_pct, tmp)
+            except RuntimeError as e:
+                print(f"{name} d={d_pct}%: meshoffset refused it: {e}", flush=True)
+                results.setdefault("refused", []).append({"model": name, "d_pct": d_pct, "error": str(e)})
+                continue
             o["eval"] = evaluate(model, out, d_pct)
             o["triangles"] = o["eval"].get("output_faces") or int(info(out)["faces"])
             case["ours"] = o
@@ -194,9 +204,10 @@ def main():
     if not args.no_scaling:
         results["scaling"] = scaling(models[0], tmp)
     os.makedirs(os.path.join(ROOT, "bench/results"), exist_ok=True)
-    json.dump(results, open(os.path.join(ROOT, "bench/results/vdb-compare.json"), "w"), indent=1)
-    render_images(models[0], tmp)
-    write_page(results)
+    json.dump(results, open(json_path, "w"), indent=1)
+    if not args.out:
+        render_images(models[0], tmp)
+    write_page(results, page_path)
 
 
 def render_images(model, tmp):
@@ -210,7 +221,7 @@ def render_images(model, tmp):
                            check=True)
 
 
-def write_page(r):
+def write_page(r, path):
     L = ["# Benchmarks: meshoffset against OpenVDB", "",
          f"Recorded {r['date']} on {r['cores']} cores ({r['cpu']}), shared with other work: absolute times are",
          "upper bounds, the ratios come from runs side by side in one session. Regenerate with",
@@ -257,6 +268,10 @@ def write_page(r):
     L.append("- at least 5x faster: " + count(lambda c: c["matched"]["seconds"] >= 5 * o_(c)["seconds"]))
     L.append("- at most a fifth of the peak memory: " + count(lambda c: c["matched"]["rss_mb"] >= 5 * o_(c)["rss_mb"]))
     L.append("- at most a tenth of the faces: " + count(lambda c: c["matched"]["triangles"] >= 10 * o_(c)["triangles"]))
+    L.append("- no slower and no more peak memory than the baseline: " + count(
+        lambda c: c["matched"]["seconds"] >= o_(c)["seconds"] and c["matched"]["rss_mb"] >= o_(c)["rss_mb"]))
+    for x in r.get("refused", []):
+        L.append(f"- refused by meshoffset: {x['model']} at {x['d_pct']:g}%: {x['error']}")
     if r["scaling"]:
         L += ["", "## Scaling (the paper's Fig. 7)", "",
               "The bundled part at fixed absolute d (2% of its diagonal) and t (1e-3 of it): scaled up (size) with",
@@ -274,6 +289,9 @@ def write_page(r):
         one = {(s["kind"], s["value"]): s["seconds"] for s in r["scaling"] if s["threads"] == 1}
         two = {(s["kind"], s["value"]): s["seconds"] for s in r["scaling"] if s["threads"] == 2}
         L.append("- 2-thread speed-up: " + ", ".join(f"{k[0]} {k[1]}: {one[k] / two[k]:.2f}x" for k in one if k in two))
+    if not path.endswith("docs/benchmarks.md"):
+        open(path, "w").write("\n".join(L) + "\n")
+        return
     L += ["", "## Pictures", "",
           "Distance error per face of the bundled part at d = 2%, one colour scale for both (blue 0, red",
           "2e-3 of the diagonal): meshoffset,",
@@ -281,7 +299,7 @@ def write_page(r):
           "distance error, so the baseline's rounded creases show only as thin strips along them; its",
           "Hausdorff comes from the true crease lying far from its surface.", "",
           "![meshoffset](images/bench-ours-error.png)", "![OpenVDB at d/8](images/bench-vdb-error.png)", ""]
-    open(os.path.join(ROOT, "docs/benchmarks.md"), "w").write("\n".join(L))
+    open(path, "w").write("\n".join(L))
 
 
 if __name__ == "__main__":
