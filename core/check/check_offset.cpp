@@ -226,64 +226,49 @@ void inside_side(const Mesh& input, const Mesh& m, bool complement, CheckResult&
         if (inside[c]) r.inside_components.push_back(c);
 }
 
-//! The reference points farther than t from every triangle, by index: cell by cell, the points
-//! of a cell against the triangles that come within t of it (\p bins, grown by t), the one the
-//! point before found first.
+//! The reference points farther than t from every triangle, by index: each against the
+//! triangles that come within t of its cell (\p bins, grown by t), the one the point before
+//! found first.
 std::vector<uint32_t> far_points(const Mesh& m, const TriangleBins& bins, const std::vector<glm::dvec3>& points, double t)
 {
     MO_ASSERT(bins.margin >= t);
     const size_t n = points.size(), cells = bins.cells();
-    // The points by cell: a counting sort on each point's run.
-    std::vector<uint32_t> run(n);
-    parallel_for(n, [&](size_t b, size_t e) {
-        for (size_t k = b; k < e; ++k) run[k] = uint32_t(bins.run_at(points[k]));
-    });
-    // The points themselves in cell order too: read by cell, they are read in sequence.
-    std::vector<uint32_t> first(cells + 2, 0), order(n);
-    std::vector<glm::dvec3> sorted(n);
-    for (uint32_t r : run) ++first[r + 1];
-    for (size_t r = 0; r <= cells; ++r) first[r + 1] += first[r];
-    {
-        std::vector<uint32_t> at(first.begin(), first.end() - 1);
-        for (size_t k = 0; k < n; ++k) {
-            const uint32_t slot = at[run[k]]++;
-            order[slot] = uint32_t(k), sorted[slot] = points[k];
-        }
-    }
+    const auto &lo = bins.lo, &hi = bins.hi;
     const double t2 = t * t;
     std::vector<uint8_t> near(n, 0);
-    const auto &lo = bins.lo, &hi = bins.hi;
-    parallel_for(cells, [&](size_t b, size_t e) {
-        for (size_t r = b; r < e; ++r) {
-            auto within_t = [&](const glm::dvec3& p, size_t at) {
-                const uint32_t f = uint32_t(bins.entries[at].second);
-                if (p.x < lo[f].x - t || p.y < lo[f].y - t || p.z < lo[f].z - t || p.x > hi[f].x + t ||
-                    p.y > hi[f].y + t || p.z > hi[f].z + t)
-                    return false;
-                const auto& tri = m.triangles[f];
-                return closest_point_on_triangle(p, m.positions[tri[0]], m.positions[tri[1]], m.positions[tri[2]]).distance2 < t2;
-            };
+    // In the order given (sheet by sheet: a point is mostly beside the one before), each against
+    // its cell's triangles, the one the point before found first.
+    parallel_for(n, [&](size_t b, size_t e) {
+        auto within_t = [&](const glm::dvec3& p, uint32_t f) {
+            if (p.x < lo[f].x - t || p.y < lo[f].y - t || p.z < lo[f].z - t || p.x > hi[f].x + t || p.y > hi[f].y + t ||
+                p.z > hi[f].z + t)
+                return false;
+            const auto& tri = m.triangles[f];
+            return closest_point_on_triangle(p, m.positions[tri[0]], m.positions[tri[1]], m.positions[tri[2]]).distance2 < t2;
+        };
+        uint32_t hit = UINT32_MAX;
+        for (size_t k = b; k < e; ++k) {
+            const glm::dvec3& p = points[k];
+            if (hit != UINT32_MAX && within_t(p, hit)) {
+                near[k] = 1;
+                continue;
+            }
+            const size_t r = bins.run_at(p);
+            if (r == cells) continue;
             // The cell's core entries (triangles whose own box touches it) are the likelier
             // hits: they come last in its run, so they are tried first.
-            size_t hit = bins.runs[r + 1] - 1;
-            for (uint32_t slot = first[r]; slot < first[r + 1]; ++slot) {
-                const glm::dvec3& p = sorted[slot];
-                if (within_t(p, hit)) {
-                    near[slot] = 1;
-                    continue;
+            for (size_t at = bins.runs[r + 1]; at-- > bins.runs[r];) {
+                const uint32_t f = uint32_t(bins.entries[at].second);
+                if (f != hit && within_t(p, f)) {
+                    near[k] = 1, hit = f;
+                    break;
                 }
-                for (size_t at = bins.runs[r + 1]; at-- > bins.runs[r];)
-                    if (at != hit && within_t(p, at)) {
-                        near[slot] = 1, hit = at;
-                        break;
-                    }
             }
         }
-    }, 16);
+    }, 256);
     std::vector<uint32_t> far;
-    for (size_t slot = 0; slot < n; ++slot)
-        if (!near[slot]) far.push_back(order[slot]);
-    std::sort(far.begin(), far.end());
+    for (size_t k = 0; k < n; ++k)
+        if (!near[k]) far.push_back(uint32_t(k));
     return far;
 }
 
