@@ -26,7 +26,8 @@ constexpr double kDenseCellsOfTriangles = 8;
 //! Pairs (i < j) whose boxes, grown by \p grow (at most the bins' margin), overlap and for which
 //! \p test(i, j, triangle i, triangle j) holds.
 template <class Test>
-std::vector<std::pair<uint32_t, uint32_t>> box_pairs(const Mesh& m, const TriangleBins& bins, double grow, const Test& test)
+std::vector<std::pair<uint32_t, uint32_t>> box_pairs(const Mesh& m, const TriangleBins& bins, double grow, const Test& test,
+                                                     const std::vector<uint8_t>* flat = nullptr)
 {
     const size_t nt = m.triangles.size();
     if (nt < 2) return {};
@@ -49,6 +50,7 @@ std::vector<std::pair<uint32_t, uint32_t>> box_pairs(const Mesh& m, const Triang
             glm::ivec3 lo_cell;
             uint32_t id;
             std::array<uint32_t, 3> tri;
+            uint32_t flat; // bit k: corner k's fan is flat (\p flat)
         };
         std::vector<Box> box;
         for (size_t r = b; r < e; ++r) {
@@ -60,11 +62,18 @@ std::vector<std::pair<uint32_t, uint32_t>> box_pairs(const Mesh& m, const Triang
             box.clear();
             for (size_t p = begin; p < runs[r + 1]; ++p) {
                 const uint32_t i = uint32_t(entries[p].second);
-                box.push_back({lo[i], hi[i], lo_cell[i], i, m.triangles[i]});
+                const auto& tri = m.triangles[i];
+                const uint32_t bits = flat ? uint32_t((*flat)[tri[0]]) | uint32_t((*flat)[tri[1]]) << 1 | uint32_t((*flat)[tri[2]]) << 2 : 0;
+                box.push_back({lo[i], hi[i], lo_cell[i], i, tri, bits});
             }
             for (size_t p = 0; p < box.size(); ++p)
                 for (size_t q = p + 1; q < box.size(); ++q) {
                     const Box &u = box[p], &v = box[q];
+                    // Sharing a corner whose fan is flat: they cannot cross (flat_fans()).
+                    bool skip = false;
+                    for (int k = 0; k < 3 && !skip; ++k)
+                        skip = (u.flat >> k & 1) && (u.tri[k] == v.tri[0] || u.tri[k] == v.tri[1] || u.tri[k] == v.tri[2]);
+                    if (skip) continue;
                     const glm::dvec3 olo = glm::max(u.lo, v.lo), ohi = glm::min(u.hi, v.hi);
                     if (olo.x > ohi.x || olo.y > ohi.y || olo.z > ohi.z) continue;
                     // A pair whose boxes share several cells is tested in the cell of the low
@@ -320,11 +329,8 @@ std::vector<std::pair<uint32_t, uint32_t>> crossing_pairs(const Mesh& m, const T
     // the two cannot cross.
     const std::vector<uint8_t> flat = flat_fans(m);
     return box_pairs(m, bins ? *bins : own, 0, [&](uint32_t, uint32_t, const auto& t, const auto& u) {
-        for (uint32_t a : t)
-            for (uint32_t b : u)
-                if (a == b && flat[a]) return false;
         return faces_cross(m.positions, t, u);
-    });
+    }, &flat);
 }
 
 std::vector<std::pair<uint32_t, uint32_t>> crossing_or_stacked_pairs(const Mesh& m, double gap)
