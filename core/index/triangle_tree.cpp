@@ -206,7 +206,7 @@ template <class F> void TriangleTree::visit_group(const glm::dvec3* p, int n, do
     open(0, (1u << n) - 1, stack[top]);
     if (stack[top].mask) ++top;
     while (top) {
-        const Entry at = stack[--top];
+        const Entry& at = stack[--top]; // read before the children overwrite it
         uint32_t mask = 0; // those whose r2 shrank since it was pushed drop out
         for (uint32_t m = at.mask; m; m &= m - 1)
             if (at.box2[__builtin_ctz(m)] <= r2[__builtin_ctz(m)]) mask |= 1u << __builtin_ctz(m);
@@ -221,15 +221,15 @@ template <class F> void TriangleTree::visit_group(const glm::dvec3* p, int n, do
                 }
             continue;
         }
-        Entry l, r;
-        const double dl = open(nd.first, mask, l), dr = open(nd.first + 1, mask, r);
-        // The nearer child on top, as in visit().
-        if (dl <= dr) {
-            if (r.mask) stack[top++] = r;
-            if (l.mask) stack[top++] = l;
-        } else {
-            if (l.mask) stack[top++] = l;
-            if (r.mask) stack[top++] = r;
+        // Both children opened in place; the nearer on top, as in visit().
+        const uint32_t left = nd.first;
+        const double dl = open(left, mask, stack[top]), dr = open(left + 1, mask, stack[top + 1]);
+        if (dl <= dr) std::swap(stack[top], stack[top + 1]);
+        if (stack[top].mask) {
+            ++top;
+            if (stack[top].mask) ++top;
+        } else if (stack[top + 1].mask) {
+            stack[top] = stack[top + 1], ++top;
         }
     }
 }
