@@ -190,10 +190,21 @@ template <class F> void TriangleTree::visit_group(const glm::dvec3* p, int n, do
         uint32_t node, mask;
         double box2[kGroup];
     };
+    // The points' box, grown by the largest reach: a node beyond it is beyond every point's
+    // reach, one test instead of one a point (the far child of most nodes on the way down).
+    glm::dvec3 glo = p[0], ghi = p[0];
+    double reach2 = 0;
+    for (int j = 0; j < n; ++j) glo = glm::min(glo, p[j]), ghi = glm::max(ghi, p[j]), reach2 = std::max(reach2, r2[j]);
+    const double reach = std::sqrt(reach2) * (1 + 1e-12);
+    glo -= reach, ghi += reach;
     // Which of the points in \p mask reach node \p i; the least of their box distances.
     auto open = [&](uint32_t i, uint32_t mask, Entry& e) {
         e.node = i, e.mask = 0;
         double least = std::numeric_limits<double>::infinity();
+        const Node& node = nodes_[i];
+        if (node.lo.x > ghi.x || node.lo.y > ghi.y || node.lo.z > ghi.z || node.hi.x < glo.x || node.hi.y < glo.y ||
+            node.hi.z < glo.z)
+            return least;
         for (; mask; mask &= mask - 1) {
             const int j = __builtin_ctz(mask);
             e.box2[j] = box_distance2(p[j], nodes_[i].lo, nodes_[i].hi);
