@@ -24,7 +24,7 @@ constexpr double kMinCellOfDiagonal = 1.0 / 4096;
 constexpr double kDenseCellsOfTriangles = 8;
 
 //! Pairs (i < j) whose boxes, grown by \p grow (at most the bins' margin), overlap and for which
-//! \p test(i, j, triangle i, triangle j) holds.
+//! \p test(triangle i, triangle j) holds; with \p flat, none that share a corner whose fan is flat.
 template <class Test>
 std::vector<std::pair<uint32_t, uint32_t>> box_pairs(const Mesh& m, const TriangleBins& bins, double grow, const Test& test,
                                                      const std::vector<uint8_t>* flat = nullptr)
@@ -79,7 +79,7 @@ std::vector<std::pair<uint32_t, uint32_t>> box_pairs(const Mesh& m, const Triang
                     // A pair whose boxes share several cells is tested in the cell of the low
                     // corner of their overlap only (cells grow with the coordinates).
                     if (PointGrid::cell_key(glm::max(u.lo_cell, v.lo_cell)) != key) continue;
-                    if (test(u.id, v.id, u.tri, v.tri)) found[r].push_back({std::min(u.id, v.id), std::max(u.id, v.id)});
+                    if (test(u.tri, v.tri)) found[r].push_back({std::min(u.id, v.id), std::max(u.id, v.id)});
                 }
         }
     }, 16);
@@ -171,26 +171,24 @@ std::vector<uint8_t> flat_fans(const Mesh& m)
 size_t TriangleBins::run_at(const glm::dvec3& p) const
 {
     const glm::ivec3 c = PointGrid::cell_of(p, cell);
-    if (dense.empty()) return run_of(PointGrid::cell_key(c));
+    if (dense.empty()) {
+        const uint64_t key = PointGrid::cell_key(c);
+        const auto it = std::lower_bound(keys.begin(), keys.end(), key);
+        return it != keys.end() && *it == key ? size_t(it - keys.begin()) : keys.size();
+    }
     const glm::ivec3 q = c - first_cell;
     if (q.x < 0 || q.y < 0 || q.z < 0 || q.x >= dims.x || q.y >= dims.y || q.z >= dims.z) return cells();
-    return dense[(size_t(q.x) * size_t(dims.y) + size_t(q.y)) * size_t(dims.z) + size_t(q.z)];
+    return dense[dense_index(c)];
 }
 
 namespace {
 
 //! bin_triangles() where bins.dims is set: each entry counted into its cell of the dense
-//! array, the runs in the order of the cells' keys (as the sort makes them: x, y, z
-//! ascending where the coordinates keep one sign), each run's entries by triangle, the core
-//! ones last.
+//! array, the runs in the array's order, each run's entries by triangle, the core ones last.
 template <class CellsOf> void bin_dense(TriangleBins& bins, size_t nt, const CellsOf& cells_of)
 {
     const glm::ivec3 dims = bins.dims;
     const size_t total = size_t(dims.x) * size_t(dims.y) * size_t(dims.z);
-    auto index = [&](int x, int y, int z) {
-        return (size_t(x - bins.first_cell.x) * size_t(dims.y) + size_t(y - bins.first_cell.y)) * size_t(dims.z) +
-               size_t(z - bins.first_cell.z);
-    };
     // Per cell: entries not core, then core; counts first, then where the next one goes.
     std::vector<uint32_t> rim(total, 0), core(total, 0);
     auto each = [&](size_t i, auto&& f) {
@@ -199,34 +197,26 @@ template <class CellsOf> void bin_dense(TriangleBins& bins, size_t nt, const Cel
         for (int x = lo.x; x <= hi.x; ++x)
             for (int y = lo.y; y <= hi.y; ++y)
                 for (int z = lo.z; z <= hi.z; ++z)
-                    f(index(x, y, z), x >= core_lo.x && y >= core_lo.y && z >= core_lo.z && x <= core_hi.x &&
+                    f(bins.dense_index({x, y, z}), x >= core_lo.x && y >= core_lo.y && z >= core_lo.z && x <= core_hi.x &&
                                           y <= core_hi.y && z <= core_hi.z);
     };
     parallel_for(nt, [&](size_t b, size_t e) {
         for (size_t i = b; i < e; ++i)
             each(i, [&](size_t c, bool is_core) { std::atomic_ref(is_core ? core[c] : rim[c]).fetch_add(1, std::memory_order_relaxed); });
     });
-    // Runs in key order: the cells by PointGrid::cell_key, which orders each coordinate by
-    // its low 21 bits (negative ones after positive ones).
-    auto order_of = [](int first, int n) {
-        std::vector<int> o(static_cast<size_t>(n));
-        for (int k = 0; k < n; ++k) o[size_t(k)] = k;
-        std::stable_sort(o.begin(), o.end(), [&](int a, int b) { return (uint32_t(first + a) & 0x1fffff) < (uint32_t(first + b) & 0x1fffff); });
-        return o;
-    };
-    const std::vector<int> ox = order_of(bins.first_cell.x, dims.x), oy = order_of(bins.first_cell.y, dims.y),
-                           oz = order_of(bins.first_cell.z, dims.z);
+    // A run for each cell with entries (cells() for the others, set at the end).
     constexpr uint32_t kNoRun = UINT32_MAX;
     bins.dense.assign(total, kNoRun);
     size_t at = 0;
-    for (int x : ox)
-        for (int y : oy)
-            for (int z : oz) {
-                const size_t c = (size_t(x) * size_t(dims.y) + size_t(y)) * size_t(dims.z) + size_t(z);
+    for (int x = 0; x < dims.x; ++x)
+        for (int y = 0; y < dims.y; ++y)
+            for (int z = 0; z < dims.z; ++z) {
+                const glm::ivec3 cell = bins.first_cell + glm::ivec3(x, y, z);
+                const size_t c = bins.dense_index(cell);
                 if (rim[c] + core[c] == 0) continue;
                 bins.dense[c] = uint32_t(bins.keys.size());
                 bins.runs.push_back(at);
-                bins.keys.push_back(PointGrid::cell_key(bins.first_cell + glm::ivec3(x, y, z)));
+                bins.keys.push_back(PointGrid::cell_key(cell));
                 const uint32_t r = rim[c], k = core[c];
                 rim[c] = uint32_t(at), core[c] = uint32_t(at + r), at += r + k;
             }
@@ -248,12 +238,6 @@ template <class CellsOf> void bin_dense(TriangleBins& bins, size_t nt, const Cel
 }
 
 } // namespace
-
-size_t TriangleBins::run_of(uint64_t key) const
-{
-    const auto it = std::lower_bound(keys.begin(), keys.end(), key);
-    return it != keys.end() && *it == key ? size_t(it - keys.begin()) : keys.size();
-}
 
 TriangleBins bin_triangles(const Mesh& m, double margin)
 {
@@ -328,14 +312,12 @@ std::vector<std::pair<uint32_t, uint32_t>> crossing_pairs(const Mesh& m, const T
     // Nearly every pair whose boxes overlap shares a vertex; where that vertex's fan is flat,
     // the two cannot cross.
     const std::vector<uint8_t> flat = flat_fans(m);
-    return box_pairs(m, bins ? *bins : own, 0, [&](uint32_t, uint32_t, const auto& t, const auto& u) {
-        return faces_cross(m.positions, t, u);
-    }, &flat);
+    return box_pairs(m, bins ? *bins : own, 0, [&](const auto& t, const auto& u) { return faces_cross(m.positions, t, u); }, &flat);
 }
 
 std::vector<std::pair<uint32_t, uint32_t>> crossing_or_stacked_pairs(const Mesh& m, double gap)
 {
-    return box_pairs(m, bin_triangles(m, gap), gap, [&](uint32_t, uint32_t, const auto& t, const auto& u) {
+    return box_pairs(m, bin_triangles(m, gap), gap, [&](const auto& t, const auto& u) {
         return faces_cross(m.positions, t, u) || faces_stacked(m.positions, t, u, gap);
     });
 }

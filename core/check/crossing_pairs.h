@@ -19,16 +19,16 @@ struct TriangleBins {
     double cell = 0;
     double margin = 0;
     std::vector<glm::dvec3> lo, hi; // each triangle's box, not grown
-    //! (cell key, triangle + kCore where the box not grown touches the cell too), sorted: a
-    //! run's core entries come last.
+    //! (cell key, triangle + kCore where the box not grown touches the cell too), run by run,
+    //! each run sorted: its core entries come last.
     std::vector<std::pair<uint64_t, uint64_t>> entries;
     std::vector<size_t> runs; // where each cell's run starts in entries; entries.size() last
-    std::vector<uint64_t> keys; // each run's cell key, ascending
+    //! Each run's cell key: ascending where the entries were sorted, in the dense array's
+    //! order where they were counted into place.
+    std::vector<uint64_t> keys;
     static constexpr uint64_t kCore = uint64_t(1) << 32;
     size_t cells() const { return keys.size(); }
-    //! The run of the cell with key \p key, or cells() when no triangle comes near it.
-    size_t run_of(uint64_t key) const;
-    //! The run of the cell that holds \p p, or cells().
+    //! The run of the cell that holds \p p, or cells() when no triangle comes near it.
     size_t run_at(const glm::dvec3& p) const;
 
     //! Where the grown boxes span few enough cells (a surface of even triangles), every cell of
@@ -36,6 +36,12 @@ struct TriangleBins {
     //! counted into place without a sort. Empty otherwise.
     glm::ivec3 first_cell{0}, dims{0};
     std::vector<uint32_t> dense;
+    //! Where cell \p c (absolute) is in \p dense.
+    size_t dense_index(const glm::ivec3& c) const
+    {
+        const glm::ivec3 q = c - first_cell;
+        return (size_t(q.x) * size_t(dims.y) + size_t(q.y)) * size_t(dims.z) + size_t(q.z);
+    }
 };
 //! Cells of about two mean edges, so that a cell holds a handful of triangles.
 TriangleBins bin_triangles(const Mesh& mesh, double margin);
