@@ -335,16 +335,11 @@ private:
 double TriangleTree::distance2_and_facing(const glm::dvec3& p, double radius, double facing, double cos_limit,
                                           bool& opposed) const
 {
-    FacingDirections dirs(cos_limit);
-    opposed = false;
-    const double f2 = facing * facing;
-    double r2 = radius * radius, best = std::numeric_limits<double>::infinity();
-    visit(p, r2, [&](uint32_t, const ClosestPoint& cp) {
-        if (cp.distance2 < best && cp.distance2 <= r2) best = cp.distance2, r2 = std::max(best, std::min(f2, r2));
-        if (!opposed && cp.distance2 <= f2 && cp.distance2 > 0) opposed = dirs.faces(p, cp);
-        return false;
-    });
-    return best;
+    double d2 = 0;
+    uint8_t o = 0;
+    distance2_and_facing_group(&p, 1, radius, facing, cos_limit, &d2, &o);
+    opposed = o;
+    return d2;
 }
 
 void TriangleTree::distance2_and_facing_group(const glm::dvec3* p, int n, double radius, double facing, double cos_limit,

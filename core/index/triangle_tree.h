@@ -38,7 +38,8 @@ public:
     bool clear_and_unopposed(const glm::dvec3& p, double limit, double radius, double cos_limit,
                              uint32_t* witness = nullptr) const;
     //! distance2_within(p, radius), and in the same pass whether two triangles within \p facing
-    //! (<= radius) are reached in nearly opposite directions, as clear_and_unopposed has it.
+    //! (<= radius) are reached in nearly opposite directions, as clear_and_unopposed has it
+    //! (distance2_and_facing_group() of one point).
     double distance2_and_facing(const glm::dvec3& p, double radius, double facing, double cos_limit, bool& opposed) const;
     //! Points that distance2_and_facing_group() takes at once.
     static constexpr int kGroup = 16;
@@ -72,7 +73,7 @@ private:
     //! visit() for \p n <= kGroup points at once: a box is opened for the points whose own r2
     //! reaches it; f(i, triangle, closest) for point i, which may shrink r2[i].
     template <class F> void visit_group(const glm::dvec3* p, int n, double* r2, F&& f) const;
-    //! Whether the plane and the disc of slot \p k leave it within sqrt(r2) of \p p.
+    //! Whether the plane, the edge lines and the disc of slot \p k leave it within sqrt(r2) of \p p.
     bool may_reach(size_t k, const glm::dvec3& p, double r2) const;
 
     struct Node {
