@@ -43,6 +43,12 @@ constexpr double kCreaseThinOfSpacing = 1.0 / 6;
 // lies within 3 r * angle / 4 <= 0.75 * this * t of it, and a typical one (about r) within a
 // third of that.
 constexpr double kShallowCreaseOfTolerance = 0.5;
+// Points of one edge or vertex sample closer than this fraction of its dense spacing to one it
+// emitted before are left out after the prefilter: nearly tangent sheets there (a smooth,
+// finely tessellated part), where the decimation keeps one point in many. Their normals differ
+// by less than 0.5 dense / d = r / (4 d) = 0.23 t / r (r = 0.68 sqrt(2 d t)), below the turn of
+// a shallow crease (kShallowCreaseOfTolerance), which is meshed straight across in any case.
+constexpr double kRepeatOfSpacing = 0.5;
 // Hole patching closes a long loop when its patch stays within this fraction of t of it.
 constexpr double kThinHoleOfTolerance = 0.5;
 // The last ball-pivoting pass uses this multiple of the first radius.
@@ -106,7 +112,7 @@ std::string OffsetStats::json() const
     nlohmann::ordered_json j = {
         {"distance", distance}, {"tolerance", tolerance}, {"spacing", spacing}, {"dense_spacing", dense_spacing},
         {"ball_radius", ball_radius}, {"spacing_capped", spacing_capped}, {"refined_faces", refined_faces},
-        {"finest_spacing", finest_spacing}, {"dense_points", dense_points}, {"valid_points", valid_points},
+        {"finest_spacing", finest_spacing}, {"dense_points", dense_points}, {"repeat_points", repeat_points}, {"valid_points", valid_points},
         {"near_points", near_points}, {"crease_points", crease_points}, {"crease_seeds", crease_seeds},
         {"crease_bisections", crease_bisections}, {"shallow_seeds", shallow_seeds}, {"dropped_opposed", dropped_opposed},
         {"solid_faces_off", solid_faces_off}, {"solid_faces_crossed", solid_faces_crossed},
@@ -201,10 +207,11 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
     timer.begin("offset sheets");
     SheetResult sheets =
         make_offset_sheets(mesh, topo, samples,
-                           {.distance = s.distance, .spacing = s.dense, .edge_spacing = &dense_edge, .vertex_spacing = &dense_vertex});
-    const OffsetCloud& cloud = sheets.cloud;
-    st.dense_points = cloud.size();
-    timer.end(cloud.size(), std::to_string(cloud.size()) + " sheet points");
+                           {.distance = s.distance, .spacing = s.dense, .edge_spacing = &dense_edge, .vertex_spacing = &dense_vertex,
+                            .repeat = kRepeatOfSpacing});
+    OffsetCloud& cloud = sheets.cloud;
+    st.dense_points = cloud.size(), st.repeat_points = sheets.repeats;
+    timer.end(cloud.size(), std::to_string(cloud.size()) + " sheet points, " + std::to_string(sheets.repeats) + " repeats");
     if (sheets_only) {
         res.sheets.cloud = std::move(sheets.cloud);
         return res;
@@ -226,6 +233,7 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
     } else {
         st.prefilter = "none";
     }
+    drop_points(cloud, sheets.repeat, surely);
 
     timer.begin("exact trim");
     const TriangleTree grid(mesh);
@@ -485,6 +493,7 @@ OffsetResult offset_outward(const Mesh& mesh, const OffsetOptions& o, const Hook
     std::vector<StageStats> stages;
     double seconds = 0;
     size_t last_failures = SIZE_MAX, first_points = 0;
+    double last_deviation = kUnlimited;
     OffsetResult best;
     const TriangleTree grid(mesh);
     for (size_t round = 0;; ++round) {
@@ -572,22 +581,26 @@ OffsetResult offset_outward(const Mesh& mesh, const OffsetOptions& o, const Hook
             if (repair) timer.end(failures, summary(c));
             last_check_failures = std::move(c.failures);
         }
-        // Another round only after a failed check, and while the failures at least halve:
-        // refinement that does not help is cost (a round costs a whole offset, and more: its
-        // refined regions hold 4x points). A round that passed the check but is not watertight
+        // Another round only after a failed check, and while the failures at least halve and
+        // the largest deviation does not grow: refinement that does not help is cost (a round
+        // costs a whole offset, and more: its refined regions hold 4x points). (A cube at a
+        // spacing 50 times too coarse: the failing places of round 0's local repair were 16x
+        // its check's, its deviation a tenth; round 1 had a fifth of those places and 3x the
+        // deviation, and two more rounds followed, 40 s and more each.) A round that passed the check but is not watertight
         // would only be made again unchanged.
         // A local refinement is cheap enough to go on with while it does not make things worse
         // (handle.off at 5 %: a funnel's tip needs a quarter of the spacing; its three failures
         // stay three after the first halving, which adds a fifth to the points).
         if (round == 0) first_points = st.dense_points;
         const bool local = double(st.dense_points) <= kLocalRepairGrowth * double(first_points) && failures <= last_failures;
-        const bool again = o.check && !st.check_passed && round < kRepairRounds && (2 * failures <= last_failures || local);
+        const bool better = st.check_deviation <= last_deviation && (2 * failures <= last_failures || local);
+        const bool again = o.check && !st.check_passed && round < kRepairRounds && better;
         if (again) refine = refine_at(mesh, grid, cloud, last_check_failures, st, std::move(refine));
         const std::string prefix = round ? "repair " + std::to_string(round) + ": " : "";
         for (auto& s : st.stages) stages.push_back({prefix + s.name, s.seconds, s.points, s.peak_rss_kb});
         seconds += st.seconds;
         if (round == 0 || rank(res) < rank(best)) best = std::move(res), best.stats.kept_round = round;
-        last_failures = failures;
+        last_failures = failures, last_deviation = st.check_deviation;
         if (!again) {
             best.stats.repair_rounds = round;
             break;

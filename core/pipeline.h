@@ -33,7 +33,7 @@ struct OffsetStats {
     bool spacing_capped = false;
     size_t refined_faces = 0;  // faces whose offset bends tighter than d (local spacing)
     double finest_spacing = 0;
-    size_t dense_points = 0, valid_points = 0, near_points = 0, crease_points = 0, cloud_points = 0;
+    size_t dense_points = 0, repeat_points = 0, valid_points = 0, near_points = 0, crease_points = 0, cloud_points = 0;
     size_t crease_seeds = 0, crease_bisections = 0; // invalid points searched from; segments bisected
     size_t shallow_seeds = 0; // near points not searched from: their crease is meshed straight across
     size_t dropped_opposed = 0, prefilter_valid = 0;

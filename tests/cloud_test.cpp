@@ -9,10 +9,13 @@
 #include <gtest/gtest.h>
 
 #include "geom/point_triangle.h"
+#include "types/topology.h"
 #include "index/triangle_tree.h"
 #include "pipeline.h"
 #include "shapes.h"
 #include "cloud/assign_normals.h"
+#include "cloud/offset_sheets.h"
+#include "cloud/sample_surface.h"
 #include "cloud/spacing.h"
 #include "cloud/trim_exact.h"
 
@@ -186,6 +189,50 @@ TEST(Cloud, CubePointsLieOnTheOffsetAndCoverIt)
                 ++close;
         }
     EXPECT_EQ(close, 0u);
+}
+
+TEST(Cloud, RepeatsLieNextToAPointTheirSampleKeeps)
+{
+    // A fine sphere (nearly tangent sheets at every vertex and edge sample) and a cube (sheets
+    // at right angles, and coplanar faces whose points coincide at their shared samples).
+    for (const Mesh& m : {shapes::icosphere(5), shapes::cube()}) {
+        const double d = 0.1, spacing = 0.01, repeat = 0.5;
+        const MeshTopology topo = build_topology(m);
+        const Samples samples = sample_surface(m, topo, {.spacing = spacing, .seed = 1});
+        const SheetResult all = make_offset_sheets(m, topo, samples, {.distance = d, .spacing = spacing});
+        const SheetResult marked = make_offset_sheets(m, topo, samples, {.distance = d, .spacing = spacing, .repeat = repeat});
+        ASSERT_EQ(all.repeats, 0u);
+        ASSERT_EQ(marked.cloud.position, all.cloud.position); // marking leaves the cloud as it is
+        ASSERT_EQ(marked.repeat.size(), marked.cloud.size());
+        size_t repeats = 0;
+        for (size_t i = 0; i < marked.cloud.size(); ++i) {
+            if (!marked.repeat[i]) continue;
+            ++repeats;
+            // The point kept for it: the same sample (the same base), emitted before it.
+            bool kept_near = false;
+            for (size_t j = i; j-- > 0 && marked.cloud.base[j] == marked.cloud.base[i] && !kept_near;)
+                kept_near = !marked.repeat[j] && glm::length(marked.cloud.position[j] - marked.cloud.position[i]) < repeat * spacing;
+            ASSERT_TRUE(kept_near) << "point " << i;
+        }
+        EXPECT_EQ(repeats, marked.repeats);
+        size_t kept_cylinder = 0, all_cylinder = 0;
+        for (size_t i = 0; i < marked.cloud.size(); ++i)
+            if (marked.cloud.sheet[i].kind == SheetKind::cylinder) ++all_cylinder, kept_cylinder += !marked.repeat[i];
+        if (m.triangles.size() == 12) {
+            // The cube's repeats are its face diagonals' points (coplanar faces); its edges'
+            // arcs, at right angles to the faces, are all kept.
+            EXPECT_GT(marked.repeats, 0u);
+            EXPECT_EQ(kept_cylinder, all_cylinder);
+        } else {
+            // The sphere's vertex and edge samples: about six faces a vertex, their normals two
+            // degrees apart; most of the cloud repeats.
+            EXPECT_GT(marked.repeats, marked.cloud.size() / 2);
+        }
+        ValidMask none;
+        OffsetCloud dropped = marked.cloud;
+        drop_points(dropped, marked.repeat, none);
+        EXPECT_EQ(dropped.size(), marked.cloud.size() - marked.repeats);
+    }
 }
 
 TEST(Cloud, LBlockCreasePointsLieOnTheExactCrease)

@@ -168,11 +168,29 @@ SheetResult make_offset_sheets(const Mesh& mesh, const MeshTopology& topo, const
     const std::vector<Cap> caps = vertex_caps(mesh, topo, normals, arcs);
     for (const Cap& cap : caps) res.convex_vertices += cap.angle > 0;
 
-    // Each sample emits its points through `out(base, normal, sheet)`: once to count, once to
-    // write at its own offset, so the parallel result is in sample order at any thread count.
-    auto emit_sample = [&](size_t i, auto&& out) {
+    // Each sample emits its points through `out(base, normal, sheet, repeat)`: once to count, once
+    // to write at its own offset, so the parallel result is in sample order at any thread count.
+    // All of a sample's points share its base, so two are within o.repeat of its spacing (d
+    // times its angle step) where their normals are within o.repeat of its angle step.
+    constexpr int kCompared = 32; // the first distinct normals of a sample that later ones are compared with
+    auto emit_sample = [&](size_t i, auto&& emit) {
         const glm::dvec3 p = samples.position[i];
         const FeatureRef ft = samples.feature[i];
+        const double own_step = ft.kind == FeatureKind::vertex ? vertex_step(ft.entity)
+                                : ft.kind == FeatureKind::edge ? edge_step(ft.entity)
+                                                               : 0.0;
+        const double repeat2 = (o.repeat * own_step) * (o.repeat * own_step);
+        glm::dvec3 distinct[kCompared];
+        int n_distinct = 0;
+        auto out = [&](const glm::dvec3& base, const glm::dvec3& n, SheetRef sh) {
+            bool repeat = false;
+            for (int k = 0; k < n_distinct && !repeat; ++k) {
+                const glm::dvec3 dn = n - distinct[k];
+                repeat = glm::dot(dn, dn) < repeat2;
+            }
+            if (!repeat && n_distinct < kCompared) distinct[n_distinct++] = n;
+            emit(base, n, sh, repeat);
+        };
         auto arc_at = [&](const glm::dvec3& base, uint32_t e) {
             const Arc& arc = arcs[e];
             const bool full = topo.edges[e].face_count != 2;
@@ -227,7 +245,7 @@ SheetResult make_offset_sheets(const Mesh& mesh, const MeshTopology& topo, const
     parallel_for(samples.size(), [&](size_t b, size_t e) {
         for (size_t i = b; i < e; ++i) {
             size_t n = 0;
-            emit_sample(i, [&](const glm::dvec3&, const glm::dvec3&, SheetRef) { ++n; });
+            emit_sample(i, [&](const glm::dvec3&, const glm::dvec3&, SheetRef, bool) { ++n; });
             offset[i + 1] = n;
         }
     });
@@ -235,21 +253,39 @@ SheetResult make_offset_sheets(const Mesh& mesh, const MeshTopology& topo, const
     OffsetCloud& cloud = res.cloud;
     const size_t total = offset.back();
     cloud.position.resize(total), cloud.base.resize(total), cloud.normal.resize(total), cloud.sheet.resize(total);
+    res.repeat.resize(total);
     parallel_for(samples.size(), [&](size_t b, size_t e) {
         for (size_t i = b; i < e; ++i) {
             size_t at = offset[i];
-            emit_sample(i, [&](const glm::dvec3& base, const glm::dvec3& n, SheetRef sh) {
+            emit_sample(i, [&](const glm::dvec3& base, const glm::dvec3& n, SheetRef sh, bool repeat) {
                 cloud.base[at] = base, cloud.normal[at] = n, cloud.position[at] = base + d * n, cloud.sheet[at] = sh;
+                res.repeat[at] = repeat;
                 ++at;
             });
         }
     });
+    for (const uint8_t r : res.repeat) res.repeats += r;
     for (const SheetRef& sh : cloud.sheet) {
         res.plane_points += sh.kind == SheetKind::plane;
         res.cylinder_points += sh.kind == SheetKind::cylinder;
         res.sphere_points += sh.kind == SheetKind::sphere;
     }
     return res;
+}
+
+void drop_points(OffsetCloud& cloud, const std::vector<uint8_t>& drop, ValidMask& mask)
+{
+    const bool masked = mask.size() == cloud.size();
+    size_t at = 0;
+    for (size_t i = 0; i < cloud.size(); ++i) {
+        if (drop[i]) continue;
+        cloud.position[at] = cloud.position[i], cloud.base[at] = cloud.base[i];
+        cloud.normal[at] = cloud.normal[i], cloud.sheet[at] = cloud.sheet[i];
+        if (masked) mask[at] = mask[i];
+        ++at;
+    }
+    cloud.position.resize(at), cloud.base.resize(at), cloud.normal.resize(at), cloud.sheet.resize(at);
+    if (masked) mask.resize(at);
 }
 
 } // namespace meshoffset

@@ -18,16 +18,29 @@ struct SheetOptions {
     double spacing = 0;  // arc-length spacing of patch samples, world units (the dense spacing)
     const std::vector<double>* edge_spacing = nullptr;   // per edge, finer arcs where set
     const std::vector<double>* vertex_spacing = nullptr; // per vertex, finer caps where set
+    // A point of an edge or vertex sample within this fraction of the sample's own spacing of
+    // one the same sample emitted before it is marked a repeat (SheetResult::repeat); 0 marks none.
+    double repeat = 0;
 };
 
 struct SheetResult {
     OffsetCloud cloud;
+    //! One byte per point: 1 where the point repeats one before it (SheetOptions::repeat). The
+    //! sheets of a vertex or edge sample on a smooth, finely tessellated part are nearly tangent
+    //! there, and their points nearly coincide: a dozen where the decimation keeps one in many.
+    //! The whole cloud stays for the surfel prefilter, whose coverage premise is per sheet.
+    std::vector<uint8_t> repeat;
+    size_t repeats = 0;
     size_t plane_points = 0, cylinder_points = 0, sphere_points = 0;
     size_t convex_edges = 0, convex_vertices = 0;
 };
 
 SheetResult make_offset_sheets(const Mesh& mesh, const MeshTopology& topo, const Samples& samples,
                                const SheetOptions& options);
+
+//! The cloud less the points marked in \p drop (and the matching entries of \p mask, when it has
+//! one per point), order kept.
+void drop_points(OffsetCloud& cloud, const std::vector<uint8_t>& drop, ValidMask& mask);
 
 //! Unit face normals (right-hand rule, outward for a CCW mesh).
 //! A fold: the edge's two faces are the same triangle facing opposite ways (where a thickened
