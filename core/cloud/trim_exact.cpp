@@ -48,6 +48,7 @@ TrimResult trim_exact(const TriangleTree& grid, const OffsetCloud& cloud, const 
     r.valid.assign(n, 0);
     r.state.assign(n, TrimState::deep);
     r.closer.assign(n, 0);
+    r.by.assign(n, TriangleTree::kNoTriangle);
     const double limit = o.distance - o.slack;
     const double deep = std::max(0.0, limit - o.search);
     const double cos_opposed = std::cos(kMinCreaseAngle);
@@ -60,7 +61,8 @@ TrimResult trim_exact(const TriangleTree& grid, const OffsetCloud& cloud, const 
                 continue;
             }
             bool behind = false;
-            const int c = grid.trim_class(cloud.position[i], deep, limit, o.distance + o.gather, cos_opposed, closer, &behind);
+            const int c =
+                grid.trim_class(cloud.position[i], deep, limit, o.distance + o.gather, cos_opposed, closer, &behind, &r.by[i]);
             r.state[i] = c == 0 ? TrimState::deep : c == 1 ? TrimState::near : TrimState::valid;
             r.valid[i] = c == 2;
             r.closer[i] = c == 2 && behind;

@@ -63,6 +63,13 @@ public:
         }
         return false;
     }
+    //! What valid(x, by) does for a point known invalid, \p by as on_offset() named it.
+    void invalid_by(uint32_t by)
+    {
+        if (by == TriangleTree::kNoTriangle) return;
+        std::rotate(cache_, cache_ + kCache - 1, cache_ + kCache);
+        cache_[0] = by;
+    }
     bool valid(const glm::dvec3& x)
     {
         uint32_t by = TriangleTree::kNoTriangle;
@@ -191,8 +198,10 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
             // at the slot of exactly 2d the searches from such seeds found the corner where its
             // two folds meet (two of three seeds left a handle there without them).
             if (o.shallow > 0 && sh.kind == SheetKind::plane) {
+                // The trim's walk named the triangle, the same that asking again would name.
                 seed_asked = true;
-                if (search.valid(cloud.position[i], seed_by)) continue;
+                seed_by = trim.by[i];
+                search.invalid_by(seed_by);
                 if (shallow_crease(grid, cloud.position[i], n, seed_by, d, o.search) <= o.shallow) {
                     out.shallow.push_back(uint32_t(i));
                     continue;

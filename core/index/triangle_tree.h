@@ -52,9 +52,10 @@ public:
     ClosestPoint closest_on(const glm::dvec3& p, uint32_t t) const;
     //! The trim's three-way test in one pass: 0 if a triangle is closer than \p deep, else 1
     //! if one is closer than \p limit or two within \p radius face each other, else 2. With 2,
-    //! \p is_behind (if given) says behind_within(p, behind).
+    //! \p is_behind (if given) says behind_within(p, behind). With 1, \p witness (if given) is
+    //! what clear_and_unopposed(p, limit, radius, cos_limit) names: the same walk up to its end.
     int trim_class(const glm::dvec3& p, double deep, double limit, double radius, double cos_limit,
-                   double behind = 0, bool* is_behind = nullptr) const;
+                   double behind = 0, bool* is_behind = nullptr, uint32_t* witness = nullptr) const;
     //! True if a triangle strictly closer than \p radius has \p p behind its plane (on the side
     //! its normal turns away from): the nearest triangle does so for every point inside a
     //! consistently oriented solid, and none within the distance of the nearest point of M does
