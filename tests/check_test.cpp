@@ -19,6 +19,7 @@
 #include "geom/point_triangle.h"
 #include "geom/predicates.h"
 #include "geom/fast_winding.h"
+#include "geom/fast_angle.h"
 #include "geom/winding.h"
 #include "index/triangle_tree.h"
 #include "pipeline.h"
@@ -230,6 +231,30 @@ TEST(FastWinding, AgreesWithTheExactSum)
     }
     EXPECT_LT(worst, 0.04); // measured 0.025; the inside test asks for better than 0.5
     EXPECT_GT(twos, 10); // inside both shells
+}
+
+TEST(Winding, FastAngleAndTheFastSolidAngleStayWithinTheirBounds)
+{
+    // Every direction of the circle, the axes and the octant boundaries among them.
+    double worst = 0;
+    for (int k = -4000; k <= 4000; ++k) {
+        const double phi = std::numbers::pi * k / 4000.0;
+        for (const double r : {1e-300, 1e-3, 1.0, 1e8}) {
+            const double y = r * std::sin(phi), x = r * std::cos(phi);
+            worst = std::max(worst, std::abs(fast_angle(y, x) - std::atan2(y, x)));
+        }
+    }
+    EXPECT_LT(worst, 1e-5);
+    EXPECT_EQ(fast_angle(0, 0), 0.0);
+    // Triangles seen from all sides: within 1e-5 / 2 pi of the exact solid angle.
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(-1, 1);
+    double worst_winding = 0;
+    for (int n = 0; n < 20000; ++n) {
+        const glm::dvec3 q(u(rng), u(rng), u(rng)), a(u(rng), u(rng), u(rng)), b(u(rng), u(rng), u(rng)), c(u(rng), u(rng), u(rng));
+        worst_winding = std::max(worst_winding, std::abs(triangle_winding_fast(q, a, b, c) - triangle_winding(q, a, b, c)));
+    }
+    EXPECT_LT(worst_winding, 1e-5 / (2 * std::numbers::pi));
 }
 
 //! A good offset of the unit cube, the grid over the cube and the check's reference points.

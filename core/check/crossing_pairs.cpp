@@ -9,6 +9,7 @@
 #include <glm/geometric.hpp>
 
 #include "error.h"
+#include "geom/fast_angle.h"
 #include "geom/intersect.h"
 #include "index/point_grid.h"
 #include "parallel.h"
@@ -90,17 +91,6 @@ std::vector<std::pair<uint32_t, uint32_t>> box_pairs(const Mesh& m, const Triang
     return pairs;
 }
 
-//! atan2(y, x) within 1e-5 (a polynomial in the octant's tangent; 1.7e-6 measured).
-double fast_angle(double y, double x)
-{
-    const double ax = std::abs(x), ay = std::abs(y), big = std::max(ax, ay);
-    if (!(big > 0)) return 0;
-    const double z = std::min(ax, ay) / big, z2 = z * z;
-    double a = z * (0.99997726 + z2 * (-0.33262347 + z2 * (0.19354346 + z2 * (-0.11643287 + z2 * (0.05265332 - 0.01172120 * z2)))));
-    if (ay > ax) a = 1.5707963267948966 - a;
-    if (x < 0) a = 3.141592653589793 - a;
-    return y < 0 ? -a : a;
-}
 // Fans of at most this many faces sum fast_angle(): 1e-2 at most off a whole number of turns.
 constexpr uint32_t kFastAngles = 1000;
 

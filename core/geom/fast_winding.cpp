@@ -83,7 +83,7 @@ double FastWinding::operator()(const glm::dvec3& q) const
         } else if (node.count) {
             for (uint32_t k = node.first; k < node.first + node.count; ++k) {
                 const auto& t = mesh_.triangles[order_[k]];
-                w += triangle_winding(q, mesh_.positions[t[0]], mesh_.positions[t[1]], mesh_.positions[t[2]]);
+                w += triangle_winding_fast(q, mesh_.positions[t[0]], mesh_.positions[t[1]], mesh_.positions[t[2]]);
             }
         } else {
             stack[top++] = node.left;

@@ -5,6 +5,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "geom/fast_angle.h"
+
 namespace meshoffset {
 
 double triangle_winding(const glm::dvec3& q, const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c)
@@ -14,6 +16,15 @@ double triangle_winding(const glm::dvec3& q, const glm::dvec3& a, const glm::dve
     const double det = glm::dot(x, glm::cross(y, z));
     const double den = lx * ly * lz + glm::dot(x, y) * lz + glm::dot(y, z) * lx + glm::dot(z, x) * ly;
     return std::atan2(det, den) / (2 * std::numbers::pi);
+}
+
+double triangle_winding_fast(const glm::dvec3& q, const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c)
+{
+    const glm::dvec3 x = a - q, y = b - q, z = c - q;
+    const double lx = glm::length(x), ly = glm::length(y), lz = glm::length(z);
+    const double det = glm::dot(x, glm::cross(y, z));
+    const double den = lx * ly * lz + glm::dot(x, y) * lz + glm::dot(y, z) * lx + glm::dot(z, x) * ly;
+    return fast_angle(det, den) / (2 * std::numbers::pi);
 }
 
 double winding_number(const Mesh& m, const glm::dvec3& q)

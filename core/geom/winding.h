@@ -12,6 +12,8 @@ namespace meshoffset {
 //! Signed solid angle of triangle abc seen from q, over 4 pi (Van Oosterom and Strackee):
 //! positive when q lies on the side opposite to the right-hand normal.
 double triangle_winding(const glm::dvec3& q, const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c);
+//! triangle_winding() through fast_angle(): within 3e-7 of it (1e-5 / 2 pi).
+double triangle_winding_fast(const glm::dvec3& q, const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c);
 
 //! The exact sum over every triangle: O(faces) per query.
 double winding_number(const Mesh& mesh, const glm::dvec3& q);
