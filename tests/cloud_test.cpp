@@ -149,6 +149,60 @@ TEST(TriangleTree, AGroupOfPointsGetsWhatEachGetsAlone)
     EXPECT_GT(inf_seen, 10u);
 }
 
+TEST(TriangleTree, TheTrimsGroupedClassIsEachPointsOwn)
+{
+    // The trim sends blocks of sheet points down the tree together: each gets trim_class()'s
+    // class and behind flag alone, and where it is near, a witness closer than the limit (or
+    // none, where facing walls made it near). The slot block of walls 0.2 apart: points between
+    // the walls (facing), inside the solid (behind), deep, near and valid ones.
+    const Mesh m = shapes::slot_block(0.2);
+    const TriangleTree tree(m);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(-1, 1);
+    const double deep = 0.06, limit = 0.0999, radius = 0.1 + 4e-6, cos_limit = std::cos(0.035), behind = radius;
+    size_t seen[3] = {0, 0, 0}, behind_seen = 0, facing_seen = 0;
+    for (int cluster = 0; cluster < 300; ++cluster) {
+        const glm::dvec3 centre = cluster % 4 == 0 ? glm::dvec3(0.5, 0.5 + 0.3 * u(rng), 0.6 + 0.1 * u(rng))
+                                                   : glm::dvec3(0.5 + 0.7 * u(rng), 0.5 + 0.7 * u(rng), 0.5 + 0.7 * u(rng));
+        const double spread = cluster % 3 == 0 ? 1e-3 : cluster % 3 == 1 ? 0.05 : 0.3;
+        const int n = 1 + cluster % TriangleTree::kGroup;
+        glm::dvec3 p[TriangleTree::kGroup];
+        for (int i = 0; i < n; ++i) {
+            p[i] = centre + spread * glm::dvec3(u(rng), u(rng), u(rng));
+            if (cluster % 4 == 0 && i % 2 == 0) p[i].x = 0.5;
+            // Inside the solid a hair farther than the limit from the wall x = 0: valid by
+            // distance, with that wall's back to it.
+            if (cluster % 4 == 1 && i % 2 == 0) p[i] = {0.09995, 0.4 + 0.2 * u(rng), 0.4 + 0.2 * u(rng)};
+        }
+        int cls[TriangleTree::kGroup];
+        uint8_t is_behind[TriangleTree::kGroup];
+        uint32_t witness[TriangleTree::kGroup];
+        tree.trim_class_group(p, n, deep, limit, radius, cos_limit, behind, cls, is_behind, witness);
+        for (int i = 0; i < n; ++i) {
+            bool alone_behind = false;
+            uint32_t alone_witness = TriangleTree::kNoTriangle;
+            const int alone = tree.trim_class(p[i], deep, limit, radius, cos_limit, behind, &alone_behind, &alone_witness);
+            ASSERT_EQ(cls[i], alone) << cluster << " " << i;
+            if (alone == 2) {
+                EXPECT_EQ(bool(is_behind[i]), alone_behind);
+            }
+            if (alone == 1) {
+                // Which comes first, a triangle closer than the limit or two facing walls,
+                // depends on the order; a witness named is really closer than the limit.
+                if (witness[i] != TriangleTree::kNoTriangle) {
+                    EXPECT_LT(tree.closest_on(p[i], witness[i]).distance2, limit * limit);
+                }
+                facing_seen += witness[i] == TriangleTree::kNoTriangle;
+            }
+            ++seen[alone];
+            behind_seen += alone == 2 && alone_behind;
+        }
+    }
+    for (const size_t k : seen) EXPECT_GT(k, 20u); // deep, near and valid all occurred
+    EXPECT_GT(behind_seen, 0u);
+    EXPECT_GT(facing_seen, 0u);
+}
+
 TEST(Cloud, CubePointsLieOnTheOffsetAndCoverIt)
 {
     const Mesh cube = shapes::cube();

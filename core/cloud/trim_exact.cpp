@@ -1,6 +1,7 @@
 // Paper §3.3, Algorithm 2, with an early exit as soon as one triangle is too close.
 #include "cloud/trim_exact.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <glm/geometric.hpp>
@@ -53,21 +54,35 @@ TrimResult trim_exact(const TriangleTree& grid, const OffsetCloud& cloud, const 
     const double deep = std::max(0.0, limit - o.search);
     const double cos_opposed = std::cos(kMinCreaseAngle);
     const double closer = behind_radius(o.distance);
-    parallel_for(n, [&](size_t b, size_t e) {
-        for (size_t i = b; i < e; ++i) {
-            if (!surely_valid.empty() && surely_valid[i]) {
-                r.valid[i] = 1;
-                r.state[i] = TrimState::valid;
-                continue;
+    // Blocks of kGroup consecutive points (mostly one face's samples, near one another) go down
+    // the tree together; fixed blocks, so that the answers do not depend on the threads.
+    constexpr size_t kBlock = TriangleTree::kGroup;
+    parallel_for((n + kBlock - 1) / kBlock, [&](size_t b, size_t e) {
+        for (size_t blk = b; blk < e; ++blk) {
+            uint32_t at[kBlock];
+            glm::dvec3 p[kBlock];
+            int k = 0;
+            for (size_t i = blk * kBlock; i < std::min(n, (blk + 1) * kBlock); ++i) {
+                if (!surely_valid.empty() && surely_valid[i]) {
+                    r.valid[i] = 1;
+                    r.state[i] = TrimState::valid;
+                    continue;
+                }
+                at[k] = uint32_t(i), p[k++] = cloud.position[i];
             }
-            bool behind = false;
-            const int c =
-                grid.trim_class(cloud.position[i], deep, limit, o.distance + o.gather, cos_opposed, closer, &behind, &r.by[i]);
-            r.state[i] = c == 0 ? TrimState::deep : c == 1 ? TrimState::near : TrimState::valid;
-            r.valid[i] = c == 2;
-            r.closer[i] = c == 2 && behind;
+            int cls[kBlock];
+            uint8_t behind[kBlock];
+            uint32_t by[kBlock];
+            grid.trim_class_group(p, k, deep, limit, o.distance + o.gather, cos_opposed, closer, cls, behind, by);
+            for (int j = 0; j < k; ++j) {
+                const uint32_t i = at[j];
+                r.state[i] = cls[j] == 0 ? TrimState::deep : cls[j] == 1 ? TrimState::near : TrimState::valid;
+                r.valid[i] = cls[j] == 2;
+                r.closer[i] = cls[j] == 2 && behind[j];
+                r.by[i] = cls[j] == 1 ? by[j] : TriangleTree::kNoTriangle;
+            }
         }
-    });
+    }, 4);
     for (size_t i = 0; i < n; ++i) {
         r.valid_count += r.valid[i];
         r.near_count += r.state[i] == TrimState::near;

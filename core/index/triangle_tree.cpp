@@ -425,6 +425,40 @@ int TriangleTree::trim_class(const glm::dvec3& p, double deep, double limit, dou
     return is_deep ? 0 : near ? 1 : 2;
 }
 
+void TriangleTree::trim_class_group(const glm::dvec3* p, int n, double deep, double limit, double radius, double cos_limit,
+                                    double behind, int* cls, uint8_t* behind_found, uint32_t* witness) const
+{
+    MO_ASSERT(n <= kGroup);
+    FacingDirections dirs[kGroup];
+    double r2[kGroup];
+    bool near[kGroup], is_deep[kGroup], found[kGroup];
+    const double d2 = deep * deep, l2 = limit * limit, rr2 = radius * radius, b2 = behind * behind;
+    for (int i = 0; i < n; ++i) {
+        dirs[i] = FacingDirections(cos_limit), r2[i] = std::max(rr2, l2);
+        near[i] = is_deep[i] = found[i] = false;
+        if (witness) witness[i] = kNoTriangle;
+    }
+    // As trim_class(): once near, only a deeper triangle changes the answer; once deep, none.
+    visit_group(p, n, r2, [&](int i, uint32_t t, const ClosestPoint& cp) {
+        if (is_deep[i]) return;
+        if (cp.distance2 < d2) {
+            is_deep[i] = true, r2[i] = -1;
+            return;
+        }
+        if (cp.distance2 < l2 && !near[i]) {
+            near[i] = true;
+            if (witness) witness[i] = t;
+        }
+        if (!found[i] && behind_found && cp.distance2 < b2) found[i] = is_behind(mesh_, t, p[i], cp);
+        if (!near[i] && cp.distance2 <= rr2 && cp.distance2 > 0) near[i] = dirs[i].faces(p[i], cp);
+        if (near[i]) r2[i] = d2;
+    });
+    for (int i = 0; i < n; ++i) {
+        cls[i] = is_deep[i] ? 0 : near[i] ? 1 : 2;
+        if (behind_found) behind_found[i] = found[i];
+    }
+}
+
 void TriangleTree::for_each_within(const glm::dvec3& p, double radius,
                                    const std::function<void(uint32_t, const ClosestPoint&)>& fn) const
 {

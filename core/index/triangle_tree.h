@@ -56,6 +56,12 @@ public:
     //! what clear_and_unopposed(p, limit, radius, cos_limit) names: the same walk up to its end.
     int trim_class(const glm::dvec3& p, double deep, double limit, double radius, double cos_limit,
                    double behind = 0, bool* is_behind = nullptr, uint32_t* witness = nullptr) const;
+    //! trim_class() of each of \p n <= kGroup points in one pass down the tree, into cls[i],
+    //! is_behind[i] and witness[i] (both optional). Each point's answer is trim_class()'s but
+    //! for the order in which triangles are met: the witness is a triangle closer than the
+    //! limit, not always the one trim_class() meets first.
+    void trim_class_group(const glm::dvec3* p, int n, double deep, double limit, double radius, double cos_limit,
+                          double behind, int* cls, uint8_t* is_behind = nullptr, uint32_t* witness = nullptr) const;
     //! True if a triangle strictly closer than \p radius has \p p behind its plane (on the side
     //! its normal turns away from): the nearest triangle does so for every point inside a
     //! consistently oriented solid, and none within the distance of the nearest point of M does
