@@ -31,6 +31,23 @@ double brute_distance(const Mesh& m, const glm::dvec3& p)
     return std::sqrt(best);
 }
 
+//! A cluster of 1 .. kGroup points about the slot block (shapes::slot_block(0.2)) for the
+//! grouped tree walks, into \p p; its size. Spreads of 1e-3, \p middle and 0.3 by turns, and
+//! every fourth cluster about the slot's mid-plane x = 0.5, half its points on it.
+int slot_cluster(std::mt19937& rng, int cluster, double middle, glm::dvec3* p)
+{
+    std::uniform_real_distribution<double> u(-1, 1);
+    const glm::dvec3 centre = cluster % 4 == 0 ? glm::dvec3(0.5, 0.5 + 0.3 * u(rng), 0.6 + 0.1 * u(rng))
+                                               : glm::dvec3(0.5 + 0.7 * u(rng), 0.5 + 0.7 * u(rng), 0.5 + 0.7 * u(rng));
+    const double spread = cluster % 3 == 0 ? 1e-3 : cluster % 3 == 1 ? middle : 0.3;
+    const int n = 1 + cluster % TriangleTree::kGroup;
+    for (int i = 0; i < n; ++i) {
+        p[i] = centre + spread * glm::dvec3(u(rng), u(rng), u(rng));
+        if (cluster % 4 == 0 && i % 2 == 0) p[i].x = 0.5;
+    }
+    return n;
+}
+
 TEST(PointTriangle, ClosedFormCases)
 {
     const glm::dvec3 a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
@@ -119,20 +136,11 @@ TEST(TriangleTree, AGroupOfPointsGetsWhatEachGetsAlone)
     const Mesh m = shapes::slot_block(0.2);
     const TriangleTree tree(m);
     std::mt19937 rng(3);
-    std::uniform_real_distribution<double> u(-1, 1);
     const double radius = 0.102, facing = 0.1 + 4e-6, cos_limit = std::cos(0.035);
     size_t opposed_seen = 0, inf_seen = 0;
     for (int cluster = 0; cluster < 200; ++cluster) {
-        // Clusters of various spreads, some centred on the slot's mid-plane.
-        const glm::dvec3 centre = cluster % 4 == 0 ? glm::dvec3(0.5, 0.5 + 0.3 * u(rng), 0.6 + 0.1 * u(rng))
-                                                   : glm::dvec3(0.5 + 0.7 * u(rng), 0.5 + 0.7 * u(rng), 0.5 + 0.7 * u(rng));
-        const double spread = cluster % 3 == 0 ? 1e-3 : cluster % 3 == 1 ? 0.02 : 0.3;
-        const int n = 1 + cluster % TriangleTree::kGroup;
         glm::dvec3 p[TriangleTree::kGroup];
-        for (int i = 0; i < n; ++i) {
-            p[i] = centre + spread * glm::dvec3(u(rng), u(rng), u(rng));
-            if (cluster % 4 == 0 && i % 2 == 0) p[i].x = 0.5;
-        }
+        const int n = slot_cluster(rng, cluster, 0.02, p);
         double d2[TriangleTree::kGroup];
         uint8_t opposed[TriangleTree::kGroup];
         tree.distance2_and_facing_group(p, n, radius, facing, cos_limit, d2, opposed);
@@ -162,18 +170,12 @@ TEST(TriangleTree, TheTrimsGroupedClassIsEachPointsOwn)
     const double deep = 0.06, limit = 0.0999, radius = 0.1 + 4e-6, cos_limit = std::cos(0.035), behind = radius;
     size_t seen[3] = {0, 0, 0}, behind_seen = 0, facing_seen = 0;
     for (int cluster = 0; cluster < 300; ++cluster) {
-        const glm::dvec3 centre = cluster % 4 == 0 ? glm::dvec3(0.5, 0.5 + 0.3 * u(rng), 0.6 + 0.1 * u(rng))
-                                                   : glm::dvec3(0.5 + 0.7 * u(rng), 0.5 + 0.7 * u(rng), 0.5 + 0.7 * u(rng));
-        const double spread = cluster % 3 == 0 ? 1e-3 : cluster % 3 == 1 ? 0.05 : 0.3;
-        const int n = 1 + cluster % TriangleTree::kGroup;
         glm::dvec3 p[TriangleTree::kGroup];
-        for (int i = 0; i < n; ++i) {
-            p[i] = centre + spread * glm::dvec3(u(rng), u(rng), u(rng));
-            if (cluster % 4 == 0 && i % 2 == 0) p[i].x = 0.5;
-            // Inside the solid a hair farther than the limit from the wall x = 0: valid by
-            // distance, with that wall's back to it.
-            if (cluster % 4 == 1 && i % 2 == 0) p[i] = {0.09995, 0.4 + 0.2 * u(rng), 0.4 + 0.2 * u(rng)};
-        }
+        const int n = slot_cluster(rng, cluster, 0.05, p);
+        // Inside the solid a hair farther than the limit from the wall x = 0: valid by
+        // distance, with that wall's back to it.
+        for (int i = 0; i < n; i += 2)
+            if (cluster % 4 == 1) p[i] = {0.09995, 0.4 + 0.2 * u(rng), 0.4 + 0.2 * u(rng)};
         int cls[TriangleTree::kGroup];
         uint8_t is_behind[TriangleTree::kGroup];
         uint32_t witness[TriangleTree::kGroup];
