@@ -34,6 +34,9 @@ constexpr double kMinSheetNormalDot = 0.26;
 // and its normal is more than 60 degrees off each vertex's.
 constexpr double kFacingAwayDot = 0.5;
 // Slabs of about this many points are pivoted in parallel; fewer, larger slabs leave fewer seams.
+// From this many points on there are at least two, so that two threads share the pivoting (the
+// sample part at 2 %, 36 k points: 0.33 -> 0.19 s on 2 threads; slabs of 8000 had left homer
+// at 1 % with 246 failed edges, so not more than that).
 constexpr size_t kPointsPerSlab = 20000;
 constexpr size_t kMaxSlabs = 64;
 // Half-width of the unused strip between slabs, in ball radii (a pivot reaches 2 rho).
@@ -315,7 +318,7 @@ BallPivotResult ball_pivot_interior(const OrientedCloud& cloud, const BallPivotO
     // over the whole cloud closes the seams. The slab count comes from the cloud, never from
     // the thread count, so the output is the same for any number of threads.
     const size_t n = cloud.size();
-    const size_t slabs = std::clamp<size_t>(n / kPointsPerSlab, 1, kMaxSlabs);
+    const size_t slabs = std::clamp<size_t>(n / kPointsPerSlab, n >= kPointsPerSlab ? 2 : 1, kMaxSlabs);
     const PointGrid grid(cloud.position, 2 * std::max(options.radius, options.max_radius));
     std::vector<glm::dvec3> inner(n);
     for (size_t i = 0; i < n; ++i) inner[i] = -cloud.normal[i]; // ball on the inner side
