@@ -229,7 +229,7 @@ TEST(FastWinding, AgreesWithTheExactSum)
         worst = std::max(worst, std::abs(exact - approx));
         twos += exact > 1.5;
     }
-    EXPECT_LT(worst, 0.04); // measured 0.025; the inside test asks for better than 0.5
+    EXPECT_LT(worst, 0.03); // measured 0.019 (order 1 at 3 radii: 0.025); the inside test asks for better than 0.5
     EXPECT_GT(twos, 10); // inside both shells
 }
 

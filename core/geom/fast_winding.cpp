@@ -49,8 +49,15 @@ uint32_t FastWinding::build(uint32_t first, uint32_t count)
         lo = glm::min(lo, centroid_[order_[k]]), hi = glm::max(hi, centroid_[order_[k]]);
     }
     node.centre = weight > 0 ? node.centre / weight : 0.5 * (lo + hi);
-    for (uint32_t k = first; k < first + count; ++k)
-        for (uint32_t v : mesh_.triangles[order_[k]]) node.radius = std::max(node.radius, glm::length(mesh_.positions[v] - node.centre));
+    for (uint32_t k = first; k < first + count; ++k) {
+        const auto& t = mesh_.triangles[order_[k]];
+        for (uint32_t v : t) node.radius = std::max(node.radius, glm::length(mesh_.positions[v] - node.centre));
+        // The second moment: the integral of (x - centre) over a triangle is its area times
+        // (centroid - centre), exactly, so the order-2 term needs nothing finer.
+        const glm::dvec3 va = 0.5 * glm::cross(mesh_.positions[t[1]] - mesh_.positions[t[0]], mesh_.positions[t[2]] - mesh_.positions[t[0]]);
+        const glm::dvec3 off = centroid_[order_[k]] - node.centre;
+        for (int i = 0; i < 3; ++i) node.moment[i] += va[i] * off;
+    }
     if (count <= kLeafSize) {
         node.first = first, node.count = count;
     } else {
@@ -79,7 +86,12 @@ double FastWinding::operator()(const glm::dvec3& q) const
         const glm::dvec3 r = node.centre - q;
         const double dist = glm::length(r);
         if (dist > kFarRatio * node.radius) {
-            w += glm::dot(r, node.area) / (4 * std::numbers::pi * dist * dist * dist);
+            // Order 2 (Barill et al. 2018): the dipole, and the gradient of its kernel
+            // (I / |r|^3 - 3 r r^T / |r|^5) / 4 pi against the second moment.
+            const double d2 = dist * dist, d3 = d2 * dist;
+            const double trace = node.moment[0].x + node.moment[1].y + node.moment[2].z;
+            const double rmr = r.x * glm::dot(node.moment[0], r) + r.y * glm::dot(node.moment[1], r) + r.z * glm::dot(node.moment[2], r);
+            w += (glm::dot(r, node.area) + trace - 3 * rmr / d2) / (4 * std::numbers::pi * d3);
         } else if (node.count) {
             for (uint32_t k = node.first; k < node.first + node.count; ++k) {
                 const auto& t = mesh_.triangles[order_[k]];

@@ -1,8 +1,10 @@
 #pragma once
-// Fast generalized winding number (Barill et al. 2018, order 1): a tree over the triangles
-// whose nodes keep their vector area and its centre; a node that subtends a small angle from the
-// query point counts as a dipole, the rest is summed exactly. Within 0.04 of a turn (0.025
-// measured, tests/check_test.cpp) with kFarRatio = 3: the inside test asks for better than 1/2.
+// Fast generalized winding number (Barill et al. 2018, order 2): a tree over the triangles
+// whose nodes keep their vector area, its centre and its second moment; a node that subtends a
+// small angle from the query point counts as a dipole and its first correction, the rest is
+// summed exactly. Within 0.03 of a turn (0.019 measured, tests/check_test.cpp) with kFarRatio =
+// 2.5: the inside test asks for better than 1/2. (Order 1 needed 3 radii for 0.025, and summed
+// 1.45x the exact triangles on cat_01.stl at -2 %: 1384 a query against 957.)
 
 #include <cstdint>
 #include <vector>
@@ -22,11 +24,12 @@ public:
     double operator()(const glm::dvec3& q) const;
 
     //! Nodes a node must be this many of its radii away to count as a dipole.
-    static constexpr double kFarRatio = 3;
+    static constexpr double kFarRatio = 2.5;
 
 private:
     struct Node {
         glm::dvec3 centre{0}, area{0}; // area-weighted centroid; sum of area-weighted normals
+        glm::dvec3 moment[3] = {glm::dvec3(0), glm::dvec3(0), glm::dvec3(0)}; // [i][j]: sum of area normal_i (centroid - centre)_j
         double radius = 0;             // of a ball about centre holding every corner
         uint32_t first = 0, count = 0; // triangles order_[first, first + count) (leaf)
         uint32_t left = 0, right = 0;  // children (inner node: count == 0)
