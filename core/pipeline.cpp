@@ -586,8 +586,8 @@ OffsetResult offset_outward(const Mesh& mesh, const OffsetOptions& o, const Hook
         // costs a whole offset, and more: its refined regions hold 4x points). (A cube at a
         // spacing 50 times too coarse: the failing places of round 0's local repair were 16x
         // its check's, its deviation a tenth; round 1 had a fifth of those places and 3x the
-        // deviation, and two more rounds followed, 40 s and more each.) A round that passed the check but is not watertight
-        // would only be made again unchanged.
+        // deviation, and two more rounds followed, 40 s and more each.) A round that passed the
+        // check but is not watertight would only be made again unchanged.
         // A local refinement is cheap enough to go on with while it does not make things worse
         // (handle.off at 5 %: a funnel's tip needs a quarter of the spacing; its three failures
         // stay three after the first halving, which adds a fifth to the points).

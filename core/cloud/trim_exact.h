@@ -34,8 +34,8 @@ struct TrimResult {
     //! solid, an overhang), which no classification of the sheet's face sees, or a sphere point
     //! past its vertex's normal cone at the end of a slot.
     std::vector<uint8_t> closer;
-    //! Near points: the triangle closer than d - slack that on_offset() names, kNoTriangle where
-    //! walls facing each other make the point invalid; kNoTriangle for the others.
+    //! Near points: the first triangle closer than d - slack that the trim met, kNoTriangle
+    //! where walls facing each other came first; kNoTriangle for the others.
     std::vector<uint32_t> by;
     size_t valid_count = 0, near_count = 0, skipped = 0; // skipped: known valid beforehand
 };

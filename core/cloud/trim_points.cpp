@@ -63,7 +63,8 @@ public:
         }
         return false;
     }
-    //! What valid(x, by) does for a point known invalid, \p by as on_offset() named it.
+    //! What valid(x, by) does for a point known invalid, \p by a triangle closer than the limit
+    //! (kNoTriangle: facing walls).
     void invalid_by(uint32_t by)
     {
         if (by == TriangleTree::kNoTriangle) return;
@@ -198,7 +199,7 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
             // at the slot of exactly 2d the searches from such seeds found the corner where its
             // two folds meet (two of three seeds left a handle there without them).
             if (o.shallow > 0 && sh.kind == SheetKind::plane) {
-                // The trim's walk named the triangle, the same that asking again would name.
+                // The trim's walk met the triangle (or the facing walls) that makes it invalid.
                 seed_asked = true;
                 seed_by = trim.by[i];
                 search.invalid_by(seed_by);

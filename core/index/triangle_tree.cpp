@@ -402,27 +402,13 @@ bool TriangleTree::behind_within(const glm::dvec3& p, double radius) const
 int TriangleTree::trim_class(const glm::dvec3& p, double deep, double limit, double radius, double cos_limit,
                              double behind, bool* behind_found, uint32_t* witness) const
 {
-    if (witness) *witness = kNoTriangle;
-    FacingDirections dirs(cos_limit);
-    bool near = false;
-    const double d2 = deep * deep, l2 = limit * limit, r2 = radius * radius;
-    double reach2 = std::max(r2, l2);
-    const double b2 = behind * behind;
-    bool found = false;
-    // Once near, only a deeper triangle changes the answer: the search shrinks to deep.
-    const bool is_deep = visit(p, reach2, [&](uint32_t t, const ClosestPoint& cp) {
-        if (cp.distance2 < d2) return true;
-        if (cp.distance2 < l2 && !near) {
-            near = true;
-            if (witness) *witness = t;
-        }
-        if (!found && behind_found && cp.distance2 < b2) found = is_behind(mesh_, t, p, cp);
-        if (!near && cp.distance2 <= r2 && cp.distance2 > 0) near = dirs.faces(p, cp);
-        if (near) reach2 = d2;
-        return false;
-    });
+    int cls = 0;
+    uint8_t found = 0;
+    uint32_t by = kNoTriangle;
+    trim_class_group(&p, 1, deep, limit, radius, cos_limit, behind, &cls, &found, &by);
     if (behind_found) *behind_found = found;
-    return is_deep ? 0 : near ? 1 : 2;
+    if (witness) *witness = by;
+    return cls;
 }
 
 void TriangleTree::trim_class_group(const glm::dvec3* p, int n, double deep, double limit, double radius, double cos_limit,

@@ -53,13 +53,13 @@ public:
     //! The trim's three-way test in one pass: 0 if a triangle is closer than \p deep, else 1
     //! if one is closer than \p limit or two within \p radius face each other, else 2. With 2,
     //! \p is_behind (if given) says behind_within(p, behind). With 1, \p witness (if given) is
-    //! what clear_and_unopposed(p, limit, radius, cos_limit) names: the same walk up to its end.
+    //! the first triangle met closer than \p limit, or kNoTriangle where two facing walls came
+    //! first (trim_class_group() of one point).
     int trim_class(const glm::dvec3& p, double deep, double limit, double radius, double cos_limit,
                    double behind = 0, bool* is_behind = nullptr, uint32_t* witness = nullptr) const;
     //! trim_class() of each of \p n <= kGroup points in one pass down the tree, into cls[i],
-    //! is_behind[i] and witness[i] (both optional). Each point's answer is trim_class()'s but
-    //! for the order in which triangles are met: the witness is a triangle closer than the
-    //! limit, not always the one trim_class() meets first.
+    //! is_behind[i] and witness[i] (both optional). Each point's class and flag are what it gets
+    //! alone; its witness may differ, the order in which triangles are met being the group's.
     void trim_class_group(const glm::dvec3* p, int n, double deep, double limit, double radius, double cos_limit,
                           double behind, int* cls, uint8_t* is_behind = nullptr, uint32_t* witness = nullptr) const;
     //! True if a triangle strictly closer than \p radius has \p p behind its plane (on the side
