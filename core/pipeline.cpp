@@ -301,12 +301,12 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
                                             .edge_spacing = &local.edge, .vertex_spacing = &local.vertex});
     st.crease_points = oriented.crease_points, st.dropped_opposed = oriented.dropped_opposed;
     timer.end(oriented.cloud.size(), std::to_string(oriented.crease_points) + " crease normals");
+    // What the check holds the mesh to: every point known to lie on the offset (the oriented
+    // cloud, taken over once the decimation is done with it: a copy of its arrays cost the
+    // golf stand-in 0.27 s in page faults), which way it faces, and these.
+    OffsetPoints held;
     if (o.check) {
-        // What the check holds the mesh to: every point known to lie on the offset, and which
-        // way it faces.
-        res.reference = oriented.cloud.position;
-        res.reference_normal = oriented.cloud.normal;
-        for (const uint8_t c : oriented.cloud.is_crease) res.reference_corner.push_back(c == 2);
+        timer.begin("points for the check");
         // The creases not searched for are held to t all the same: the points of the offset
         // nearest to their seeds, one to a cell of r, lie next to them.
         std::vector<glm::dvec3> shallow;
@@ -322,10 +322,8 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
                 if (!solid.trivial() || behind[k]) outside[k] = !solid.inside(near_shallow.position[k]);
         });
         for (size_t k = 0; k < outside.size(); ++k)
-            if (outside[k]) {
-                res.reference.push_back(near_shallow.position[k]), res.reference_normal.push_back(near_shallow.normal[k]);
-                res.reference_corner.push_back(0);
-            }
+            if (outside[k]) held.position.push_back(near_shallow.position[k]), held.normal.push_back(near_shallow.normal[k]);
+        timer.end(held.position.size(), std::to_string(held.position.size()) + " points next to shallow creases");
     }
     res.face_spacing = std::move(local.face), res.edge_spacing = std::move(local.edge);
     res.vertex_spacing = std::move(local.vertex);
@@ -335,6 +333,15 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
     res.cloud = std::move(even.cloud);
     st.cloud_points = res.cloud.size();
     timer.end(res.cloud.size(), std::to_string(res.cloud.size()) + " points at spacing r");
+    if (o.check) {
+        res.reference_corner.reserve(oriented.cloud.size() + held.position.size());
+        for (const uint8_t c : oriented.cloud.is_crease) res.reference_corner.push_back(c == 2);
+        res.reference_corner.resize(oriented.cloud.size() + held.position.size(), 0);
+        res.reference = std::move(oriented.cloud.position);
+        res.reference_normal = std::move(oriented.cloud.normal);
+        res.reference.insert(res.reference.end(), held.position.begin(), held.position.end());
+        res.reference_normal.insert(res.reference_normal.end(), held.normal.begin(), held.normal.end());
+    }
     return res;
 }
 
