@@ -1,8 +1,13 @@
 #include "vk_context.h"
 
+#include <cerrno>
 #include <cstring>
+#include <sstream>
 #include <utility>
 #include <vector>
+
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "vk_util.h"
 
@@ -269,6 +274,69 @@ ProbeOutcome probe_vulkan()
     } catch (const RenderError& e) {
         out.error = e.what();
     }
+    return out;
+}
+
+namespace {
+
+std::string one_line(std::string s)
+{
+    for (char& c : s)
+        if (c == '\n' || c == '\r') c = ' ';
+    return s;
+}
+
+} // namespace
+
+ProbeOutcome probe_vulkan_apart()
+{
+    int fd[2];
+    if (pipe(fd) != 0) return probe_vulkan();
+    const pid_t pid = fork();
+    if (pid < 0) {
+        close(fd[0]), close(fd[1]);
+        return probe_vulkan();
+    }
+    if (pid == 0) {
+        // The child: nothing of the parent's state is run down (_exit: no destructors, no
+        // atexit handlers, no stdio buffers written twice).
+        close(fd[0]);
+        const ProbeOutcome p = probe_vulkan();
+        const std::string msg = std::to_string(int(p.ok)) + "\n" + std::to_string(int(p.device.is_gpu)) + "\n" +
+                                std::to_string(int(p.device.float64)) + "\n" + one_line(p.device.name) + "\n" +
+                                one_line(p.device.type) + "\n" + one_line(p.device.api_version) + "\n" +
+                                one_line(p.error) + "\n";
+        for (size_t at = 0; at < msg.size();) {
+            const ssize_t n = write(fd[1], msg.data() + at, msg.size() - at);
+            if (n <= 0) _exit(1);
+            at += size_t(n);
+        }
+        _exit(0);
+    }
+    close(fd[1]);
+    std::string msg;
+    char buf[512];
+    for (ssize_t n; (n = read(fd[0], buf, sizeof buf)) != 0;) {
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) break;
+        msg.append(buf, size_t(n));
+    }
+    close(fd[0]);
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    ProbeOutcome out;
+    std::istringstream in(msg);
+    std::string ok, gpu, f64;
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || !std::getline(in, ok) || !std::getline(in, gpu) ||
+        !std::getline(in, f64) || !std::getline(in, out.device.name) || !std::getline(in, out.device.type) ||
+        !std::getline(in, out.device.api_version) || !std::getline(in, out.error)) {
+        out = {};
+        out.error = WIFSIGNALED(status) ? "the Vulkan driver crashed (signal " + std::to_string(WTERMSIG(status)) + ")"
+                                        : "the Vulkan probe did not answer";
+        return out;
+    }
+    out.ok = ok == "1", out.device.is_gpu = gpu == "1", out.device.float64 = f64 == "1";
     return out;
 }
 

@@ -24,4 +24,11 @@ struct ProbeOutcome {
 //! Create an instance, pick the device the prefilter and renders would use, report it.
 ProbeOutcome probe_vulkan();
 
+//! probe_vulkan() in a child process, so that the driver it loads stays out of this one: the
+//! offset's --prefilter auto only asks whether there is a real GPU, and in-process lavapipe's
+//! LLVM stayed mapped, 54 MB of every run's peak (itemb.off at 2 %: 160 MB against 110 MB).
+//! A driver that crashes there is a failed probe, not a failed run. Falls back to probe_vulkan()
+//! where no child can be made.
+ProbeOutcome probe_vulkan_apart();
+
 } // namespace meshoffset::render

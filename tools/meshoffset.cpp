@@ -170,7 +170,7 @@ Hooks terminal_hooks(const Args& a, TerminalProgress& progress)
     if (a.prefilter != "auto" && a.prefilter != "vulkan" && a.prefilter != "cpu")
         throw InputError(ExitCode::usage, "--prefilter must be auto, vulkan or cpu");
     if (a.prefilter == "auto") {
-        const auto probe = render::probe_vulkan();
+        const auto probe = render::probe_vulkan_apart();
         if (!probe.ok || !probe.device.is_gpu || !probe.device.float64) {
             const std::string why = !probe.ok             ? "no Vulkan device: " + probe.error
                                     : !probe.device.is_gpu ? "no GPU; " + probe.device.name + " is slower than exact trimming"
