@@ -159,6 +159,15 @@ struct Segment {
     glm::dvec3 at(double s, double d) const { return arc ? origin + d * normal_at(s) : origin + s * a; }
 };
 
+//! Where a segment crossed the boundary: the point, its sheet's normal there, and the triangle
+//! that ends the sheet (kNoTriangle where unknown). Kept instead of the segment: on the golf
+//! stand-in at 5 % the 384 k segments with their chunks' copies were 205 MB of the peak.
+struct Crossing {
+    glm::dvec3 point, normal;
+    SheetRef sheet;
+    uint32_t by = TriangleTree::kNoTriangle;
+};
+
 } // namespace
 
 TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, const TriangleTree& grid,
@@ -176,7 +185,7 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
     // Crossing segments chunk by chunk, put in seed order afterwards: the same at any thread count.
     struct Chunk {
         size_t begin = 0, searched = 0;
-        std::vector<Segment> found;
+        std::vector<Crossing> found;
         std::vector<uint32_t> shallow;
     };
     std::vector<Chunk> chunks;
@@ -216,7 +225,7 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
                 seed_asked = true;
                 g.by = seed_by;
                 search.narrow([&](double s) { return g.at(s, d); }, g.hi, g.lo, g.by, g.length, o.precision);
-                out.found.push_back(g);
+                out.found.push_back({g.at(g.hi, d), g.normal_at(g.hi), g.sheet, g.by});
             };
             auto line = [&](const glm::dvec3& from, const glm::dvec3& step, const SheetRef& on) {
                 Segment g{.origin = from, .a = step, .b = n, .length = glm::length(step), .sheet = on};
@@ -298,11 +307,15 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
     });
     std::sort(chunks.begin(), chunks.end(), [](const Chunk& x, const Chunk& y) { return x.begin < y.begin; });
     TrimPointResult res;
-    std::vector<Segment> found;
+    std::vector<Crossing> found;
+    size_t total = 0;
+    for (const Chunk& ch : chunks) total += ch.found.size();
+    found.reserve(total);
     for (Chunk& ch : chunks) {
         res.searched += ch.searched;
         res.shallow.insert(res.shallow.end(), ch.shallow.begin(), ch.shallow.end());
         found.insert(found.end(), ch.found.begin(), ch.found.end());
+        std::vector<Crossing>().swap(ch.found);
     }
     res.bisections = found.size();
 
@@ -315,8 +328,8 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
     std::vector<uint32_t> keep;
     if (o.thin > 0 && !found.empty()) {
         OrientedCloud at;
-        for (const Segment& g : found) {
-            const glm::dvec3 p = g.at(g.hi, d), n = g.normal_at(g.hi);
+        for (const Crossing& g : found) {
+            const glm::dvec3 p = g.point, n = g.normal;
             glm::dvec3 m = n;
             if (g.by != TriangleTree::kNoTriangle) {
                 const glm::dvec3 q = grid.closest_on(p, g.by).point;
@@ -330,7 +343,7 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
         for (size_t k = 0; k < keep.size(); ++k) keep[k] = uint32_t(k);
     }
     for (const uint32_t k : keep) {
-        res.points.position.push_back(found[k].at(found[k].hi, d));
+        res.points.position.push_back(found[k].point);
         res.points.sheet.push_back(found[k].sheet);
     }
     return res;
