@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <fstream>
 #include <tuple>
 #include <sstream>
@@ -49,6 +50,8 @@ constexpr double kShallowCreaseOfTolerance = 0.5;
 // by less than 0.5 dense / d = r / (4 d) = 0.23 t / r (r = 0.68 sqrt(2 d t)), below the turn of
 // a shallow crease (kShallowCreaseOfTolerance), which is meshed straight across in any case.
 constexpr double kRepeatOfSpacing = 0.5;
+// Sheet points made and trimmed at a time, where no prefilter needs the whole cloud.
+constexpr size_t kSheetBlockPoints = size_t(1) << 19;
 // Hole patching closes a long loop when its patch stays within this fraction of t of it.
 constexpr double kThinHoleOfTolerance = 0.5;
 // The last ball-pivoting pass uses this multiple of the first radius.
@@ -90,9 +93,10 @@ public:
         if (progress_) progress_->stage(name);
         t0_ = std::chrono::steady_clock::now();
     }
-    void end(size_t points, const std::string& summary)
+    //! \param elsewhere seconds of this stage's work done outside begin() .. end()
+    void end(size_t points, const std::string& summary, double elsewhere = 0)
     {
-        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count() + elsewhere;
         stats_.stages.push_back({name_, s, points, peak_rss_kb()});
         stats_.seconds += s;
         if (progress_) progress_->done(summary);
@@ -205,20 +209,23 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
     timer.end(samples.size(), std::to_string(samples.size()) + " surface samples");
 
     timer.begin("offset sheets");
-    SheetResult sheets =
-        make_offset_sheets(mesh, topo, samples,
-                           {.distance = s.distance, .spacing = s.dense, .edge_spacing = &dense_edge, .vertex_spacing = &dense_vertex,
-                            .repeat = kRepeatOfSpacing});
-    OffsetCloud& cloud = sheets.cloud;
-    st.dense_points = cloud.size(), st.repeat_points = sheets.repeats;
-    timer.end(cloud.size(), std::to_string(cloud.size()) + " sheet points, " + std::to_string(sheets.repeats) + " repeats");
-    if (sheets_only) {
-        res.sheets.cloud = std::move(sheets.cloud);
-        return res;
-    }
-
-    ValidMask surely;
-    if (hooks.prefilter) {
+    const SheetOptions sheet_options{.distance = s.distance, .spacing = s.dense, .edge_spacing = &dense_edge,
+                                     .vertex_spacing = &dense_vertex, .repeat = kRepeatOfSpacing};
+    const TrimOptions trim_options{.distance = s.distance, .slack = s.trim_slack, .search = s.final, .gather = gather};
+    OffsetCloud cloud;
+    TrimResult trim;
+    double trim_seconds = 0;
+    std::unique_ptr<TriangleTree> tree;
+    if (sheets_only || hooks.prefilter) {
+        SheetResult sheets = make_offset_sheets(mesh, topo, samples, sheet_options);
+        st.dense_points = sheets.cloud.size(), st.repeat_points = sheets.repeats;
+        timer.end(st.dense_points, std::to_string(st.dense_points) + " sheet points, " + std::to_string(st.repeat_points) + " repeats");
+        if (sheets_only) {
+            res.sheets.cloud = std::move(sheets.cloud);
+            return res;
+        }
+        cloud = std::move(sheets.cloud);
+        ValidMask surely;
         timer.begin("surfel prefilter");
         PrefilterOutcome pf = hooks.prefilter(
             cloud, {.distance = s.distance, .spacing = s.dense, .slack = s.trim_slack, .mesh = &mesh, .topology = &topo});
@@ -230,15 +237,86 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
         }
         for (uint8_t b : surely) st.prefilter_valid += b;
         timer.end(st.prefilter_valid, std::to_string(st.prefilter_valid) + " points surely valid");
+        drop_points(cloud, sheets.repeat, surely);
+        timer.begin("exact trim");
+        tree = std::make_unique<TriangleTree>(mesh);
+        trim = trim_exact(*tree, cloud, surely, trim_options);
     } else {
+        // Sheets made and trimmed block by block, and only the points that are not deep kept
+        // (cat_01.stl at 2 %: 10.6 M sheet points, 6.4 M of them deep, 80 bytes each). The
+        // trim's groups of 16 run on as in one pass (a block's last few wait for the next), so
+        // every answer is what the whole cloud gets.
         st.prefilter = "none";
+        const SheetGeometry geometry = sheet_geometry(mesh, topo);
+        auto clock = [] { return std::chrono::steady_clock::now(); };
+        auto since = [](std::chrono::steady_clock::time_point t0) {
+            return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        };
+        auto t0 = clock();
+        tree = std::make_unique<TriangleTree>(mesh);
+        trim_seconds += since(t0);
+        const ValidMask none;
+        const std::vector<uint32_t> counts = sheet_counts(mesh, topo, samples, sheet_options, geometry);
+        size_t total = 0;
+        for (const uint32_t c : counts) total += c;
+        OffsetCloud carry; // the last few of a block, whose group of 16 the next block completes
+        auto move_tail = [](OffsetCloud& from, size_t at, OffsetCloud& to) {
+            to.position.assign(from.position.begin() + at, from.position.end()), from.position.resize(at);
+            to.base.assign(from.base.begin() + at, from.base.end()), from.base.resize(at);
+            to.normal.assign(from.normal.begin() + at, from.normal.end()), from.normal.resize(at);
+            to.sheet.assign(from.sheet.begin() + at, from.sheet.end()), from.sheet.resize(at);
+        };
+        auto prepend = [](const OffsetCloud& head, OffsetCloud& to) {
+            to.position.insert(to.position.begin(), head.position.begin(), head.position.end());
+            to.base.insert(to.base.begin(), head.base.begin(), head.base.end());
+            to.normal.insert(to.normal.begin(), head.normal.begin(), head.normal.end());
+            to.sheet.insert(to.sheet.begin(), head.sheet.begin(), head.sheet.end());
+        };
+        size_t made = 0;
+        for (size_t first = 0; first < samples.size();) {
+            // Blocks of about kSheetBlockPoints points (a vertex's cap makes hundreds, a face
+            // sample one).
+            size_t last = first, points = 0;
+            while (last < samples.size() && (points == 0 || points + counts[last] <= kSheetBlockPoints)) points += counts[last++];
+            SheetOptions block = sheet_options;
+            block.first = first, block.last = last, block.counts = &counts;
+            SheetResult sheets = make_offset_sheets(mesh, topo, samples, block, &geometry);
+            first = last, made += points;
+            st.repeat_points += sheets.repeats;
+            ValidMask no_mask;
+            drop_points(sheets.cloud, sheets.repeat, no_mask);
+            t0 = clock();
+            OffsetCloud& now = sheets.cloud;
+            prepend(carry, now);
+            const size_t n = first >= samples.size() ? now.size() : now.size() / TriangleTree::kGroup * TriangleTree::kGroup;
+            move_tail(now, n, carry);
+            const TrimResult part = trim_exact(*tree, now, none, trim_options);
+            size_t kept = 0;
+            for (const TrimState x : part.state) kept += x != TrimState::deep;
+            if (cloud.position.capacity() < cloud.size() + kept) {
+                // Room for what the rest will likely keep, at the rate so far: one move of the
+                // arrays instead of one at every doubling.
+                const double rate = double(cloud.size() + kept) / double(std::max<size_t>(made, 1));
+                const size_t want = std::max(cloud.size() + kept, size_t(1.1 * rate * double(total)));
+                cloud.position.reserve(want), cloud.base.reserve(want), cloud.normal.reserve(want), cloud.sheet.reserve(want);
+                trim.valid.reserve(want), trim.state.reserve(want), trim.closer.reserve(want), trim.by.reserve(want);
+            }
+            for (size_t i = 0; i < now.size(); ++i) {
+                if (part.state[i] == TrimState::deep) continue;
+                cloud.position.push_back(now.position[i]), cloud.base.push_back(now.base[i]);
+                cloud.normal.push_back(now.normal[i]), cloud.sheet.push_back(now.sheet[i]);
+                trim.valid.push_back(part.valid[i]), trim.state.push_back(part.state[i]);
+                trim.closer.push_back(part.closer[i]), trim.by.push_back(part.by[i]);
+            }
+            trim.valid_count += part.valid_count, trim.near_count += part.near_count;
+            trim_seconds += since(t0);
+        }
+        st.dense_points = made;
+        timer.end(st.dense_points, std::to_string(st.dense_points) + " sheet points, " + std::to_string(st.repeat_points) +
+                                       " repeats", -trim_seconds);
+        timer.begin("exact trim");
     }
-    drop_points(cloud, sheets.repeat, surely);
-
-    timer.begin("exact trim");
-    const TriangleTree grid(mesh);
-    TrimResult trim = trim_exact(grid, cloud, surely,
-                                 {.distance = s.distance, .slack = s.trim_slack, .search = s.final, .gather = gather});
+    const TriangleTree& grid = *tree;
     // Valid by distance is not enough where shells overlap or nest: outside the solid too.
     const Solid solid(mesh, topo, {.complement = complement});
     st.solid_faces_off = solid.faces_off, st.solid_faces_crossed = solid.faces_crossed;
@@ -252,8 +330,10 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
     }
     st.valid_points = trim.valid_count, st.near_points = trim.near_count;
     for (uint8_t c : trim.closer) st.closer_points += c;
-    timer.end(trim.valid_count, std::to_string(trim.valid_count) + " valid points" +
-                                    (st.inside_points ? ", " + std::to_string(st.inside_points) + " inside the solid" : ""));
+    timer.end(trim.valid_count,
+              std::to_string(trim.valid_count) + " valid points" +
+                  (st.inside_points ? ", " + std::to_string(st.inside_points) + " inside the solid" : ""),
+              trim_seconds);
 
     timer.begin("trim-boundary points");
     const TrimPointResult creases =

@@ -107,6 +107,31 @@ TEST(Pipeline, SameCreasePointsHoweverTheWorkIsSplit)
     EXPECT_TRUE(one.cloud.position == two.cloud.position);
 }
 
+TEST(Pipeline, SheetsTrimmedBlockByBlockGiveWhatTheWholeCloudGives)
+{
+    // Without a prefilter the sheets are made and trimmed in blocks of 2^19 points and only the
+    // points that are not deep are kept; a prefilter (here one that fails) needs the whole
+    // cloud at once. The trim's groups of 16 must run across the blocks' ends as in one pass.
+    const Mesh in = shapes::torus(0.5, 0.2, 96, 48);
+    const OffsetOptions o{.distance = 0.05, .tolerance = 1e-3, .seed = 1};
+    Hooks whole;
+    whole.prefilter = [](const OffsetCloud&, const PrefilterRequest&) {
+        PrefilterOutcome none;
+        none.error = "no prefilter here";
+        return none;
+    };
+    const CloudResult blocks = make_offset_cloud(in, o), one = make_offset_cloud(in, o, whole);
+    EXPECT_GT(blocks.stats.dense_points, size_t(1) << 19); // two blocks at least
+    EXPECT_EQ(blocks.stats.dense_points, one.stats.dense_points);
+    EXPECT_EQ(blocks.stats.repeat_points, one.stats.repeat_points);
+    EXPECT_EQ(blocks.stats.valid_points, one.stats.valid_points);
+    EXPECT_EQ(blocks.stats.near_points, one.stats.near_points);
+    EXPECT_EQ(blocks.stats.crease_bisections, one.stats.crease_bisections);
+    EXPECT_TRUE(blocks.cloud.position == one.cloud.position);
+    EXPECT_TRUE(blocks.cloud.normal == one.cloud.normal);
+    EXPECT_TRUE(blocks.reference == one.reference);
+}
+
 TEST(Pipeline, SameOutputForOneAndTwoThreads)
 {
     const Mesh in = shapes::staircase();

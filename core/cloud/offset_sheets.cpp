@@ -146,26 +146,40 @@ glm::dvec3 fold_outward(const Mesh& mesh, const MeshTopology& topo, const std::v
     return glm::dot(w, c - a) > 0 ? -w : w;
 }
 
-SheetResult make_offset_sheets(const Mesh& mesh, const MeshTopology& topo, const Samples& samples,
-                               const SheetOptions& o)
+SheetGeometry sheet_geometry(const Mesh& mesh, const MeshTopology& topo)
+{
+    SheetGeometry g;
+    g.normals = face_normals(mesh);
+    // Where the surface is not a disk (boundary and non-manifold edges, vertices with several
+    // fans) the offset's pieces are not known from the faces around: full cylinders and spheres
+    // there (edge_arcs, vertex_caps), and the trim (with the winding-number solid) keeps what
+    // is on the offset.
+    g.arcs = edge_arcs(mesh, topo, g.normals);
+    g.caps = vertex_caps(mesh, topo, g.normals, g.arcs);
+    return g;
+}
+
+namespace {
+
+//! make_offset_sheets(), or with \p counts_only the counts of sheet_counts() in \p counts.
+SheetResult sheets_of(const Mesh& mesh, const MeshTopology& topo, const Samples& samples, const SheetOptions& o,
+                      const SheetGeometry* given, std::vector<uint32_t>* counts_only)
 {
     const double d = o.distance;
     const double step = o.spacing / d;  // patch angle between samples, radians
     auto edge_step = [&](uint32_t e) { return o.edge_spacing ? std::min(step, (*o.edge_spacing)[e] / d) : step; };
     auto vertex_step = [&](uint32_t v) { return o.vertex_spacing ? std::min(step, (*o.vertex_spacing)[v] / d) : step; };
-    const auto normals = face_normals(mesh);
-    // Where the surface is not a disk (boundary and non-manifold edges, vertices with several
-    // fans) the offset's pieces are not known from the faces around: full cylinders and spheres
-    // there (edge_arcs, vertex_caps), and the trim (with the winding-number solid) keeps what
-    // is on the offset.
-    const std::vector<Arc> arcs = edge_arcs(mesh, topo, normals);
+    const SheetGeometry own = given ? SheetGeometry{} : sheet_geometry(mesh, topo);
+    const SheetGeometry& geometry = given ? *given : own;
+    const std::vector<glm::dvec3>& normals = geometry.normals;
+    const std::vector<Arc>& arcs = geometry.arcs;
     SheetResult res;
     std::vector<uint8_t> convex(topo.edges.size(), 0);
     for (size_t e = 0; e < topo.edges.size(); ++e) {
         convex[e] = arcs[e].alpha > 0;
         res.convex_edges += convex[e];
     }
-    const std::vector<Cap> caps = vertex_caps(mesh, topo, normals, arcs);
+    const std::vector<Cap>& caps = geometry.caps;
     for (const Cap& cap : caps) res.convex_vertices += cap.angle > 0;
 
     // Each sample emits its points through `out(base, normal, sheet, repeat)`: once to count, once
@@ -241,23 +255,34 @@ SheetResult make_offset_sheets(const Mesh& mesh, const MeshTopology& topo, const
         }
         }
     };
-    std::vector<size_t> offset(samples.size() + 1, 0);
-    parallel_for(samples.size(), [&](size_t b, size_t e) {
-        for (size_t i = b; i < e; ++i) {
-            size_t n = 0;
-            emit_sample(i, [&](const glm::dvec3&, const glm::dvec3&, SheetRef, bool) { ++n; });
-            offset[i + 1] = n;
-        }
-    });
-    for (size_t i = 0; i < samples.size(); ++i) offset[i + 1] += offset[i];
+    const size_t first = std::min(o.first, samples.size());
+    const size_t count = std::max(first, std::min(o.last, samples.size())) - first;
+    std::vector<size_t> offset(count + 1, 0);
+    if (o.counts && !counts_only) {
+        for (size_t i = 0; i < count; ++i) offset[i + 1] = (*o.counts)[first + i];
+    } else {
+        parallel_for(count, [&](size_t b, size_t e) {
+            for (size_t i = b; i < e; ++i) {
+                size_t n = 0;
+                emit_sample(first + i, [&](const glm::dvec3&, const glm::dvec3&, SheetRef, bool) { ++n; });
+                offset[i + 1] = n;
+            }
+        });
+    }
+    if (counts_only) {
+        counts_only->resize(count);
+        for (size_t i = 0; i < count; ++i) (*counts_only)[i] = uint32_t(offset[i + 1]);
+        return res;
+    }
+    for (size_t i = 0; i < count; ++i) offset[i + 1] += offset[i];
     OffsetCloud& cloud = res.cloud;
     const size_t total = offset.back();
     cloud.position.resize(total), cloud.base.resize(total), cloud.normal.resize(total), cloud.sheet.resize(total);
     res.repeat.resize(total);
-    parallel_for(samples.size(), [&](size_t b, size_t e) {
+    parallel_for(count, [&](size_t b, size_t e) {
         for (size_t i = b; i < e; ++i) {
             size_t at = offset[i];
-            emit_sample(i, [&](const glm::dvec3& base, const glm::dvec3& n, SheetRef sh, bool repeat) {
+            emit_sample(first + i, [&](const glm::dvec3& base, const glm::dvec3& n, SheetRef sh, bool repeat) {
                 cloud.base[at] = base, cloud.normal[at] = n, cloud.position[at] = base + d * n, cloud.sheet[at] = sh;
                 res.repeat[at] = repeat;
                 ++at;
@@ -271,6 +296,22 @@ SheetResult make_offset_sheets(const Mesh& mesh, const MeshTopology& topo, const
         res.sphere_points += sh.kind == SheetKind::sphere;
     }
     return res;
+}
+
+} // namespace
+
+SheetResult make_offset_sheets(const Mesh& mesh, const MeshTopology& topo, const Samples& samples,
+                               const SheetOptions& o, const SheetGeometry* geometry)
+{
+    return sheets_of(mesh, topo, samples, o, geometry, nullptr);
+}
+
+std::vector<uint32_t> sheet_counts(const Mesh& mesh, const MeshTopology& topo, const Samples& samples,
+                                   const SheetOptions& o, const SheetGeometry& geometry)
+{
+    std::vector<uint32_t> counts;
+    sheets_of(mesh, topo, samples, o, &geometry, &counts);
+    return counts;
 }
 
 void drop_points(OffsetCloud& cloud, const std::vector<uint8_t>& drop, ValidMask& mask)

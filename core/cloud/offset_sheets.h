@@ -4,6 +4,7 @@
 // at vertices with a convex edge over the cap of their face normals; exact trimming removes what
 // lies closer than d.
 
+#include <cstdint>
 #include <vector>
 
 #include "cloud/sample_surface.h"
@@ -21,6 +22,11 @@ struct SheetOptions {
     // A point of an edge or vertex sample within this fraction of the sample's own spacing of
     // one the same sample emitted before it is marked a repeat (SheetResult::repeat); 0 marks none.
     double repeat = 0;
+    //! Only the samples first .. last - 1 (the pipeline makes and trims the sheets block by
+    //! block, so that the points the trim finds deep are never all held at once).
+    size_t first = 0, last = SIZE_MAX;
+    //! Where given, each sample's count of points (sheet_counts()), not counted again.
+    const std::vector<uint32_t>* counts = nullptr;
 };
 
 struct SheetResult {
@@ -35,8 +41,7 @@ struct SheetResult {
     size_t convex_edges = 0, convex_vertices = 0;
 };
 
-SheetResult make_offset_sheets(const Mesh& mesh, const MeshTopology& topo, const Samples& samples,
-                               const SheetOptions& options);
+
 
 //! The cloud less the points marked in \p drop (and the matching entries of \p mask, when it has
 //! one per point), order kept.
@@ -70,6 +75,22 @@ struct Cap {
 };
 std::vector<Cap> vertex_caps(const Mesh& mesh, const MeshTopology& topo, const std::vector<glm::dvec3>& normals,
                              const std::vector<Arc>& arcs);
+
+//! What every block of samples shares: the face normals, edge arcs and vertex caps.
+struct SheetGeometry {
+    std::vector<glm::dvec3> normals;
+    std::vector<Arc> arcs;
+    std::vector<Cap> caps;
+};
+SheetGeometry sheet_geometry(const Mesh& mesh, const MeshTopology& topo);
+
+//! How many points each sample puts on its sheets (before repeats are left out).
+std::vector<uint32_t> sheet_counts(const Mesh& mesh, const MeshTopology& topo, const Samples& samples,
+                                   const SheetOptions& options, const SheetGeometry& geometry);
+
+//! \param geometry sheet_geometry(mesh, topo), or null to compute it here
+SheetResult make_offset_sheets(const Mesh& mesh, const MeshTopology& topo, const Samples& samples,
+                               const SheetOptions& options, const SheetGeometry* geometry = nullptr);
 
 //! True where the dihedral angle at the edge is convex seen from outside (the two face normals
 //! diverge). Flat edges (to kFlatSine) are not convex.
