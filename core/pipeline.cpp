@@ -157,6 +157,81 @@ std::vector<glm::dvec3> one_per_cell(const std::vector<glm::dvec3>& points, doub
     return kept;
 }
 
+//! What sheets_trimmed_in_blocks() kept.
+struct TrimmedSheets {
+    OffsetCloud cloud; // the sheet points the trim did not find deep, in sample order
+    TrimResult trim;   // of those points
+    size_t made = 0, repeats = 0;
+    double trim_seconds = 0; // of the work, the trim's share
+};
+
+//! Appends points b .. e - 1 of \p from to \p to.
+void append_points(OffsetCloud& to, const OffsetCloud& from, size_t b, size_t e)
+{
+    to.position.insert(to.position.end(), from.position.begin() + b, from.position.begin() + e);
+    to.base.insert(to.base.end(), from.base.begin() + b, from.base.begin() + e);
+    to.normal.insert(to.normal.end(), from.normal.begin() + b, from.normal.begin() + e);
+    to.sheet.insert(to.sheet.end(), from.sheet.begin() + b, from.sheet.begin() + e);
+}
+
+//! The offset sheets of every sample, made and trimmed in blocks of about kSheetBlockPoints
+//! points, keeping only the points the trim does not find deep (cat_01.stl at 2 %: 6.4 M of its
+//! 10.6 M sheet points, 80 bytes each). The trim's groups of 16 run across the blocks' ends (a
+//! block's last few wait for the next), so every answer is what the whole cloud gets.
+TrimmedSheets sheets_trimmed_in_blocks(const Mesh& mesh, const MeshTopology& topo, const Samples& samples,
+                                       const SheetOptions& sheet_options, const TriangleTree& tree,
+                                       const TrimOptions& trim_options)
+{
+    TrimmedSheets out;
+    OffsetCloud& cloud = out.cloud;
+    TrimResult& trim = out.trim;
+    const SheetGeometry geometry = sheet_geometry(mesh, topo);
+    const std::vector<uint32_t> counts = sheet_counts(mesh, topo, samples, sheet_options, geometry);
+    size_t total = 0;
+    for (const uint32_t c : counts) total += c;
+    const ValidMask none;
+    OffsetCloud carry; // the last few of a block, whose group of 16 the next block completes
+    for (size_t first = 0; first < samples.size();) {
+        // Blocks by count: a vertex's cap makes hundreds of points, a face sample one.
+        size_t last = first, points = 0;
+        while (last < samples.size() && (points == 0 || points + counts[last] <= kSheetBlockPoints)) points += counts[last++];
+        SheetOptions block = sheet_options;
+        block.first = first, block.last = last, block.counts = &counts;
+        SheetResult sheets = make_offset_sheets(mesh, topo, samples, block, &geometry);
+        first = last, out.made += points, out.repeats += sheets.repeats;
+        ValidMask no_mask;
+        drop_points(sheets.cloud, sheets.repeat, no_mask);
+        const auto t0 = std::chrono::steady_clock::now();
+        OffsetCloud now = std::move(carry);
+        append_points(now, sheets.cloud, 0, sheets.cloud.size());
+        const size_t n = first >= samples.size() ? now.size() : now.size() / TriangleTree::kGroup * TriangleTree::kGroup;
+        carry = {};
+        append_points(carry, now, n, now.size());
+        now.position.resize(n), now.base.resize(n), now.normal.resize(n), now.sheet.resize(n);
+        const TrimResult part = trim_exact(tree, now, none, trim_options);
+        size_t kept = 0;
+        for (const TrimState x : part.state) kept += x != TrimState::deep;
+        if (cloud.position.capacity() < cloud.size() + kept) {
+            // Room for what the rest will likely keep, at the rate so far: one move of the
+            // arrays instead of one at every doubling.
+            const double rate = double(cloud.size() + kept) / double(std::max<size_t>(out.made, 1));
+            const size_t want = std::max(cloud.size() + kept, size_t(1.1 * rate * double(total)));
+            cloud.position.reserve(want), cloud.base.reserve(want), cloud.normal.reserve(want), cloud.sheet.reserve(want);
+            trim.valid.reserve(want), trim.state.reserve(want), trim.closer.reserve(want), trim.by.reserve(want);
+        }
+        for (size_t i = 0; i < now.size(); ++i) {
+            if (part.state[i] == TrimState::deep) continue;
+            cloud.position.push_back(now.position[i]), cloud.base.push_back(now.base[i]);
+            cloud.normal.push_back(now.normal[i]), cloud.sheet.push_back(now.sheet[i]);
+            trim.valid.push_back(part.valid[i]), trim.state.push_back(part.state[i]);
+            trim.closer.push_back(part.closer[i]), trim.by.push_back(part.by[i]);
+        }
+        trim.valid_count += part.valid_count, trim.near_count += part.near_count;
+        out.trim_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+    return out;
+}
+
 } // namespace
 
 CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Hooks& hooks)
@@ -242,76 +317,13 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
         tree = std::make_unique<TriangleTree>(mesh);
         trim = trim_exact(*tree, cloud, surely, trim_options);
     } else {
-        // Sheets made and trimmed block by block, and only the points that are not deep kept
-        // (cat_01.stl at 2 %: 10.6 M sheet points, 6.4 M of them deep, 80 bytes each). The
-        // trim's groups of 16 run on as in one pass (a block's last few wait for the next), so
-        // every answer is what the whole cloud gets.
         st.prefilter = "none";
-        const SheetGeometry geometry = sheet_geometry(mesh, topo);
-        auto clock = [] { return std::chrono::steady_clock::now(); };
-        auto since = [](std::chrono::steady_clock::time_point t0) {
-            return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        };
-        auto t0 = clock();
+        const auto t0 = std::chrono::steady_clock::now();
         tree = std::make_unique<TriangleTree>(mesh);
-        trim_seconds += since(t0);
-        const ValidMask none;
-        const std::vector<uint32_t> counts = sheet_counts(mesh, topo, samples, sheet_options, geometry);
-        size_t total = 0;
-        for (const uint32_t c : counts) total += c;
-        OffsetCloud carry; // the last few of a block, whose group of 16 the next block completes
-        auto move_tail = [](OffsetCloud& from, size_t at, OffsetCloud& to) {
-            to.position.assign(from.position.begin() + at, from.position.end()), from.position.resize(at);
-            to.base.assign(from.base.begin() + at, from.base.end()), from.base.resize(at);
-            to.normal.assign(from.normal.begin() + at, from.normal.end()), from.normal.resize(at);
-            to.sheet.assign(from.sheet.begin() + at, from.sheet.end()), from.sheet.resize(at);
-        };
-        auto prepend = [](const OffsetCloud& head, OffsetCloud& to) {
-            to.position.insert(to.position.begin(), head.position.begin(), head.position.end());
-            to.base.insert(to.base.begin(), head.base.begin(), head.base.end());
-            to.normal.insert(to.normal.begin(), head.normal.begin(), head.normal.end());
-            to.sheet.insert(to.sheet.begin(), head.sheet.begin(), head.sheet.end());
-        };
-        size_t made = 0;
-        for (size_t first = 0; first < samples.size();) {
-            // Blocks of about kSheetBlockPoints points (a vertex's cap makes hundreds, a face
-            // sample one).
-            size_t last = first, points = 0;
-            while (last < samples.size() && (points == 0 || points + counts[last] <= kSheetBlockPoints)) points += counts[last++];
-            SheetOptions block = sheet_options;
-            block.first = first, block.last = last, block.counts = &counts;
-            SheetResult sheets = make_offset_sheets(mesh, topo, samples, block, &geometry);
-            first = last, made += points;
-            st.repeat_points += sheets.repeats;
-            ValidMask no_mask;
-            drop_points(sheets.cloud, sheets.repeat, no_mask);
-            t0 = clock();
-            OffsetCloud& now = sheets.cloud;
-            prepend(carry, now);
-            const size_t n = first >= samples.size() ? now.size() : now.size() / TriangleTree::kGroup * TriangleTree::kGroup;
-            move_tail(now, n, carry);
-            const TrimResult part = trim_exact(*tree, now, none, trim_options);
-            size_t kept = 0;
-            for (const TrimState x : part.state) kept += x != TrimState::deep;
-            if (cloud.position.capacity() < cloud.size() + kept) {
-                // Room for what the rest will likely keep, at the rate so far: one move of the
-                // arrays instead of one at every doubling.
-                const double rate = double(cloud.size() + kept) / double(std::max<size_t>(made, 1));
-                const size_t want = std::max(cloud.size() + kept, size_t(1.1 * rate * double(total)));
-                cloud.position.reserve(want), cloud.base.reserve(want), cloud.normal.reserve(want), cloud.sheet.reserve(want);
-                trim.valid.reserve(want), trim.state.reserve(want), trim.closer.reserve(want), trim.by.reserve(want);
-            }
-            for (size_t i = 0; i < now.size(); ++i) {
-                if (part.state[i] == TrimState::deep) continue;
-                cloud.position.push_back(now.position[i]), cloud.base.push_back(now.base[i]);
-                cloud.normal.push_back(now.normal[i]), cloud.sheet.push_back(now.sheet[i]);
-                trim.valid.push_back(part.valid[i]), trim.state.push_back(part.state[i]);
-                trim.closer.push_back(part.closer[i]), trim.by.push_back(part.by[i]);
-            }
-            trim.valid_count += part.valid_count, trim.near_count += part.near_count;
-            trim_seconds += since(t0);
-        }
-        st.dense_points = made;
+        trim_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        TrimmedSheets sheets = sheets_trimmed_in_blocks(mesh, topo, samples, sheet_options, *tree, trim_options);
+        cloud = std::move(sheets.cloud), trim = std::move(sheets.trim);
+        st.dense_points = sheets.made, st.repeat_points = sheets.repeats, trim_seconds += sheets.trim_seconds;
         timer.end(st.dense_points, std::to_string(st.dense_points) + " sheet points, " + std::to_string(st.repeat_points) +
                                        " repeats", -trim_seconds);
         timer.begin("exact trim");
