@@ -191,6 +191,28 @@ TrimmedSheets sheets_trimmed_in_blocks(const Mesh& mesh, const MeshTopology& top
     for (const uint32_t c : counts) total += c;
     const ValidMask none;
     OffsetCloud carry; // the last few of a block, whose group of 16 the next block completes
+    // Keeps the points of \p from that \p part (its trim from point \p at on) did not find deep.
+    auto keep_trimmed = [&](const OffsetCloud& from, const TrimResult& part, size_t at) {
+        size_t kept = 0;
+        for (const TrimState x : part.state) kept += x != TrimState::deep;
+        if (cloud.position.capacity() < cloud.size() + kept) {
+            // Room for what the rest will likely keep, at the rate so far: one move of the
+            // arrays instead of one at every doubling.
+            const double rate = double(cloud.size() + kept) / double(std::max<size_t>(out.made, 1));
+            const size_t want = std::max(cloud.size() + kept, size_t(1.1 * rate * double(total)));
+            cloud.position.reserve(want), cloud.base.reserve(want), cloud.normal.reserve(want), cloud.sheet.reserve(want);
+            trim.valid.reserve(want), trim.state.reserve(want), trim.closer.reserve(want), trim.by.reserve(want);
+        }
+        for (size_t i = 0; i < part.state.size(); ++i) {
+            if (part.state[i] == TrimState::deep) continue;
+            const size_t k = at + i;
+            cloud.position.push_back(from.position[k]), cloud.base.push_back(from.base[k]);
+            cloud.normal.push_back(from.normal[k]), cloud.sheet.push_back(from.sheet[k]);
+            trim.valid.push_back(part.valid[i]), trim.state.push_back(part.state[i]);
+            trim.closer.push_back(part.closer[i]), trim.by.push_back(part.by[i]);
+        }
+        trim.valid_count += part.valid_count, trim.near_count += part.near_count;
+    };
     for (size_t first = 0; first < samples.size();) {
         // Blocks by count: a vertex's cap makes hundreds of points, a face sample one.
         size_t last = first, points = 0;
@@ -202,31 +224,20 @@ TrimmedSheets sheets_trimmed_in_blocks(const Mesh& mesh, const MeshTopology& top
         ValidMask no_mask;
         drop_points(sheets.cloud, sheets.repeat, no_mask);
         const auto t0 = std::chrono::steady_clock::now();
-        OffsetCloud now = std::move(carry);
-        append_points(now, sheets.cloud, 0, sheets.cloud.size());
-        const size_t n = first >= samples.size() ? now.size() : now.size() / TriangleTree::kGroup * TriangleTree::kGroup;
-        carry = {};
-        append_points(carry, now, n, now.size());
-        now.position.resize(n), now.base.resize(n), now.normal.resize(n), now.sheet.resize(n);
-        const TrimResult part = trim_exact(tree, now, none, trim_options);
-        size_t kept = 0;
-        for (const TrimState x : part.state) kept += x != TrimState::deep;
-        if (cloud.position.capacity() < cloud.size() + kept) {
-            // Room for what the rest will likely keep, at the rate so far: one move of the
-            // arrays instead of one at every doubling.
-            const double rate = double(cloud.size() + kept) / double(std::max<size_t>(out.made, 1));
-            const size_t want = std::max(cloud.size() + kept, size_t(1.1 * rate * double(total)));
-            cloud.position.reserve(want), cloud.base.reserve(want), cloud.normal.reserve(want), cloud.sheet.reserve(want);
-            trim.valid.reserve(want), trim.state.reserve(want), trim.closer.reserve(want), trim.by.reserve(want);
+        const OffsetCloud& block_cloud = sheets.cloud;
+        const bool last_block = first >= samples.size();
+        // The group the last block left open, completed from this one's first points.
+        const size_t lead = carry.size() == 0 ? 0 : std::min(block_cloud.size(), TriangleTree::kGroup - carry.size());
+        append_points(carry, block_cloud, 0, lead);
+        if (carry.size() == size_t(TriangleTree::kGroup) || (last_block && carry.size() > 0)) {
+            keep_trimmed(carry, trim_exact(tree, carry, none, trim_options), 0);
+            carry = {};
         }
-        for (size_t i = 0; i < now.size(); ++i) {
-            if (part.state[i] == TrimState::deep) continue;
-            cloud.position.push_back(now.position[i]), cloud.base.push_back(now.base[i]);
-            cloud.normal.push_back(now.normal[i]), cloud.sheet.push_back(now.sheet[i]);
-            trim.valid.push_back(part.valid[i]), trim.state.push_back(part.state[i]);
-            trim.closer.push_back(part.closer[i]), trim.by.push_back(part.by[i]);
-        }
-        trim.valid_count += part.valid_count, trim.near_count += part.near_count;
+        // Whole groups from there; the rest waits for the next block.
+        const size_t body = last_block ? block_cloud.size() - lead
+                                       : (block_cloud.size() - lead) / TriangleTree::kGroup * TriangleTree::kGroup;
+        keep_trimmed(block_cloud, trim_exact(tree, block_cloud, none, trim_options, lead, lead + body), lead);
+        append_points(carry, block_cloud, lead + body, block_cloud.size());
         out.trim_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
     return out;

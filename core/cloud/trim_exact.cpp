@@ -41,10 +41,11 @@ bool on_offset(const TriangleTree& grid, const glm::dvec3& x, const TrimOptions&
 }
 
 TrimResult trim_exact(const TriangleTree& grid, const OffsetCloud& cloud, const ValidMask& surely_valid,
-                      const TrimOptions& o)
+                      const TrimOptions& o, size_t begin, size_t end)
 {
     MO_ASSERT(surely_valid.empty() || surely_valid.size() == cloud.size());
-    const size_t n = cloud.size();
+    begin = std::min(begin, cloud.size()), end = std::max(begin, std::min(end, cloud.size()));
+    const size_t n = end - begin;
     TrimResult r;
     r.valid.assign(n, 0);
     r.state.assign(n, TrimState::deep);
@@ -63,12 +64,12 @@ TrimResult trim_exact(const TriangleTree& grid, const OffsetCloud& cloud, const 
             glm::dvec3 p[kBlock];
             int k = 0;
             for (size_t i = blk * kBlock; i < std::min(n, (blk + 1) * kBlock); ++i) {
-                if (!surely_valid.empty() && surely_valid[i]) {
+                if (!surely_valid.empty() && surely_valid[begin + i]) {
                     r.valid[i] = 1;
                     r.state[i] = TrimState::valid;
                     continue;
                 }
-                at[k] = uint32_t(i), p[k++] = cloud.position[i];
+                at[k] = uint32_t(i), p[k++] = cloud.position[begin + i];
             }
             int cls[kBlock];
             uint8_t behind[kBlock];
@@ -86,7 +87,7 @@ TrimResult trim_exact(const TriangleTree& grid, const OffsetCloud& cloud, const 
     for (size_t i = 0; i < n; ++i) {
         r.valid_count += r.valid[i];
         r.near_count += r.state[i] == TrimState::near;
-        r.skipped += !surely_valid.empty() && surely_valid[i];
+        r.skipped += !surely_valid.empty() && surely_valid[begin + i];
     }
     return r;
 }

@@ -53,7 +53,10 @@ struct OffsetPoints {
 OffsetPoints onto_offset(const TriangleTree& grid, const std::vector<glm::dvec3>& points, const TrimOptions& options);
 
 //! \param surely_valid empty, or one byte per point: 1 = already known valid (prefilter)
+//! \param begin, end only the points begin .. end - 1 (clamped to the cloud), whose results
+//! come first in the TrimResult; the groups of TriangleTree::kGroup points that go down the
+//! tree together start at begin
 TrimResult trim_exact(const TriangleTree& grid, const OffsetCloud& cloud, const ValidMask& surely_valid,
-                      const TrimOptions& options);
+                      const TrimOptions& options, size_t begin = 0, size_t end = SIZE_MAX);
 
 } // namespace meshoffset
