@@ -41,8 +41,6 @@ struct SheetResult {
     size_t convex_edges = 0, convex_vertices = 0;
 };
 
-
-
 //! The cloud less the points marked in \p drop (and the matching entries of \p mask, when it has
 //! one per point), order kept.
 void drop_points(OffsetCloud& cloud, const std::vector<uint8_t>& drop, ValidMask& mask);
