@@ -318,7 +318,10 @@ BallPivotResult ball_pivot_interior(const OrientedCloud& cloud, const BallPivotO
     // over the whole cloud closes the seams. The slab count comes from the cloud, never from
     // the thread count, so the output is the same for any number of threads.
     const size_t n = cloud.size();
-    const size_t slabs = std::clamp<size_t>(n / kPointsPerSlab, n >= kPointsPerSlab ? 2 : 1, kMaxSlabs);
+    // An even count: three slabs on two threads had them share the work 2 : 1 (the golf-ball
+    // stand-in at 2 %, 70 k points: the slabs 1.50x faster on 2 threads than on one).
+    const size_t pairs = (n + kPointsPerSlab) / (2 * kPointsPerSlab); // n / (2 per slab), rounded
+    const size_t slabs = n < kPointsPerSlab ? 1 : std::clamp<size_t>(2 * pairs, 2, kMaxSlabs);
     const PointGrid grid(cloud.position, 2 * std::max(options.radius, options.max_radius));
     std::vector<glm::dvec3> inner(n);
     for (size_t i = 0; i < n; ++i) inner[i] = -cloud.normal[i]; // ball on the inner side
