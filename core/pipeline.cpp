@@ -290,7 +290,7 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
     };
     const std::vector<double> dense_face = dense_of(local.face), dense_edge = dense_of(local.edge),
                               dense_vertex = dense_of(local.vertex);
-    const Samples samples = sample_surface(
+    Samples samples = sample_surface(
         mesh, topo, {.spacing = s.dense, .face_spacing = &dense_face, .edge_spacing = &dense_edge, .seed = o.seed});
     timer.end(samples.size(), std::to_string(samples.size()) + " surface samples");
 
@@ -339,6 +339,10 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
                                        " repeats", -trim_seconds);
         timer.begin("exact trim");
     }
+    // What a stage no longer needs is freed before the next allocates: with glibc keeping freed
+    // memory for reuse, a block freed early is a block not touched afresh (first touches cost
+    // most of a run's page faults; docs/design-notes.md, "Memory").
+    samples = Samples{};
     const TriangleTree& grid = *tree;
     // Valid by distance is not enough where shells overlap or nest: outside the solid too.
     const Solid solid(mesh, topo, {.complement = complement});
@@ -359,19 +363,24 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
               trim_seconds);
 
     timer.begin("trim-boundary points");
-    const TrimPointResult creases =
+    TrimPointResult creases =
         find_trim_points(mesh, topo, grid, cloud, trim,
                          {.distance = s.distance, .slack = s.trim_slack, .search = s.final,
                           .precision = kCreasePrecisionOfTolerance * s.tolerance, .gather = gather,
                           .thin = kCreaseThinOfSpacing, .shallow = kShallowCreaseOfTolerance * s.tolerance / s.final,
                           .face_spacing = &local.face, .edge_spacing = &local.edge,
                           .vertex_spacing = &local.vertex, .seed = o.seed});
-    TrimPoints crease_points = creases.points;
+    TrimPoints crease_points = std::move(creases.points);
     st.crease_seeds = creases.searched, st.crease_bisections = creases.bisections, st.shallow_seeds = creases.shallow.size();
-    timer.end(creases.points.size(), std::to_string(creases.points.size()) + " crease points");
+    timer.end(crease_points.size(), std::to_string(crease_points.size()) + " crease points");
+    // The crease search was the last to need the sheet points' bases and the trim's details.
+    std::vector<glm::dvec3>().swap(cloud.base);
+    std::vector<uint32_t>().swap(trim.by);
+    std::vector<TrimState>().swap(trim.state);
+    std::vector<uint8_t>().swap(trim.closer);
 
     timer.begin("crease corners");
-    const TrimPoints corners = find_corner_points(grid, crease_points,
+    TrimPoints corners = find_corner_points(grid, crease_points,
                                                   {.distance = s.distance, .slack = s.trim_slack, .search = s.final,
                                                    .precision = kCreasePrecisionOfTolerance * s.tolerance, .gather = gather});
     crease_points.position.insert(crease_points.position.end(), corners.position.begin(), corners.position.end());
@@ -428,6 +437,7 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
             if (outside[k]) held.position.push_back(near_shallow.position[k]), held.normal.push_back(near_shallow.normal[k]);
         timer.end(held.position.size(), std::to_string(held.position.size()) + " points next to shallow creases");
     }
+    cloud = OffsetCloud{}, trim = TrimResult{}, creases = TrimPointResult{}, crease_points = TrimPoints{}, corners = TrimPoints{};
     res.face_spacing = std::move(local.face), res.edge_spacing = std::move(local.edge);
     res.vertex_spacing = std::move(local.vertex);
 

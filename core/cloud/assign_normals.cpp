@@ -71,6 +71,11 @@ NormalResult assign_normals(const TriangleTree& grid, const OffsetCloud& cloud, 
     auto spacing_of = [&](const SheetRef& s) {
         return sheet_spacing(s, o.face_spacing, o.edge_spacing, o.vertex_spacing, o.spacing);
     };
+    // Allocated once: doubling, the arrays were copied some twenty times (on a heap that keeps
+    // freed memory each copy is a block first touched).
+    size_t n = creases.size();
+    for (size_t i = 0; i < cloud.size(); ++i) n += valid[i];
+    res.cloud.reserve(n);
     for (size_t i = 0; i < cloud.size(); ++i)
         if (valid[i]) res.cloud.push(cloud.position[i], cloud.normal[i], 0, spacing_of(cloud.sheet[i]));
     res.sheet_points = res.cloud.size();

@@ -60,6 +60,10 @@ struct OrientedCloud {
     std::vector<uint8_t> is_crease; // 0 sheet point, 1 crease point, 2 corner (three sheets meet)
     std::vector<double> spacing;    // Poisson-disk spacing wanted around the point, world units
     size_t size() const { return position.size(); }
+    void reserve(size_t n)
+    {
+        position.reserve(n), normal.reserve(n), is_crease.reserve(n), spacing.reserve(n);
+    }
     void push(const glm::dvec3& p, const glm::dvec3& n, uint8_t crease, double r)
     {
         position.push_back(p);
