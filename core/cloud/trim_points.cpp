@@ -325,26 +325,31 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
     // Each point faces along the mean of its sheet's normal and the direction from the triangle
     // that ends the sheet there, near the normal it will get, so that, as in the decimation, the
     // creases on the two walls of a slit, and the two rows of a fold, are kept apart.
-    std::vector<uint32_t> keep;
     if (o.thin > 0 && !found.empty()) {
+        // In place and in parallel, and the crossings freed before the decimation: on cheese at
+        // 2 % the 1.9 M crossings (64 bytes each) and the cloud made of them set the run's peak.
+        const size_t count = found.size();
         OrientedCloud at;
-        for (const Crossing& g : found) {
-            const glm::dvec3 p = g.point, n = g.normal;
-            glm::dvec3 m = n;
-            if (g.by != TriangleTree::kNoTriangle) {
-                const glm::dvec3 q = grid.closest_on(p, g.by).point;
-                if (glm::length(p - q) > 0) m = n + glm::normalize(p - q);
+        at.position.resize(count), at.normal.resize(count), at.is_crease.assign(count, 1), at.spacing.resize(count);
+        std::vector<SheetRef> sheet(count);
+        parallel_for(count, [&](size_t b, size_t e) {
+            for (size_t k = b; k < e; ++k) {
+                const Crossing& g = found[k];
+                const glm::dvec3 p = g.point, n = g.normal;
+                glm::dvec3 m = n;
+                if (g.by != TriangleTree::kNoTriangle) {
+                    const glm::dvec3 q = grid.closest_on(p, g.by).point;
+                    if (glm::length(p - q) > 0) m = n + glm::normalize(p - q);
+                }
+                at.position[k] = p, at.normal[k] = glm::length(m) > 1e-9 ? glm::normalize(m) : n;
+                at.spacing[k] = spacing_of(g.sheet), sheet[k] = g.sheet;
             }
-            at.push(p, glm::length(m) > 1e-9 ? glm::normalize(m) : n, 1, spacing_of(g.sheet));
-        }
-        keep = poisson_decimate(at, {.spacing = o.search, .crease_spacing = o.thin * o.search, .seed = o.seed}).source;
+        });
+        std::vector<Crossing>().swap(found);
+        const std::vector<uint32_t> keep = poisson_decimate(at, {.spacing = o.search, .crease_spacing = o.thin * o.search, .seed = o.seed}).source;
+        for (const uint32_t k : keep) res.points.position.push_back(at.position[k]), res.points.sheet.push_back(sheet[k]);
     } else {
-        keep.resize(found.size());
-        for (size_t k = 0; k < keep.size(); ++k) keep[k] = uint32_t(k);
-    }
-    for (const uint32_t k : keep) {
-        res.points.position.push_back(found[k].point);
-        res.points.sheet.push_back(found[k].sheet);
+        for (const Crossing& g : found) res.points.position.push_back(g.point), res.points.sheet.push_back(g.sheet);
     }
     return res;
 }
