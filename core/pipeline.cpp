@@ -294,6 +294,9 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
         mesh, topo, {.spacing = s.dense, .face_spacing = &dense_face, .edge_spacing = &dense_edge, .seed = o.seed});
     timer.end(samples.size(), std::to_string(samples.size()) + " surface samples");
 
+    const Prefilter prefilter = hooks.prefilter         ? hooks.prefilter
+                                : hooks.prefilter_later ? hooks.prefilter_later()
+                                                        : Prefilter{};
     timer.begin("offset sheets");
     const SheetOptions sheet_options{.distance = s.distance, .spacing = s.dense, .edge_spacing = &dense_edge,
                                      .vertex_spacing = &dense_vertex, .repeat = kRepeatOfSpacing};
@@ -302,7 +305,7 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
     TrimResult trim;
     double trim_seconds = 0;
     std::unique_ptr<TriangleTree> tree;
-    if (sheets_only || hooks.prefilter) {
+    if (sheets_only || prefilter) {
         SheetResult sheets = make_offset_sheets(mesh, topo, samples, sheet_options);
         st.dense_points = sheets.cloud.size(), st.repeat_points = sheets.repeats;
         timer.end(st.dense_points, std::to_string(st.dense_points) + " sheet points, " + std::to_string(st.repeat_points) + " repeats");
@@ -313,7 +316,7 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
         cloud = std::move(sheets.cloud);
         ValidMask surely;
         timer.begin("surfel prefilter");
-        PrefilterOutcome pf = hooks.prefilter(
+        PrefilterOutcome pf = prefilter(
             cloud, {.distance = s.distance, .spacing = s.dense, .slack = s.trim_slack, .mesh = &mesh, .topology = &topo});
         if (pf.error.empty() && pf.surely_valid.size() == cloud.size()) {
             surely = std::move(pf.surely_valid);

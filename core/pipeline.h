@@ -2,6 +2,7 @@
 // offset_mesh(): the stages of the paper in order (DESIGN.md pipeline table).
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -96,6 +97,9 @@ struct OffsetResult {
 
 struct Hooks {
     Prefilter prefilter;          // may be empty: every point is trimmed exactly
+    //! Where \p prefilter is empty: asked for one as the sheets are about to be made (a device
+    //! probe that ran beside the stages before). May be empty, and may return an empty one.
+    std::function<Prefilter()> prefilter_later;
     Progress* progress = nullptr; // may be null
 };
 

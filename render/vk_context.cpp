@@ -1,11 +1,13 @@
 #include "vk_context.h"
 
 #include <cerrno>
+#include <csignal>
 #include <cstring>
 #include <sstream>
 #include <utility>
 #include <vector>
 
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -288,14 +290,14 @@ std::string one_line(std::string s)
 
 } // namespace
 
-ProbeOutcome probe_vulkan_apart()
+ProbeApart::ProbeApart()
 {
     int fd[2];
-    if (pipe(fd) != 0) return probe_vulkan();
+    if (pipe2(fd, O_CLOEXEC) != 0) return; // answered in process
     const pid_t pid = fork();
     if (pid < 0) {
         close(fd[0]), close(fd[1]);
-        return probe_vulkan();
+        return;
     }
     if (pid == 0) {
         // The child: nothing of the parent's state is run down (_exit: no destructors, no
@@ -314,18 +316,35 @@ ProbeOutcome probe_vulkan_apart()
         _exit(0);
     }
     close(fd[1]);
+    pid_ = int(pid), fd_ = fd[0];
+}
+
+ProbeApart::~ProbeApart()
+{
+    if (pid_ < 0 || answered_) return;
+    close(fd_);
+    kill(pid_t(pid_), SIGKILL);
+    while (waitpid(pid_t(pid_), nullptr, 0) < 0 && errno == EINTR) {
+    }
+}
+
+const ProbeOutcome& ProbeApart::answer()
+{
+    if (answered_) return outcome_;
+    answered_ = true;
+    if (pid_ < 0) return outcome_ = probe_vulkan();
     std::string msg;
     char buf[512];
-    for (ssize_t n; (n = read(fd[0], buf, sizeof buf)) != 0;) {
+    for (ssize_t n; (n = read(fd_, buf, sizeof buf)) != 0;) {
         if (n < 0 && errno == EINTR) continue;
         if (n < 0) break;
         msg.append(buf, size_t(n));
     }
-    close(fd[0]);
+    close(fd_);
     int status = 0;
-    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    while (waitpid(pid_t(pid_), &status, 0) < 0 && errno == EINTR) {
     }
-    ProbeOutcome out;
+    ProbeOutcome& out = outcome_;
     std::istringstream in(msg);
     std::string ok, gpu, f64;
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || !std::getline(in, ok) || !std::getline(in, gpu) ||
@@ -339,5 +358,7 @@ ProbeOutcome probe_vulkan_apart()
     out.ok = ok == "1", out.device.is_gpu = gpu == "1", out.device.float64 = f64 == "1";
     return out;
 }
+
+ProbeOutcome probe_vulkan_apart() { return ProbeApart().answer(); }
 
 } // namespace meshoffset::render

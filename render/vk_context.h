@@ -31,4 +31,22 @@ ProbeOutcome probe_vulkan();
 //! where no child can be made.
 ProbeOutcome probe_vulkan_apart();
 
+//! probe_vulkan_apart() begun now and answered later: the child probes while the caller goes on
+//! (the driver's start took some 30 ms of every offset's wall time, while nothing else ran).
+//! An answer never asked for is not waited for: the child is killed with this object.
+class ProbeApart {
+public:
+    ProbeApart();
+    ~ProbeApart();
+    ProbeApart(const ProbeApart&) = delete;
+    ProbeApart& operator=(const ProbeApart&) = delete;
+    //! Waits for the child's answer the first time; the same answer after.
+    const ProbeOutcome& answer();
+
+private:
+    int pid_ = -1, fd_ = -1;
+    bool answered_ = false;
+    ProbeOutcome outcome_;
+};
+
 } // namespace meshoffset::render

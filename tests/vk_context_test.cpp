@@ -1,7 +1,10 @@
 // A missing Vulkan device is a failure, not a skip: CI has lavapipe from the set-up script.
 
+#include <cerrno>
 #include <fstream>
 #include <string>
+
+#include <sys/wait.h>
 
 #include <gtest/gtest.h>
 
@@ -33,7 +36,9 @@ TEST(VkContext, TheProbeApartAnswersAsInProcessAndLeavesNoDriverHere)
     const bool before = driver_mapped();
     const auto apart = meshoffset::render::probe_vulkan_apart();
     // Run alone (as ctest runs each test), nothing has loaded a driver here before: the child did.
-    if (!before) EXPECT_FALSE(driver_mapped());
+    if (!before) {
+        EXPECT_FALSE(driver_mapped());
+    }
     const auto here = meshoffset::render::probe_vulkan();
     ASSERT_EQ(apart.ok, here.ok) << apart.error << " / " << here.error;
     EXPECT_EQ(apart.device.name, here.device.name);
@@ -42,5 +47,24 @@ TEST(VkContext, TheProbeApartAnswersAsInProcessAndLeavesNoDriverHere)
     EXPECT_EQ(apart.device.is_gpu, here.device.is_gpu);
     EXPECT_EQ(apart.device.float64, here.device.float64);
     EXPECT_EQ(apart.error, here.error);
-    if (!before) EXPECT_TRUE(driver_mapped()); // the check above can see a driver
+    if (!before) {
+        EXPECT_TRUE(driver_mapped()); // the check above can see a driver
+    }
+}
+
+TEST(VkContext, AProbeBegunEarlyAnswersOnceAndOneNeverAskedLeavesNoChild)
+{
+    {
+        meshoffset::render::ProbeApart probe;
+        const meshoffset::render::ProbeOutcome& first = probe.answer();
+        const meshoffset::render::ProbeOutcome& again = probe.answer();
+        EXPECT_EQ(&first, &again);
+        const auto apart = meshoffset::render::probe_vulkan_apart();
+        EXPECT_EQ(first.ok, apart.ok);
+        EXPECT_EQ(first.device.name, apart.device.name);
+    }
+    { meshoffset::render::ProbeApart unasked; } // killed and reaped with the object
+    errno = 0;
+    EXPECT_EQ(waitpid(-1, nullptr, WNOHANG), -1);
+    EXPECT_EQ(errno, ECHILD); // no child left, running or a zombie
 }

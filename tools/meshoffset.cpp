@@ -5,9 +5,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <memory>
 #include <filesystem>
 #include <iostream>
+#include <memory>
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -170,17 +171,30 @@ Hooks terminal_hooks(const Args& a, TerminalProgress& progress)
     if (a.prefilter != "auto" && a.prefilter != "vulkan" && a.prefilter != "cpu")
         throw InputError(ExitCode::usage, "--prefilter must be auto, vulkan or cpu");
     if (a.prefilter == "auto") {
-        const auto probe = render::probe_vulkan_apart();
-        if (!probe.ok || !probe.device.is_gpu || !probe.device.float64) {
-            const std::string why = !probe.ok             ? "no Vulkan device: " + probe.error
-                                    : !probe.device.is_gpu ? "no GPU; " + probe.device.name + " is slower than exact trimming"
-                                                           : probe.device.name + " has no 64-bit floats in shaders";
-            if (hooks.progress) // a note for the terminal, like the progress lines (the stats say it too)
-                std::fprintf(stderr, "meshoffset: prefilter off, exact trimming only (%s)\n", why.c_str());
-            return hooks;
-        }
+        // The probe runs beside the first stages; the pipeline asks for its answer when the
+        // sheets are about to be made.
+        auto probe = std::make_shared<render::ProbeApart>();
+        auto chosen = std::make_shared<std::optional<Prefilter>>();
+        const bool note = hooks.progress != nullptr;
+        hooks.prefilter_later = [probe, chosen, note]() {
+            if (!chosen->has_value()) {
+                const render::ProbeOutcome& p = probe->answer();
+                if (!p.ok || !p.device.is_gpu || !p.device.float64) {
+                    const std::string why = !p.ok             ? "no Vulkan device: " + p.error
+                                            : !p.device.is_gpu ? "no GPU; " + p.device.name + " is slower than exact trimming"
+                                                               : p.device.name + " has no 64-bit floats in shaders";
+                    if (note) // a note for the terminal, like the progress lines (the stats say it too)
+                        std::fprintf(stderr, "meshoffset: prefilter off, exact trimming only (%s)\n", why.c_str());
+                    *chosen = Prefilter{};
+                } else {
+                    *chosen = render::make_surfel_prefilter({.backend = "vulkan"});
+                }
+            }
+            return **chosen;
+        };
+        return hooks;
     }
-    hooks.prefilter = render::make_surfel_prefilter({.backend = a.prefilter == "auto" ? "vulkan" : a.prefilter});
+    hooks.prefilter = render::make_surfel_prefilter({.backend = a.prefilter});
     return hooks;
 }
 
@@ -225,10 +239,10 @@ void require_result(const OffsetResult& r, double distance, const char* what_opt
 
 int run_offset(const Args& a, bool sheet = false)
 {
+    TerminalProgress progress;
+    const Hooks hooks = terminal_hooks(a, progress); // first: its device probe runs beside the reading
     Prepared p = prepare_offset(a, "", sheet);
     const ThreadLimit limit(a.threads, "--threads");
-    TerminalProgress progress;
-    const Hooks hooks = terminal_hooks(a, progress);
     const OffsetResult r = offset_mesh(p.in.mesh, p.options, hooks);
     if (!a.stats.empty()) write_text_atomic(a.stats, r.stats.json());
     require_result(r, p.options.distance, "--distance", a);
@@ -263,10 +277,10 @@ int run_hollow(const Args& a)
     if (!(wall.value > 0)) throw InputError(ExitCode::bad_distance, "--wall must be > 0");
     Args inner_args = a;
     inner_args.distance = "-" + a.wall; // the inner wall is the inward offset of the outer surface
-    Prepared p = prepare_offset(inner_args, "");
-    const ThreadLimit limit(a.threads, "--threads");
     TerminalProgress progress;
     const Hooks hooks = terminal_hooks(a, progress);
+    Prepared p = prepare_offset(inner_args, "");
+    const ThreadLimit limit(a.threads, "--threads");
     Mesh outer = p.in.mesh;
     if (!a.distance.empty()) {
         OffsetOptions o = p.options;
@@ -289,10 +303,10 @@ int run_hollow(const Args& a)
 
 int run_cloud(const Args& a)
 {
-    Prepared p = prepare_offset(a, "ply");
-    const ThreadLimit limit(a.threads, "--threads");
     TerminalProgress progress;
     const Hooks hooks = terminal_hooks(a, progress);
+    Prepared p = prepare_offset(a, "ply");
+    const ThreadLimit limit(a.threads, "--threads");
     p.options.check = false; // no mesh to check: the check's reference points are not wanted
     const CloudResult r = make_offset_cloud(p.in.mesh, p.options, hooks);
     if (!a.stats.empty()) write_text_atomic(a.stats, r.stats.json());
