@@ -432,62 +432,17 @@ TrimPoints find_corner_points(const TriangleTree& grid, TrimPoints& creases, con
     };
     std::vector<Found> found(creases.size());
     const double fill = 0.5 * o.search, reach = kCornerReachOfSearch * o.search;
-    // Each crease point's two sheets (as the pair of triangles that make them) and the crease's
-    // direction there; kNoPair where it is not on a crease of two.
-    constexpr uint64_t kNoPair = ~uint64_t(0);
-    std::vector<uint64_t> pair_at(creases.size(), kNoPair);
-    std::vector<glm::dvec3> along(creases.size(), glm::dvec3(0));
     parallel_for(creases.size(), [&](size_t b, size_t e) {
-        std::vector<uint32_t> pair;
         for (size_t i = b; i < e; ++i) {
-            const auto dirs = meeting_at(grid, creases.position[i], o.distance, gather, &pair);
+            BoundarySearch search(grid, rule); // fresh for each point, as in find_trim_points
+            const glm::dvec3 x = creases.position[i];
+            std::vector<uint32_t> pair;
+            const auto dirs = meeting_at(grid, x, o.distance, gather, &pair);
             record_meet(dirs, creases.meet_sum[i], creases.meet_count[i]);
             if (dirs.size() != 2) continue;
             const glm::dvec3 c = glm::cross(dirs[0], dirs[1]);
             if (glm::length(c) < std::sin(kMinCreaseAngle)) continue;
-            along[i] = glm::normalize(c);
-            pair_at[i] = uint64_t(std::min(pair[0], pair[1])) << 32 | std::max(pair[0], pair[1]);
-        }
-    });
-    // The search for a corner along the crease stops at the first point that is not on it, and
-    // a crease point further along the same crease, within half the reach, searches on from
-    // there: from each crease point only the ways that no such neighbour covers. (The golf-ball
-    // stand-in at 2 %: 91 k crease points found 35.6 k corners, each several times.)
-    std::vector<uint8_t> covered(creases.size(), 0); // bit 0: along, bit 1: against
-    auto covers = [&](uint32_t i, uint32_t j) -> uint8_t {
-        const glm::dvec3 v = creases.position[j] - creases.position[i];
-        const double ahead = glm::dot(v, along[i]);
-        if (std::abs(ahead) <= 0.01 * o.precision || std::abs(ahead) > 0.5 * reach) return 0;
-        if (glm::length(v - ahead * along[i]) > 0.1 * o.search) return 0;
-        return ahead > 0 ? 1 : 2;
-    };
-    std::vector<std::pair<uint64_t, uint64_t>> by_pair(creases.size()); // (pair, point)
-    for (size_t i = 0; i < creases.size(); ++i) by_pair[i] = {pair_at[i], i};
-    parallel_sort_pairs(by_pair);
-    for (size_t first = 0, last = 0; first < by_pair.size() && by_pair[first].first != kNoPair; first = last) {
-        while (last < by_pair.size() && by_pair[last].first == by_pair[first].first) ++last;
-        // By place along the first point's direction: a neighbour within half the reach along
-        // another point's direction is within that (and a little sideways) along this one.
-        const glm::dvec3 axis = along[by_pair[first].second];
-        std::vector<std::pair<double, uint32_t>> line;
-        for (size_t u = first; u < last; ++u)
-            line.push_back({glm::dot(creases.position[by_pair[u].second], axis), uint32_t(by_pair[u].second)});
-        std::sort(line.begin(), line.end());
-        const double window = 0.5 * reach + 0.1 * o.search;
-        for (size_t u = 0; u < line.size(); ++u) {
-            const uint32_t i = line[u].second;
-            for (size_t w = u; w-- > 0 && line[u].first - line[w].first <= window;) covered[i] |= covers(i, line[w].second);
-            for (size_t w = u + 1; w < line.size() && line[w].first - line[u].first <= window; ++w)
-                covered[i] |= covers(i, line[w].second);
-        }
-    }
-    parallel_for(creases.size(), [&](size_t b, size_t e) {
-        for (size_t i = b; i < e; ++i) {
-            const glm::dvec3 t = along[i];
-            if (t == glm::dvec3(0)) continue; // not on a crease of two sheets
-            BoundarySearch search(grid, rule); // fresh for each point, as in find_trim_points
-            const glm::dvec3 x = creases.position[i];
-            const uint32_t pair[2] = {uint32_t(pair_at[i] >> 32), uint32_t(pair_at[i])};
+            const glm::dvec3 t = glm::normalize(c);
             for (const double sgn : {1.0, -1.0}) {
                 // Fill: the point half a spacing along the crease, if it is still on it (two
                 // sheets meet there; a curved crease leaves its tangent and fails this).
@@ -500,7 +455,6 @@ TrimPoints find_corner_points(const TriangleTree& grid, TrimPoints& creases, con
                         f.p[f.n++] = half;
                     }
                 }
-                if (covered[i] & (sgn > 0 ? 1 : 2)) continue;
                 const glm::dvec3 far = x + sgn * reach * t;
                 uint32_t far_by = TriangleTree::kNoTriangle;
                 if (search.valid(far, far_by)) continue;
