@@ -3,6 +3,7 @@
 // and hole patching ask it for every edge they make, and std::unordered_set's node per key was
 // 4-8 % of a small part's whole offset (perf on spool.off at 2 %).
 
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -27,12 +28,28 @@ public:
         return !slots_.empty() && slots_[slot(k)] == k;
     }
 
+    //! Room for \p n keys without growing (growing rehashes every key: loading the slabs'
+    //! 200 k edges into the seam pass grew the table 13 times).
+    void reserve(size_t n)
+    {
+        size_t cap = slots_.empty() ? 32 : slots_.size();
+        while (2 * (n + 1) > cap) cap *= 2;
+        if (cap == slots_.size()) return;
+        std::vector<uint64_t> old(cap, kEmpty);
+        old.swap(slots_);
+        shift_ = 64 - std::countr_zero(cap);
+        for (uint64_t k : old)
+            if (k != kEmpty) slots_[slot(k)] = k;
+    }
+
 private:
     static constexpr uint64_t kEmpty = ~uint64_t(0);
     size_t slot(uint64_t k) const
     {
         const size_t mask = slots_.size() - 1;
-        size_t s = size_t((k * 0x9E3779B97F4A7C15ull) >> 17) & mask;
+        // Fibonacci hashing, the product's top bits: bits 17 up, as before, saw only an edge
+        // key's second vertex (and the first's low bits), so the edges into one vertex collided.
+        size_t s = size_t((k * 0x9E3779B97F4A7C15ull) >> shift_);
         while (slots_[s] != k && slots_[s] != kEmpty) s = (s + 1) & mask;
         return s;
     }
@@ -40,11 +57,13 @@ private:
     {
         std::vector<uint64_t> old(slots_.empty() ? 32 : 2 * slots_.size(), kEmpty);
         old.swap(slots_);
+        shift_ = 64 - std::countr_zero(slots_.size());
         for (uint64_t k : old)
             if (k != kEmpty) slots_[slot(k)] = k;
     }
     std::vector<uint64_t> slots_;
     size_t size_ = 0;
+    int shift_ = 64;
     bool has_empty_ = false;
 };
 

@@ -26,13 +26,13 @@ public:
         for (size_t i = 0; i < n; ++i) keys[i] = cell_key(cell_of(points[i]));
         size_t cap = 16, used = 0;
         slots_.assign(cap, Slot{});
-        mask_ = cap - 1;
+        mask_ = cap - 1, shift_ = 60;
         for (size_t i = 0; i < n; ++i) {
             if (2 * (used + 1) > cap) {
                 cap *= 2;
                 std::vector<Slot> old(cap, Slot{});
                 old.swap(slots_);
-                mask_ = cap - 1;
+                mask_ = cap - 1, --shift_;
                 for (const Slot& s : old)
                     if (s.key != kEmpty) slots_[probe(s.key)] = s;
             }
@@ -121,7 +121,9 @@ private:
         uint32_t begin = 0, end = 0; // run in pos_ / index_
     };
 
-    size_t hash(uint64_t k) const { return size_t((k * 0x9E3779B97F4A7C15ull) >> 20) & mask_; }
+    //! Fibonacci hashing: the product's top bits, which every bit of the key moves (bits 20 up,
+    //! as before, never saw the x axis: cells of one y and z shared a probe run).
+    size_t hash(uint64_t k) const { return size_t((k * 0x9E3779B97F4A7C15ull) >> shift_); }
     //! The slot holding key k, or the empty one where it would go.
     size_t probe(uint64_t k) const
     {
@@ -139,6 +141,7 @@ private:
     double cell_;
     std::vector<Slot> slots_;
     size_t mask_ = 0;
+    int shift_ = 63; // 64 - log2(slots)
     std::vector<glm::dvec3> pos_;  // sorted by cell
     std::vector<uint32_t> index_;  // original index of each entry of pos_
 };

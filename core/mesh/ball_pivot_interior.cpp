@@ -5,7 +5,9 @@
 #include "mesh/ball_pivot_interior.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <optional>
 
@@ -66,6 +68,8 @@ public:
         used_.assign(cloud.size(), 0);
         boundary_count_.assign(cloud.size(), 0);
         allowed_.assign(cloud.size(), only ? 0 : 1);
+        // About two triangles a point, three directed edges each.
+        directed_.reserve(6 * (only ? only->size() : cloud.size()));
         if (only) {
             order_ = *only;
             for (uint32_t i : *only) allowed_[i] = 1;
@@ -76,9 +80,22 @@ public:
     }
 
     //! Take triangles found elsewhere (another slab) as they are; their open edges join the front.
+    //! As add_triangle() of each in turn, except that the front gets only the edges still open
+    //! at the end (in the order add_triangle() leaves them): an edge whose reverse comes later is
+    //! not pushed only to be skipped.
     void load(const std::vector<std::array<uint32_t, 3>>& tris)
     {
-        for (const auto& t : tris) add_triangle(t[0], t[1], t[2]);
+        for (const auto& t : tris) {
+            tris_.push_back(t);
+            for (int i = 0; i < 3; ++i) directed_.insert(dkey(t[i], t[(i + 1) % 3])), used_[t[i]] = 1;
+        }
+        for (const auto& t : tris)
+            for (int i = 0; i < 3; ++i) {
+                const uint32_t x = t[i], y = t[(i + 1) % 3];
+                if (has(y, x)) continue;
+                ++boundary_count_[x], ++boundary_count_[y];
+                front_.push_back({x, y, t[(i + 2) % 3]});
+            }
     }
 
     //! The first pass at the base radius: the front first (loaded seams), then new seeds.
@@ -322,22 +339,42 @@ BallPivotResult ball_pivot_interior(const OrientedCloud& cloud, const BallPivotO
     // stand-in at 2 %, 70 k points: the slabs 1.50x faster on 2 threads than on one).
     const size_t pairs = (n + kPointsPerSlab) / (2 * kPointsPerSlab); // n / (2 per slab), rounded
     const size_t slabs = n < kPointsPerSlab ? 1 : std::clamp<size_t>(2 * pairs, 2, kMaxSlabs);
-    const PointGrid grid(cloud.position, 2 * std::max(options.radius, options.max_radius));
+    // The grid and the slabs' order along the major axis at once (the order's sort in parallel
+    // too): serial, the sort alone took 2.5 of the stage's 75 ms on two threads (the sample part
+    // at 2 %).
+    std::unique_ptr<PointGrid> grid_made;
+    std::vector<uint32_t> order;
+    int axis = 0;
+    parallel_for(2, [&](size_t b, size_t e) {
+        for (size_t job = b; job < e; ++job) {
+            if (job == 0) {
+                grid_made = std::make_unique<PointGrid>(cloud.position, 2 * std::max(options.radius, options.max_radius));
+                continue;
+            }
+            if (slabs < 2) continue;
+            Box box;
+            for (const auto& p : cloud.position) box.extend(p);
+            const glm::dvec3 ext = box.hi - box.lo;
+            axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : ext.y >= ext.z ? 1 : 2;
+            // By coordinate, then index: the keys order as the doubles do (-0 as +0), and are unique.
+            std::vector<std::pair<uint64_t, uint64_t>> keyed(n);
+            parallel_for(n, [&](size_t b2, size_t e2) {
+                for (size_t i = b2; i < e2; ++i) {
+                    const uint64_t bits = std::bit_cast<uint64_t>(cloud.position[i][axis] + 0.0);
+                    keyed[i] = {bits >> 63 ? ~bits : bits | (uint64_t(1) << 63), i};
+                }
+            });
+            parallel_sort_pairs(keyed);
+            order.resize(n);
+            for (size_t i = 0; i < n; ++i) order[i] = uint32_t(keyed[i].second);
+        }
+    }, 1);
+    const PointGrid& grid = *grid_made;
     std::vector<glm::dvec3> inner(n);
     for (size_t i = 0; i < n; ++i) inner[i] = -cloud.normal[i]; // ball on the inner side
     std::vector<std::vector<std::array<uint32_t, 3>>> slab_tris(slabs);
     size_t slab_seeds = 0;
     if (slabs > 1) {
-        Box box;
-        for (const auto& p : cloud.position) box.extend(p);
-        const glm::dvec3 ext = box.hi - box.lo;
-        const int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : ext.y >= ext.z ? 1 : 2;
-        std::vector<uint32_t> order(n);
-        for (uint32_t i = 0; i < n; ++i) order[i] = i;
-        std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
-            const double pa = cloud.position[a][axis], pb = cloud.position[b][axis];
-            return pa != pb ? pa < pb : a < b;
-        });
         // Slabs stop short of each other: the strip between two slabs is left unused, so the
         // seam pass grows the two fronts into fresh points instead of stitching two finished
         // borders (which leaves narrow gaps, §4.4).
