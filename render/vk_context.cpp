@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <csignal>
 #include <cstring>
+#include <filesystem>
 #include <sstream>
 #include <utility>
 #include <vector>
@@ -277,6 +278,21 @@ ProbeOutcome probe_vulkan()
         out.error = e.what();
     }
     return out;
+}
+
+bool may_have_gpu()
+{
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (fs::exists("/dev/dxg", ec)) return true;
+    for (const char* dir : {"/dev/dri", "/dev"}) {
+        for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+            const std::string name = it->path().filename().string();
+            if (name.rfind("renderD", 0) == 0 || name.rfind("nvidia", 0) == 0) return true;
+        }
+        ec.clear();
+    }
+    return false;
 }
 
 namespace {

@@ -24,6 +24,12 @@ struct ProbeOutcome {
 //! Create an instance, pick the device the prefilter and renders would use, report it.
 ProbeOutcome probe_vulkan();
 
+//! Whether this machine has a device node that a GPU's Vulkan driver opens (/dev/dri/renderD*
+//! for Mesa's drivers, /dev/nvidia* for NVIDIA's, /dev/dxg under WSL). Where there is none, the
+//! only Vulkan device is a CPU one (lavapipe), and --prefilter auto needs no probe: starting
+//! lavapipe in the probe's child cost the sample part at 2 % 60-150 ms of its 0.33 s wall.
+bool may_have_gpu();
+
 //! probe_vulkan() in a child process, so that the driver it loads stays out of this one: the
 //! offset's --prefilter auto only asks whether there is a real GPU, and in-process lavapipe's
 //! LLVM stayed mapped, 54 MB of every run's peak (itemb.off at 2 %: 160 MB against 110 MB).

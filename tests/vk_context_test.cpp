@@ -68,3 +68,14 @@ TEST(VkContext, AProbeBegunEarlyAnswersOnceAndOneNeverAskedLeavesNoChild)
     EXPECT_EQ(waitpid(-1, nullptr, WNOHANG), -1);
     EXPECT_EQ(errno, ECHILD); // no child left, running or a zombie
 }
+
+TEST(VkContext, NoGpuDeviceNodeMeansTheProbeFindsNoGpu)
+{
+    // --prefilter auto trusts may_have_gpu() to skip the probe: a GPU found where it says there
+    // can be none would be a GPU left unused.
+    const auto probe = meshoffset::render::probe_vulkan();
+    ASSERT_TRUE(probe.ok) << probe.error;
+    if (!meshoffset::render::may_have_gpu()) {
+        EXPECT_FALSE(probe.device.is_gpu) << probe.device.name << " (" << probe.device.type << ")";
+    }
+}

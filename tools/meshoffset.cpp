@@ -170,6 +170,16 @@ Hooks terminal_hooks(const Args& a, TerminalProgress& progress)
     if (a.no_prefilter) return hooks;
     if (a.prefilter != "auto" && a.prefilter != "vulkan" && a.prefilter != "cpu")
         throw InputError(ExitCode::usage, "--prefilter must be auto, vulkan or cpu");
+    if (a.prefilter == "auto" && !render::may_have_gpu()) {
+        auto note = std::make_shared<bool>(hooks.progress != nullptr);
+        hooks.prefilter_later = [note]() {
+            if (*note) // once, as the probe's note
+                std::fprintf(stderr, "meshoffset: prefilter off, exact trimming only (no GPU device in /dev)\n");
+            *note = false;
+            return Prefilter{};
+        };
+        return hooks;
+    }
     if (a.prefilter == "auto") {
         // The probe runs beside the first stages; the pipeline asks for its answer when the
         // sheets are about to be made.
