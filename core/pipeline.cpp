@@ -26,7 +26,6 @@
 #include "cloud/trim_points.h"
 #include "types/topology.h"
 #include "parallel.h"
-#include "input/validate_mesh.h"
 
 namespace meshoffset {
 namespace {
@@ -492,7 +491,7 @@ PatchResult close_holes(const Mesh& mesh, const TriangleTree& grid, OffsetStats&
     st.holes_patched = closed.holes_patched, st.largest_hole = closed.largest_patched;
     st.vertices_split = closed.vertices_split, st.patch_splits = closed.refined;
     weld_unreferenced(closed.mesh);
-    const MeshReport rep = validate_mesh(closed.mesh);
+    const SurfaceCounts rep = surface_counts(closed.mesh);
     st.triangles = closed.mesh.num_triangles();
     st.boundary_edges = rep.boundary_edges, st.nonmanifold_edges = rep.nonmanifold_edges;
     st.nonmanifold_vertices = rep.nonmanifold_vertices, st.components = rep.components;
@@ -639,8 +638,7 @@ OffsetResult offset_outward(const Mesh& mesh, const OffsetOptions& o, const Hook
                 st.inside_shells_dropped = c.inside_components.size();
                 res.mesh = without_components(res.mesh, c.component_of, c.inside_components);
                 c = check_offset(mesh, grid, res.mesh, co);
-                const MeshReport rep = validate_mesh(res.mesh);
-                st.triangles = res.mesh.num_triangles(), st.components = rep.components;
+                st.triangles = res.mesh.num_triangles(), st.components = surface_counts(res.mesh).components;
             }
             auto summary = [&](const CheckResult& r) {
                 std::ostringstream msg;

@@ -4,6 +4,7 @@
 
 #include "shapes.h"
 #include "input/validate_mesh.h"
+#include "types/topology.h"
 
 using namespace meshoffset;
 
@@ -98,6 +99,41 @@ TEST(ValidateMesh, CountsOpenAndNonManifoldDefects)
     Mesh nan = shapes::cube();
     nan.positions[3].y = std::numeric_limits<double>::quiet_NaN();
     EXPECT_EQ(validate_mesh(nan).nonfinite_vertices, 1u);
+}
+
+TEST(SurfaceCounts, AgreeWithValidateMeshOnCleanAndDefectiveMeshes)
+{
+    std::vector<std::pair<std::string, Mesh>> meshes;
+    for (const char* name : {"cube", "box-with-hole", "two-cubes", "box-with-cavity", "torus", "cube-fans"})
+        meshes.emplace_back(name, shapes::by_name(name));
+    Mesh open = shapes::cube();
+    open.triangles.pop_back();
+    meshes.emplace_back("open", open);
+    meshes.emplace_back("edge of four", shapes::grid_solid({0, 1, 2}, {0, 1}, {0, 1, 2}, {1, 0, 0, 1}));
+    meshes.emplace_back("pinched corner", shapes::grid_solid({0, 1, 2}, {0, 1, 2}, {0, 1, 2}, {1, 0, 0, 0, 0, 0, 0, 1}));
+    Mesh degenerate = shapes::cube();
+    degenerate.triangles.push_back({0, 0, 1}); // a repeated index: edge 0-1 twice more
+    degenerate.triangles.push_back({2, 2, 2}); // no edge at all: a component of its own
+    meshes.emplace_back("repeated indices", degenerate);
+    Mesh sheet = shapes::cube();
+    sheet.triangles.resize(6); // three faces of the cube: one open sheet, a long boundary
+    meshes.emplace_back("sheet", sheet);
+    Mesh apart = shapes::cube();
+    for (int k = 0; k < 2; ++k) apart.triangles.erase(apart.triangles.begin()); // a hole of four edges
+    meshes.emplace_back("hole", apart);
+    for (const auto& [name, m] : meshes) {
+        const MeshReport r = validate_mesh(m);
+        const SurfaceCounts c = surface_counts(m);
+        EXPECT_EQ(c.boundary_edges, r.boundary_edges) << name;
+        EXPECT_EQ(c.nonmanifold_edges, r.nonmanifold_edges) << name;
+        EXPECT_EQ(c.nonmanifold_vertices, r.nonmanifold_vertices) << name;
+        EXPECT_EQ(c.components, r.components) << name;
+    }
+    // The defects are there to be counted: each kind at least once above.
+    EXPECT_EQ(surface_counts(meshes[7].second).nonmanifold_edges, 1u);
+    EXPECT_EQ(surface_counts(meshes[8].second).nonmanifold_vertices, 1u);
+    EXPECT_EQ(surface_counts(meshes[6].second).boundary_edges, 3u);
+    EXPECT_EQ(surface_counts(meshes[9].second).components, 2u);
 }
 
 } // namespace

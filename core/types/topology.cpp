@@ -111,6 +111,75 @@ uint32_t find(std::vector<uint32_t>& parent, uint32_t x)
 
 } // namespace
 
+SurfaceCounts surface_counts(const Mesh& mesh)
+{
+    const VertexFaces around = vertex_faces(mesh);
+    const size_t nv = mesh.positions.size(), nt = mesh.triangles.size();
+    // Per half-edge (3 f + i): the lowest face on its edge, set from the edge's lower vertex.
+    std::vector<uint32_t> lowest(3 * nt, kNone);
+    std::vector<uint32_t> boundary(nv, 0), nonmanifold(nv, 0); // edges from v to a higher vertex
+    std::vector<uint8_t> pinched(nv, 0);
+    parallel_for(nv, [&](size_t b, size_t e) {
+        struct Half {
+            uint32_t w, k, slot; // the other end, the face's place around v, the half-edge
+        };
+        std::vector<Half> half;
+        std::vector<uint32_t> parent;
+        for (uint32_t v = uint32_t(b); v < e; ++v) {
+            const uint32_t first = around.offsets[v], n = around.offsets[v + 1] - first;
+            if (n == 0) continue;
+            half.clear();
+            for (uint32_t k = 0; k < n; ++k) {
+                const uint32_t f = around.faces[first + k];
+                const auto& t = mesh.triangles[f];
+                for (uint32_t i = 0; i < 3; ++i) {
+                    const uint32_t x = t[i], y = t[(i + 1) % 3];
+                    if (x != y && (x == v || y == v)) half.push_back({x == v ? y : x, k, 3 * f + i});
+                }
+            }
+            std::sort(half.begin(), half.end(), [](const Half& p, const Half& q) { return p.w != q.w ? p.w < q.w : p.k < q.k; });
+            parent.resize(n);
+            std::iota(parent.begin(), parent.end(), 0u);
+            auto find = [&](uint32_t x) {
+                while (parent[x] != x) x = parent[x] = parent[parent[x]];
+                return x;
+            };
+            for (size_t g = 0; g < half.size();) {
+                size_t h = g;
+                while (h < half.size() && half[h].w == half[g].w) ++h;
+                const size_t count = h - g;
+                if (v < half[g].w) {
+                    boundary[v] += count == 1, nonmanifold[v] += count > 2;
+                    const uint32_t low = around.faces[first + half[g].k]; // faces around v ascend
+                    for (size_t q = g; q < h; ++q) lowest[half[q].slot] = low;
+                }
+                if (count == 2) parent[find(half[g].k)] = find(half[g + 1].k);
+                g = h;
+            }
+            uint32_t roots = 0;
+            for (uint32_t i = 0; i < n; ++i) roots += find(i) == i;
+            pinched[v] = roots > 1;
+        }
+    });
+    SurfaceCounts c;
+    for (size_t v = 0; v < nv; ++v)
+        c.boundary_edges += boundary[v], c.nonmanifold_edges += nonmanifold[v], c.nonmanifold_vertices += pinched[v];
+    std::vector<uint32_t> parent(nt);
+    std::iota(parent.begin(), parent.end(), 0u);
+    auto find = [&](uint32_t x) {
+        while (parent[x] != x) x = parent[x] = parent[parent[x]];
+        return x;
+    };
+    for (uint32_t f = 0; f < nt; ++f)
+        for (int i = 0; i < 3; ++i)
+            if (lowest[3 * f + i] != kNone) {
+                const uint32_t a = find(f), b = find(lowest[3 * f + i]);
+                if (a != b) parent[std::max(a, b)] = std::min(a, b);
+            }
+    for (uint32_t f = 0; f < nt; ++f) c.components += find(f) == f;
+    return c;
+}
+
 std::vector<uint32_t> face_components(const Mesh& m, size_t& count)
 {
     std::vector<uint32_t> parent(m.positions.size());

@@ -45,6 +45,17 @@ VertexFaces vertex_faces(const Mesh& mesh);
 //! their neighbourhood is no disk, and they get whole spheres (offset_sheets).
 std::vector<uint8_t> generous_vertices(const Mesh& mesh, const MeshTopology& topo);
 
+//! What validate_mesh() counts of a mesh's surface, and only that, from the faces around each
+//! vertex: no table of every edge (validate_mesh was two thirds of the offset's hole-patching
+//! stage). Each count as validate_mesh has it.
+struct SurfaceCounts {
+    size_t boundary_edges = 0;       // edges with one half-edge
+    size_t nonmanifold_edges = 0;    // edges with more than two
+    size_t nonmanifold_vertices = 0; // faces around the vertex in more than one fan (joined across two-face edges)
+    size_t components = 0;           // edge-connected
+};
+SurfaceCounts surface_counts(const Mesh& mesh);
+
 //! Vertex-connected components: an id per triangle, 0..count-1 in order of first triangle.
 std::vector<uint32_t> face_components(const Mesh& mesh, size_t& count);
 
