@@ -45,7 +45,10 @@ Samples sample_surface(const Mesh& mesh, const MeshTopology& topo, const SampleO
         const size_t n = size_t(want) + (hash01(o.seed, f) < want - std::floor(want) ? 1 : 0);
         const double u0 = hash01(o.seed ^ 0xA5A5A5A5ull, f), v0 = hash01(o.seed ^ 0x5A5A5A5Aull, f);
         for (size_t i = 0; i < n; ++i) {
-            double u = std::fmod(u0 + kR2a1 * double(i + 1), 1.0), v = std::fmod(v0 + kR2a2 * double(i + 1), 1.0);
+            // The fractional parts, as fmod(x, 1) has them (both exact for x >= 0), without its
+            // cost: fmod was two thirds of the stage on the sample part.
+            const double x = u0 + kR2a1 * double(i + 1), y = v0 + kR2a2 * double(i + 1);
+            double u = x - std::floor(x), v = y - std::floor(y);
             if (u + v > 1) u = 1 - u, v = 1 - v;
             s.position.push_back(a + u * (b - a) + v * (c - a));
             s.feature.push_back({FeatureKind::face, f});
