@@ -7,6 +7,8 @@
 #include "cloud/poisson_decimate.h"
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
 #include <numeric>
 
@@ -19,6 +21,55 @@
 #include "types/mesh.h"
 
 namespace meshoffset {
+namespace {
+
+//! Cell key -> cell number, by open addressing (Fibonacci hashing: the product's top bits).
+class CellTable {
+public:
+    //! The number of the cell with key \p key; \p fresh where it had none yet.
+    uint32_t find_or_add(uint64_t key, uint32_t fresh)
+    {
+        if (2 * (used_ + 1) > keys_.size()) grow();
+        const size_t s = slot(key);
+        if (keys_[s] == key) return ids_[s];
+        keys_[s] = key, ids_[s] = fresh, ++used_;
+        return fresh;
+    }
+    //! kNone where no cell has the key.
+    uint32_t find(uint64_t key) const
+    {
+        const size_t s = slot(key);
+        return keys_[s] == key ? ids_[s] : kNone;
+    }
+
+private:
+    static constexpr uint64_t kEmpty = ~uint64_t(0); // cell keys use 63 bits
+    size_t slot(uint64_t key) const
+    {
+        const size_t mask = keys_.size() - 1;
+        size_t s = size_t((key * 0x9E3779B97F4A7C15ull) >> shift_);
+        while (keys_[s] != key && keys_[s] != kEmpty) s = (s + 1) & mask;
+        return s;
+    }
+    void grow()
+    {
+        std::vector<uint64_t> old_keys(keys_.empty() ? 1024 : 2 * keys_.size(), kEmpty);
+        std::vector<uint32_t> old_ids(old_keys.size(), kNone);
+        old_keys.swap(keys_), old_ids.swap(ids_);
+        shift_ = 64 - std::countr_zero(keys_.size());
+        for (size_t k = 0; k < old_keys.size(); ++k)
+            if (old_keys[k] != kEmpty) {
+                const size_t s = slot(old_keys[k]);
+                keys_[s] = old_keys[k], ids_[s] = old_ids[k];
+            }
+    }
+    std::vector<uint64_t> keys_;
+    std::vector<uint32_t> ids_;
+    size_t used_ = 0;
+    int shift_ = 64;
+};
+
+} // namespace
 
 PoissonResult poisson_decimate(const OrientedCloud& in, const PoissonOptions& o)
 {
@@ -27,91 +78,46 @@ PoissonResult poisson_decimate(const OrientedCloud& in, const PoissonOptions& o)
     const size_t n = in.size();
     auto priority = [&](size_t i) { return 2 - std::min<int>(in.is_crease[i], 2); }; // 0 corner .. 2 sheet
 
-    // Cells, by sorting (cell key, point), numbered in order of their first point; each lists
-    // its points by index for now.
-    std::vector<std::pair<uint64_t, uint64_t>> by_cell(n);
+    // Cells numbered in order of their first point, through a table from cell key to number
+    // (sorting (key, point) pairs, then the runs by first point, was a third of the stage on
+    // two threads: the sample part at 2 %, 287 k points); each lists its points by index for now.
+    std::vector<uint64_t> point_key(n);
     parallel_for(n, [&](size_t b, size_t e) {
-        for (size_t i = b; i < e; ++i) by_cell[i] = {PointGrid::cell_key(PointGrid::cell_of(in.position[i], r)), i};
+        for (size_t i = b; i < e; ++i) point_key[i] = PointGrid::cell_key(PointGrid::cell_of(in.position[i], r));
     });
-    parallel_sort_pairs(by_cell);
-    std::vector<uint32_t> run_start;
-    std::vector<uint64_t> run_key;
-    for (size_t k = 0; k < n; ++k)
-        if (k == 0 || by_cell[k].first != by_cell[k - 1].first) run_start.push_back(uint32_t(k)), run_key.push_back(by_cell[k].first);
-    run_start.push_back(uint32_t(n));
-    const size_t nc = run_key.size();
-    std::vector<uint32_t> run_of_cell(nc), cell_of_run(nc);
-    std::iota(run_of_cell.begin(), run_of_cell.end(), 0u);
-    std::sort(run_of_cell.begin(), run_of_cell.end(),
-              [&](uint32_t x, uint32_t y) { return by_cell[run_start[x]].second < by_cell[run_start[y]].second; });
-    std::vector<glm::ivec3> keys(nc);
-    std::vector<uint32_t> offsets(nc + 1, 0), order(n);
-    for (uint32_t c = 0; c < nc; ++c) {
-        const uint32_t run = run_of_cell[c];
-        cell_of_run[run] = c;
-        keys[c] = PointGrid::cell_of(in.position[by_cell[run_start[run]].second], r);
-        offsets[c + 1] = offsets[c] + run_start[run + 1] - run_start[run];
+    CellTable table;
+    std::vector<uint32_t> cell_of_point(n);
+    std::vector<glm::ivec3> keys;
+    for (size_t i = 0; i < n; ++i) {
+        cell_of_point[i] = table.find_or_add(point_key[i], uint32_t(keys.size()));
+        if (cell_of_point[i] == keys.size()) keys.push_back(PointGrid::cell_of(in.position[i], r));
     }
-    parallel_for(nc, [&](size_t b, size_t e) {
-        for (size_t c = b; c < e; ++c) {
-            const uint32_t run = run_of_cell[c];
-            for (uint32_t k = run_start[run], at = offsets[c]; k < run_start[run + 1]; ++k) order[at++] = uint32_t(by_cell[k].second);
-        }
-    });
-    by_cell = {};
+    point_key = {};
+    const size_t nc = keys.size();
+    std::vector<uint32_t> offsets(nc + 1, 0), order(n);
+    for (size_t i = 0; i < n; ++i) ++offsets[cell_of_point[i] + 1];
+    for (size_t c = 0; c < nc; ++c) offsets[c + 1] += offsets[c];
+    {
+        std::vector<uint32_t> fill(offsets.begin(), offsets.end() - 1);
+        for (size_t i = 0; i < n; ++i) order[fill[cell_of_point[i]]++] = uint32_t(i);
+    }
+    cell_of_point = {};
     std::vector<uint64_t> rank(n);
-    for (size_t i = 0; i < n; ++i) rank[i] = (uint64_t(priority(i)) << 62) | (hash64(o.seed, i) >> 2);
+    parallel_for(n, [&](size_t b, size_t e) {
+        for (size_t i = b; i < e; ++i) rank[i] = (uint64_t(priority(i)) << 62) | (hash64(o.seed, i) >> 2);
+    });
     parallel_for(nc, [&](size_t b, size_t e) {
         for (size_t c = b; c < e; ++c)
             std::sort(order.begin() + offsets[c], order.begin() + offsets[c + 1],
                       [&](uint32_t x, uint32_t y) { return rank[x] < rank[y]; });
     });
-    // Neighbour cell ids (27, kNone where empty), so the parallel phase reads only. The keys
-    // sort by x, then y, then z: a column of cells (one x and y) is one stretch of runs, in z
-    // order. Column by column, each of its 9 neighbour columns is looked up once and walked
-    // along z beside it.
+    // Neighbour cell ids (27, kNone where empty), so the parallel phase reads only; slot
+    // 9 (dz + 1) + 3 (dy + 1) + dx + 1. Keys wrap at 2^21 cells an axis, as the points' do.
     std::vector<std::array<uint32_t, 27>> nb(nc);
-    std::vector<uint32_t> column_start;
-    for (uint32_t run = 0; run < nc; ++run)
-        if (run == 0 || (run_key[run] >> 21) != (run_key[run - 1] >> 21)) column_start.push_back(run);
-    column_start.push_back(uint32_t(nc));
-    std::vector<uint64_t> column_key(column_start.size() - 1);
-    for (size_t k = 0; k + 1 < column_start.size(); ++k) column_key[k] = run_key[column_start[k]] >> 21;
-    parallel_for(column_key.size(), [&](size_t b, size_t e) {
-        struct Walk {
-            uint32_t first = 0, last = 0, at = 0;
-            uint64_t previous = 0;
-        };
-        for (size_t col = b; col < e; ++col) {
-            const glm::ivec3 at = keys[cell_of_run[column_start[col]]];
-            Walk walks[9];
-            for (int k = 0; k < 9; ++k) {
-                const uint64_t want = PointGrid::cell_key({at.x + k % 3 - 1, at.y + k / 3 - 1, 0}) >> 21;
-                const auto found = std::lower_bound(column_key.begin(), column_key.end(), want);
-                if (found != column_key.end() && *found == want) {
-                    const size_t j = size_t(found - column_key.begin());
-                    walks[k] = {column_start[j], column_start[j + 1], column_start[j], 0};
-                }
-            }
-            for (uint32_t run = column_start[col]; run < column_start[col + 1]; ++run) {
-                const uint32_t c = cell_of_run[run];
-                for (int k = 0; k < 9; ++k) {
-                    Walk& w = walks[k];
-                    for (int dz = -1; dz <= 1; ++dz) {
-                        uint32_t& slot = nb[c][9 * (dz + 1) + k];
-                        slot = kNone;
-                        if (w.first == w.last) continue;
-                        const uint64_t key = PointGrid::cell_key(keys[c] + glm::ivec3(k % 3 - 1, k / 3 - 1, dz));
-                        // z ascends along the column, but a wrapped field (cells 2^21 apart
-                        // share a key) starts the walk again.
-                        if (key < w.previous) w.at = w.first;
-                        w.previous = key;
-                        while (w.at < w.last && run_key[w.at] < key) ++w.at;
-                        if (w.at < w.last && run_key[w.at] == key) slot = cell_of_run[w.at];
-                    }
-                }
-            }
-        }
+    parallel_for(nc, [&](size_t b, size_t e) {
+        for (size_t c = b; c < e; ++c)
+            for (int k = 0; k < 27; ++k)
+                nb[c][k] = table.find(PointGrid::cell_key(keys[c] + glm::ivec3(k % 3 - 1, (k / 3) % 3 - 1, k / 9 - 1)));
     });
     std::vector<std::vector<uint32_t>> phase_cells(8);
     for (uint32_t c = 0; c < nc; ++c)
