@@ -15,6 +15,8 @@
 #include "shapes.h"
 #include "cloud/assign_normals.h"
 #include "cloud/offset_sheets.h"
+#include "cloud/poisson_decimate.h"
+#include "parallel.h"
 #include "cloud/sample_surface.h"
 #include "cloud/spacing.h"
 #include "cloud/trim_exact.h"
@@ -417,3 +419,63 @@ TEST(Cloud, BadlyTessellatedCubeSpacingMatchesTheRegularOne)
 }
 
 } // namespace
+
+TEST(Poisson, KeepsAMaximalSpacedSetTheSameAtAnyThreadCount)
+{
+    // Two facing walls 0.02 apart (their points never block each other), a refined patch, crease
+    // and corner points, and a copy of part of it 2^21 cells away, where cell keys wrap.
+    const double r = 0.05;
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(0, 1);
+    OrientedCloud in;
+    for (int k = 0; k < 20000; ++k) {
+        const double x = u(rng), y = u(rng);
+        const bool upper = k % 2 == 1;
+        const uint8_t crease = k % 17 == 0 ? 2 : k % 5 == 0 ? 1 : 0;
+        const double spacing = x < 0.3 && y < 0.3 ? r / 2 : r;
+        in.push({x, y, upper ? 0.02 : 0.0}, {0, 0, upper ? -1.0 : 1.0}, crease, spacing);
+    }
+    for (int k = 0; k < 2000; ++k) {
+        glm::dvec3 p = in.position[k];
+        p.x += std::ldexp(r, 21);
+        in.push(p, in.normal[k], in.is_crease[k], in.spacing[k]);
+    }
+    PoissonResult one, two;
+    {
+        const ThreadLimit limit(1, "--threads");
+        one = poisson_decimate(in, {.spacing = r, .seed = 3});
+    }
+    {
+        const ThreadLimit limit(2, "--threads");
+        two = poisson_decimate(in, {.spacing = r, .seed = 3});
+    }
+    EXPECT_EQ(one.source, two.source);
+    ASSERT_GT(one.source.size(), 100u);
+    EXPECT_EQ(one.source.size() + one.removed, in.size());
+    auto limit = [&](uint32_t i, uint32_t j) {
+        const double lim = std::min(in.spacing[i], in.spacing[j]);
+        return in.is_crease[i] && in.is_crease[j] ? lim / 3 : lim;
+    };
+    auto blocks = [&](uint32_t i, uint32_t j) {
+        return glm::length(in.position[i] - in.position[j]) < limit(i, j) && glm::dot(in.normal[i], in.normal[j]) > 0;
+    };
+    std::vector<uint8_t> kept(in.size(), 0);
+    for (uint32_t i : one.source) kept[i] = 1;
+    size_t too_close = 0, unblocked = 0;
+    for (size_t a = 0; a < one.source.size(); ++a)
+        for (size_t b = a + 1; b < one.source.size(); ++b) too_close += blocks(one.source[a], one.source[b]);
+    for (uint32_t i = 0; i < in.size(); ++i) {
+        if (kept[i]) continue;
+        bool blocked = false;
+        for (uint32_t j : one.source) blocked = blocked || blocks(i, j);
+        unblocked += !blocked;
+    }
+    EXPECT_EQ(too_close, 0u);
+    EXPECT_EQ(unblocked, 0u); // every point left out has a kept one within its spacing
+    // The far copy shares its cell keys with the original part: its points are judged by their
+    // own distances all the same, and some are kept.
+    size_t far = 0;
+    for (uint32_t i : one.source) far += in.position[i].x > 1e3;
+    EXPECT_GT(far, 0u);
+}
+
