@@ -28,13 +28,24 @@ void frame(const glm::dvec3& n, glm::dvec3& e1, glm::dvec3& e2)
     e2 = glm::cross(n, e1);
 }
 
-bool inside_triangle(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c,
-                     const glm::dvec3& n)
+//! How far the ray p + s dir (p on the face, dir in its plane) stays on the face, at most
+//! \p len: where it first leaves an edge's side, a point on an edge counting as inside (a slack
+//! relative to the face's area). In closed form: a 40-step bisection on a point-in-triangle test
+//! had been a fifth of the crease search on the golf stand-in (0.71 -> 0.56 s), whose faces are
+//! smaller than the search.
+double along_face(const glm::dvec3& p, const glm::dvec3& dir, const glm::dvec3& a, const glm::dvec3& b,
+                  const glm::dvec3& c, const glm::dvec3& n, double len)
 {
-    // Relative slack: a point on an edge of the face counts as inside.
     const double eps = -1e-12 * glm::dot(glm::cross(b - a, c - a), n);
-    return glm::dot(glm::cross(b - a, p - a), n) >= eps && glm::dot(glm::cross(c - b, p - b), n) >= eps &&
-           glm::dot(glm::cross(a - c, p - c), n) >= eps;
+    const glm::dvec3 from[3] = {a, b, c}, to[3] = {b, c, a};
+    for (int k = 0; k < 3; ++k) {
+        // x is on the inner side of this edge where dot(cross(to - from, x - from), n) >= eps:
+        // affine along the ray, g + s rate.
+        const glm::dvec3 inward = glm::cross(n, to[k] - from[k]);
+        const double g = glm::dot(inward, p - from[k]), rate = glm::dot(inward, dir);
+        if (rate < 0) len = std::min(len, std::max(0.0, (g - eps) / -rate));
+    }
+    return len;
 }
 
 //! The validity rule along search lines, and the bisection to where it changes.
@@ -266,16 +277,8 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
                 glm::dvec3 e1, e2;
                 frame(n, e1, e2);
                 for (const glm::dvec3 dir : {e1, -e1, e2, -e2}) {
-                    // Clip the segment to the face so it stays on this sheet.
-                    double len = o.search;
-                    if (!inside_triangle(base + len * dir, A, B, C, n)) {
-                        double lo = 0, hi = len;
-                        for (int k = 0; k < 40; ++k) {
-                            const double mid = 0.5 * (lo + hi);
-                            (inside_triangle(base + mid * dir, A, B, C, n) ? lo : hi) = mid;
-                        }
-                        len = lo;
-                    }
+                    // Clipped to the face so it stays on this sheet.
+                    const double len = along_face(base, dir, A, B, C, n, o.search);
                     if (len <= o.precision) continue;
                     line(base + d * n, len * dir, sh);
                 }
