@@ -130,6 +130,42 @@ TEST(TriangleTree, AgreesWithBruteForceOnSliversAmongSpecks)
     }
 }
 
+TEST(TriangleTree, AgreesWithBruteForceAboveAFineSheetAtASlant)
+{
+    // Small nodes of a fine sphere get boxes in their own frames (thin against their axis-aligned
+    // boxes): queries at about the offset distance above it, where those boxes pass nodes over,
+    // must still meet every triangle within their radius.
+    const Mesh m = shapes::icosphere(5, 1.0);
+    const TriangleTree tree(m);
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-1, 1), h(0.97, 1.03);
+    const double d = 0.05;
+    size_t met = 0;
+    for (int i = 0; i < 400; ++i) {
+        const glm::dvec3 dir = glm::normalize(glm::dvec3(u(rng), u(rng), u(rng)));
+        const glm::dvec3 p = (1 + d * h(rng)) * dir;
+        const double radius = d * (1 + 0.01 * (i % 4));
+        std::vector<uint32_t> within, seen;
+        double exact = INFINITY;
+        for (uint32_t f = 0; f < m.triangles.size(); ++f) {
+            const auto& t = m.triangles[f];
+            const double d2 = closest_point_on_triangle(p, m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]).distance2;
+            exact = std::min(exact, d2);
+            if (d2 <= radius * radius) within.push_back(f);
+        }
+        tree.for_each_within(p, radius, [&](uint32_t f, const ClosestPoint&) { seen.push_back(f); });
+        std::sort(seen.begin(), seen.end());
+        EXPECT_EQ(seen, within) << i;
+        met += !within.empty();
+        const double d2 = tree.distance2_within(p, radius);
+        if (exact <= radius * radius) EXPECT_EQ(d2, exact);
+        else EXPECT_TRUE(std::isinf(d2));
+        EXPECT_EQ(tree.any_closer(p, radius), exact < radius * radius);
+        EXPECT_EQ(tree.clear_and_unopposed(p, radius, radius, std::cos(0.035)), !(exact < radius * radius));
+    }
+    EXPECT_GT(met, 200u); // most queries reach the sheet
+}
+
 TEST(TriangleTree, AGroupOfPointsGetsWhatEachGetsAlone)
 {
     // The check sends a triangle's test points down the tree together; each must get exactly

@@ -21,6 +21,17 @@ constexpr uint32_t kLeaf = 4;
 constexpr int kSahDepth = 24;
 constexpr int kMaxDepth = kSahDepth + 32;
 constexpr int kBins = 16;
+// Nodes of at most this many triangles get a frame box (TriangleTree::Frame): the bottom six
+// levels, where axis-aligned boxes are loosest against a patch's own extent.
+constexpr uint32_t kFrameTriangles = 256;
+constexpr double kFrameThinness = 0.25;
+
+void basis(const glm::dvec3& n, glm::dvec3& u, glm::dvec3& v)
+{
+    const glm::dvec3 h = std::abs(n.x) < 0.6 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
+    u = glm::normalize(glm::cross(n, h));
+    v = glm::cross(n, u);
+}
 
 double half_area(const glm::dvec3& lo, const glm::dvec3& hi)
 {
@@ -57,9 +68,11 @@ TriangleTree::TriangleTree(const Mesh& mesh) : mesh_(mesh)
         int depth;
     };
     std::vector<Task> tasks{{0, 0, uint32_t(nt), 0}};
+    std::vector<std::pair<uint32_t, uint32_t>> range(1); // of order_, per node
     while (!tasks.empty()) {
         const Task k = tasks.back();
         tasks.pop_back();
+        range[k.node] = {k.b, k.e};
         glm::dvec3 blo(std::numeric_limits<double>::infinity()), bhi(-std::numeric_limits<double>::infinity());
         glm::dvec3 clo = blo, chi = bhi;
         for (uint32_t i = k.b; i < k.e; ++i) {
@@ -122,9 +135,42 @@ TriangleTree::TriangleTree(const Mesh& mesh) : mesh_(mesh)
         }
         const uint32_t left = uint32_t(nodes_.size());
         nodes_.push_back({}), nodes_.push_back({});
+        range.resize(nodes_.size());
         nodes_[k.node].first = left;
         tasks.push_back({left, k.b, m, k.depth + 1});
         tasks.push_back({left + 1, m, k.e, k.depth + 1});
+    }
+    // Frames: the area-weighted mean normal and a basis around it; each box grown by a
+    // relative 1e-9 of its coordinates and extent, far above the rounding of the projections.
+    for (uint32_t i = 0; i < nodes_.size(); ++i) {
+        const auto [b, e] = range[i];
+        if (e - b > kFrameTriangles) continue;
+        glm::dvec3 sum(0);
+        for (uint32_t q = b; q < e; ++q) {
+            const auto& tri = mesh.triangles[order_[q]];
+            sum += glm::cross(mesh.positions[tri[1]] - mesh.positions[tri[0]], mesh.positions[tri[2]] - mesh.positions[tri[0]]);
+        }
+        const double len = glm::length(sum);
+        if (!(len > 0) || !std::isfinite(len)) continue;
+        Frame f;
+        f.axis[0] = sum / len;
+        basis(f.axis[0], f.axis[1], f.axis[2]);
+        for (int a = 0; a < 3; ++a) f.lo[a] = std::numeric_limits<double>::infinity(), f.hi[a] = -f.lo[a];
+        for (uint32_t q = b; q < e; ++q)
+            for (const uint32_t v : mesh.triangles[order_[q]])
+                for (int a = 0; a < 3; ++a) {
+                    const double x = glm::dot(f.axis[a], mesh.positions[v]);
+                    f.lo[a] = std::min(f.lo[a], x), f.hi[a] = std::max(f.hi[a], x);
+                }
+        // Only where the frame's box is much thinner than the node's own (a patch at a slant
+        // to the axes): elsewhere its test costs and passes nothing over.
+        const glm::dvec3 ext = nodes_[i].hi - nodes_[i].lo;
+        if (f.hi[0] - f.lo[0] > kFrameThinness * std::min({ext.x, ext.y, ext.z})) continue;
+        const glm::dvec3 big = glm::max(glm::abs(nodes_[i].lo), glm::abs(nodes_[i].hi));
+        const double slack = 1e-9 * (big.x + big.y + big.z + glm::length(nodes_[i].hi - nodes_[i].lo));
+        for (int a = 0; a < 3; ++a) f.lo[a] -= slack, f.hi[a] += slack;
+        nodes_[i].frame = uint32_t(frames_.size());
+        frames_.push_back(f);
     }
     corners_.resize(3 * nt);
     planes_.resize(nt);
@@ -159,6 +205,18 @@ TriangleTree::TriangleTree(const Mesh& mesh) : mesh_(mesh)
                 edges_[i].normal[j] = m, edges_[i].offset[j] = glm::dot(m, a - centre);
             }
     }
+}
+
+double TriangleTree::frame_distance2(uint32_t i, const glm::dvec3& p) const
+{
+    const Frame& f = frames_[i];
+    double d2 = 0;
+    for (int a = 0; a < 3; ++a) {
+        const double x = glm::dot(f.axis[a], p);
+        const double out = std::max({0.0, f.lo[a] - x, x - f.hi[a]});
+        d2 += out * out;
+    }
+    return d2;
 }
 
 bool TriangleTree::may_reach(size_t k, const glm::dvec3& p, double r2) const
@@ -260,6 +318,7 @@ template <class F> bool TriangleTree::visit(const glm::dvec3& p, double& r2, F&&
         const Entry at = stack[--top];
         if (at.box2 > r2) continue; // r2 shrank since it was pushed
         const Node& n = nodes_[at.node];
+        if (n.frame != kNoTriangle && frame_distance2(n.frame, p) > r2) continue;
         if (n.count) {
             for (uint32_t k = n.first; k < n.first + n.count; ++k) {
                 if (!may_reach(k, p, r2)) continue;

@@ -87,7 +87,21 @@ private:
         glm::dvec3 lo, hi;
         uint32_t first = 0; // inner: index of the left child (the right one follows); leaf: first slot in order_
         uint32_t count = 0; // 0: inner node; else triangles in the leaf
+        uint32_t frame = kNoTriangle; // index into frames_, or kNoTriangle where the node has none
     };
+    //! A box in the frame of a node's mean normal, for nodes of at most kFrameTriangles
+    //! triangles: on a finely tessellated sheet a small node's axis-aligned box is about as thick
+    //! as it is wide, its patch nearly flat, and a query at distance d above the sheet reached
+    //! the boxes of every patch within about sqrt(d * size) beside its foot. Used only to pass
+    //! nodes over (a lower bound on the distance to each of their triangles), never to order
+    //! them, so that every query meets the same triangles in the same order as without.
+    struct Frame {
+        glm::dvec3 axis[3];
+        double lo[3], hi[3];
+    };
+    std::vector<Frame> frames_;
+    //! Squared distance from \p p to frame \p f's box (<= the distance to its triangles).
+    double frame_distance2(uint32_t f, const glm::dvec3& p) const;
     const Mesh& mesh_;
     std::vector<Node> nodes_;
     std::vector<uint32_t> order_;     // triangle ids, leaf by leaf
