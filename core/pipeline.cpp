@@ -260,7 +260,7 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
 }
 
 CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Hooks& hooks, bool sheets_only,
-                              const Refinement& refine, bool complement)
+                              const Refinement& refine, bool complement, const TriangleTree* tree)
 {
     CloudResult res;
     OffsetStats& st = res.stats;
@@ -303,7 +303,13 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
     OffsetCloud cloud;
     TrimResult trim;
     double trim_seconds = 0;
-    std::unique_ptr<TriangleTree> tree;
+    // The caller's tree of the mesh where it has one (offset_mesh() keeps one for the check and
+    // the repair rounds: built a second time here, it was 25 ms of the golf stand-in's wall).
+    std::unique_ptr<TriangleTree> own_tree;
+    auto tree_of_mesh = [&]() -> const TriangleTree& {
+        if (!tree) own_tree = std::make_unique<TriangleTree>(mesh), tree = own_tree.get();
+        return *tree;
+    };
     if (sheets_only || prefilter) {
         SheetResult sheets = make_offset_sheets(mesh, topo, samples, sheet_options);
         st.dense_points = sheets.cloud.size(), st.repeat_points = sheets.repeats;
@@ -327,12 +333,11 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
         timer.end(st.prefilter_valid, std::to_string(st.prefilter_valid) + " points surely valid");
         drop_points(cloud, sheets.repeat, surely);
         timer.begin("exact trim");
-        tree = std::make_unique<TriangleTree>(mesh);
-        trim = trim_exact(*tree, cloud, surely, trim_options);
+        trim = trim_exact(tree_of_mesh(), cloud, surely, trim_options);
     } else {
         st.prefilter = "none";
         const auto t0 = std::chrono::steady_clock::now();
-        tree = std::make_unique<TriangleTree>(mesh);
+        tree_of_mesh();
         trim_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         TrimmedSheets sheets = sheets_trimmed_in_blocks(mesh, topo, samples, sheet_options, *tree, trim_options);
         cloud = std::move(sheets.cloud), trim = std::move(sheets.trim);
@@ -619,7 +624,7 @@ OffsetResult offset_outward(const Mesh& mesh, const OffsetOptions& o, const Hook
     OffsetResult best;
     const TriangleTree grid(mesh);
     for (size_t round = 0;; ++round) {
-        CloudResult cloud = make_offset_cloud(mesh, o, hooks, false, refine, complement);
+        CloudResult cloud = make_offset_cloud(mesh, o, hooks, false, refine, complement, &grid);
         OffsetResult res = triangulate(std::move(cloud.cloud), std::move(cloud.stats), grid, hooks, round > 0);
         OffsetStats& st = res.stats;
         size_t failures = 0;

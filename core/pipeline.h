@@ -13,6 +13,8 @@
 
 namespace meshoffset {
 
+class TriangleTree;
+
 struct OffsetOptions {
     double distance = 0;   // d, world units; < 0: inward (offset_mesh only)
     double tolerance = 0;  // t, world units; > 0 (the CLI defaults it to 1e-3 of the diagonal)
@@ -111,8 +113,9 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& options, co
 //! make_offset_cloud() for a positive distance, or with \p sheets_only the stages up to the
 //! offset sheets.
 //! \param complement the mesh is given reversed, as the boundary of a part's complement (solid.h)
+//! \param tree a TriangleTree of \p mesh, or null: one is made
 CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& options, const Hooks& hooks, bool sheets_only,
-                              const Refinement& refine = {}, bool complement = false);
+                              const Refinement& refine = {}, bool complement = false, const TriangleTree* tree = nullptr);
 
 //! The whole offset: cloud, interior ball pivoting, hole patching, checks.
 OffsetResult offset_mesh(const Mesh& mesh, const OffsetOptions& options, const Hooks& hooks = {});
