@@ -2,7 +2,9 @@
 // unit cube (12 triangles, volume 1 after welding), or the message that says what is wrong.
 
 #include <bit>
+#include <cmath>
 #include <cstring>
+#include <limits>
 
 #include <gtest/gtest.h>
 
@@ -250,3 +252,31 @@ TEST(ReadPly, SaysWhatIsWrong)
 }
 
 } // namespace
+
+TEST(WeldExact, MergesEqualPositionsOnlyKeepingTheFirstAndItsNumbering)
+{
+    // Corners of four triangles, listed apart as STL lists them: equal positions merge (-0 with
+    // +0), a position off by one ulp does not, nor do NaN corners; numbering in first use.
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const double above = std::nextafter(1.0, 2.0);
+    Mesh m;
+    m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0},        // triangle 0
+                   {-0.0, 0, 0}, {0, 1, 0}, {1, 1, 0},     // triangle 1: shares two corners
+                   {above, 0, 0}, {1, 1, 0}, {0, 2, 0},    // triangle 2: one ulp from (1, 0, 0)
+                   {nan, 0, 0}, {nan, 0, 0}, {5, 5, 5},    // triangle 3: NaN corners stay apart
+                   {7, 7, 7}, {7, 7, 7}, {8, 8, 8}};       // triangle 4 collapses: dropped
+    for (uint32_t f = 0; f < 5; ++f) m.triangles.push_back({3 * f, 3 * f + 1, 3 * f + 2});
+    size_t dropped = 0;
+    const size_t merged = weld_exact(m, &dropped);
+    EXPECT_EQ(dropped, 1u);
+    EXPECT_EQ(merged, 4u); // (-0, 0, 0), the second (0, 1, 0), (1, 1, 0) and (7, 7, 7)
+    ASSERT_EQ(m.triangles.size(), 4u);
+    EXPECT_EQ(m.triangles[0], (std::array<uint32_t, 3>{0, 1, 2}));
+    EXPECT_EQ(m.triangles[1], (std::array<uint32_t, 3>{0, 2, 3}));
+    EXPECT_EQ(m.triangles[2], (std::array<uint32_t, 3>{4, 3, 5}));
+    EXPECT_EQ(m.triangles[3], (std::array<uint32_t, 3>{6, 7, 8}));
+    ASSERT_EQ(m.positions.size(), 9u);
+    EXPECT_EQ(std::bit_cast<uint64_t>(m.positions[0].x), std::bit_cast<uint64_t>(0.0)); // the first kept
+    EXPECT_EQ(m.positions[4].x, above);
+}
+

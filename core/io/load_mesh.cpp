@@ -1,6 +1,7 @@
 #include "io/load_mesh.h"
 
 #include <algorithm>
+#include <bit>
 #include <cctype>
 #include <cmath>
 #include <cstring>
@@ -27,21 +28,34 @@ bool is_mesh_extension(const std::string& ext)
 
 size_t weld_exact(Mesh& mesh, size_t* dropped_faces)
 {
+    // Each vertex's representative: the lowest index at the same position (-0 as +0; a NaN
+    // coordinate makes a vertex its own), through a table of positions by open addressing.
+    // A sort of the indices by position did the same in 23 ms of the golf stand-in's 40 ms
+    // of reading.
     const size_t n = mesh.positions.size();
-    std::vector<uint32_t> order(n);
-    for (uint32_t i = 0; i < n; ++i) order[i] = i;
-    auto less = [&](uint32_t a, uint32_t b) {
-        const auto &p = mesh.positions[a], &q = mesh.positions[b];
-        if (p.x != q.x) return p.x < q.x;
-        if (p.y != q.y) return p.y < q.y;
-        if (p.z != q.z) return p.z < q.z;
-        return a < b;
-    };
-    std::sort(order.begin(), order.end(), less);
     std::vector<uint32_t> rep(n);
-    for (size_t i = 0; i < n; ++i) {
-        const bool same = i > 0 && mesh.positions[order[i]] == mesh.positions[order[i - 1]];
-        rep[order[i]] = same ? rep[order[i - 1]] : order[i];
+    size_t cap = 16;
+    while (cap < 2 * n) cap *= 2;
+    std::vector<uint32_t> slot(cap, kNone);
+    const size_t mask = cap - 1;
+    auto bits = [](double x) { return std::bit_cast<uint64_t>(x + 0.0); };
+    for (uint32_t v = 0; v < n; ++v) {
+        const glm::dvec3& p = mesh.positions[v];
+        rep[v] = v;
+        if (std::isnan(p.x) || std::isnan(p.y) || std::isnan(p.z)) continue;
+        uint64_t h = bits(p.x) * 0x9E3779B97F4A7C15ull;
+        h = (h ^ bits(p.y)) * 0xC2B2AE3D27D4EB4Full;
+        h = (h ^ bits(p.z)) * 0x165667B19E3779F9ull;
+        for (size_t s = size_t(h >> 32) & mask;; s = (s + 1) & mask) {
+            if (slot[s] == kNone) {
+                slot[s] = v;
+                break;
+            }
+            if (mesh.positions[slot[s]] == p) {
+                rep[v] = slot[s];
+                break;
+            }
+        }
     }
     std::vector<std::array<uint32_t, 3>> tris;
     tris.reserve(mesh.triangles.size());
