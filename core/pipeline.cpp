@@ -14,6 +14,7 @@
 #include "check/check_offset.h"
 #include "index/point_grid.h"
 #include "mesh/ball_pivot_interior.h"
+#include "error.h"
 #include "index/triangle_tree.h"
 #include "cloud/local_spacing.h"
 #include "cloud/offset_sheets.h"
@@ -394,12 +395,16 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
     crease_points.sheet.insert(crease_points.sheet.end(), corners.sheet.begin(), corners.sheet.end());
     crease_points.meet_sum.insert(crease_points.meet_sum.end(), corners.meet_sum.begin(), corners.meet_sum.end());
     crease_points.meet_count.insert(crease_points.meet_count.end(), corners.meet_count.begin(), corners.meet_count.end());
+    crease_points.behind.insert(crease_points.behind.end(), corners.behind.begin(), corners.behind.end());
     {
         std::vector<uint8_t> keep(crease_points.size(), 1);
         // Within the gather distance: a corner is solved to d from its three sheets, and those
-        // may be the ones it is in front of, while the wall it is behind is a hair farther.
-        const std::vector<uint8_t> closer = behind_a_closer_wall(grid, crease_points.position, s.distance + gather);
-        keep_outside(solid, crease_points.position, crease_points.sheet, keep, &closer, clearance);
+        // may be the ones it is in front of, while the wall it is behind is a hair farther. The
+        // corner search found which lie behind a wall that near in the same walk as their
+        // meeting sheets (a walk of its own had been a fifth of the stage).
+        MO_ASSERT(crease_points.behind.size() == crease_points.size());
+        keep_outside(solid, crease_points.position, crease_points.sheet, keep, &crease_points.behind, clearance);
+        std::vector<uint8_t>().swap(crease_points.behind);
         size_t at = 0;
         for (size_t i = 0; i < keep.size(); ++i)
             if (keep[i]) {
@@ -434,7 +439,8 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
                                                       {.distance = s.distance, .slack = s.trim_slack, .search = s.final, .gather = gather});
         // Valid by distance, and outside the solid: asked where a wall of M is behind the point
         // (a slit cut into the solid) or where shells overlap or faces are off the solid.
-        const std::vector<uint8_t> behind = behind_a_closer_wall(grid, near_shallow.position, s.distance + gather);
+        // (Which lie behind such a wall, onto_offset's walk found.)
+        const std::vector<uint8_t>& behind = near_shallow.behind;
         std::vector<uint8_t> outside(near_shallow.position.size(), 1);
         parallel_for(outside.size(), [&](size_t b, size_t e) {
             for (size_t k = b; k < e; ++k)

@@ -15,11 +15,14 @@ namespace {
 } // namespace
 
 std::vector<glm::dvec3> meeting_normals(const TriangleTree& grid, const glm::dvec3& x, double radius,
-                                        std::vector<uint32_t>* triangles)
+                                        std::vector<uint32_t>* triangles, bool* behind)
 {
     std::vector<glm::dvec3> dirs;
     if (triangles) triangles->clear();
+    if (behind) *behind = false;
+    const double r2 = radius * radius;
     grid.for_each_within(x, radius, [&](uint32_t tri, const ClosestPoint& cp) {
+        if (behind && !*behind && cp.distance2 < r2) *behind = grid.behind_plane(tri, x, cp);
         const glm::dvec3 u = glm::normalize(x - cp.point);
         // Directions closer than kMinCreaseAngle are one sheet: a face split into coplanar
         // triangles, an edge reached through both faces, or a neighbour's near miss.

@@ -27,9 +27,10 @@ struct NormalResult {
 
 //! Unit normals of the sheets meeting at \p x: one per distinct direction (x - c)/|x - c| over
 //! the triangles within \p radius; directions within kMinCreaseAngle of a listed one are merged.
-//! \p triangles, where given, gets the first triangle of each direction.
+//! \p triangles, where given, gets the first triangle of each direction. \p behind, where
+//! given, says what TriangleTree::behind_within(x, radius) says, from the same walk.
 std::vector<glm::dvec3> meeting_normals(const TriangleTree& grid, const glm::dvec3& x, double radius,
-                                        std::vector<uint32_t>* triangles = nullptr);
+                                        std::vector<uint32_t>* triangles = nullptr, bool* behind = nullptr);
 
 //! Below this length the mean of the meeting normals has no direction (two sheets face each other).
 inline constexpr double kMinMeanNormal = 1e-3;

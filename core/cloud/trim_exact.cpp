@@ -35,9 +35,9 @@ std::vector<uint8_t> behind_a_closer_wall(const TriangleTree& grid, const std::v
     return behind;
 }
 
-bool on_offset(const TriangleTree& grid, const glm::dvec3& x, const TrimOptions& o, uint32_t* witness)
+bool on_offset(const TriangleTree& grid, const glm::dvec3& x, const TrimOptions& o, uint32_t* witness, bool* behind)
 {
-    return grid.clear_and_unopposed(x, o.distance - o.slack, o.distance + o.gather, std::cos(kMinCreaseAngle), witness);
+    return grid.clear_and_unopposed(x, o.distance - o.slack, o.distance + o.gather, std::cos(kMinCreaseAngle), witness, behind);
 }
 
 TrimResult trim_exact(const TriangleTree& grid, const OffsetCloud& cloud, const ValidMask& surely_valid,
@@ -96,19 +96,21 @@ OffsetPoints onto_offset(const TriangleTree& grid, const std::vector<glm::dvec3>
 {
     const double d = o.distance;
     std::vector<glm::dvec3> at(points.size()), normal(points.size());
-    std::vector<uint8_t> ok(points.size(), 0);
+    std::vector<uint8_t> ok(points.size(), 0), behind(points.size(), 0);
     parallel_for(points.size(), [&](size_t b, size_t e) {
         for (size_t k = b; k < e; ++k) {
             const ClosestPoint c = grid.closest_within(points[k], 2 * d);
             if (!std::isfinite(c.distance2) || c.distance2 <= 0) continue;
             normal[k] = glm::normalize(points[k] - c.point);
             at[k] = c.point + d * normal[k];
-            ok[k] = on_offset(grid, at[k], o);
+            bool is_behind = false;
+            ok[k] = on_offset(grid, at[k], o, nullptr, &is_behind);
+            behind[k] = is_behind;
         }
     });
     OffsetPoints out;
     for (size_t k = 0; k < points.size(); ++k)
-        if (ok[k]) out.position.push_back(at[k]), out.normal.push_back(normal[k]);
+        if (ok[k]) out.position.push_back(at[k]), out.normal.push_back(normal[k]), out.behind.push_back(behind[k]);
     return out;
 }
 

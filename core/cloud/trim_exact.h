@@ -21,7 +21,9 @@ struct TrimOptions {
 //! x does not lie between two walls facing each other at distance d (then the offset solid is
 //! on both sides of x, and x is not on its boundary).
 //! \param witness as TriangleTree::clear_and_unopposed's.
-bool on_offset(const TriangleTree& grid, const glm::dvec3& x, const TrimOptions& options, uint32_t* witness = nullptr);
+//! \param behind if given, set where x is on the offset: TriangleTree::behind_within(x, d + gather)
+bool on_offset(const TriangleTree& grid, const glm::dvec3& x, const TrimOptions& options, uint32_t* witness = nullptr,
+               bool* behind = nullptr);
 
 enum class TrimState : uint8_t { deep = 0, near = 1, valid = 2 };
 
@@ -49,6 +51,7 @@ std::vector<uint8_t> behind_a_closer_wall(const TriangleTree& grid, const std::v
 //! is nearer than the one it moved toward); from one closer it may not be, and is left out.
 struct OffsetPoints {
     std::vector<glm::dvec3> position, normal; // normal: away from the closest point
+    std::vector<uint8_t> behind;              // TriangleTree::behind_within(position, d + gather)
 };
 OffsetPoints onto_offset(const TriangleTree& grid, const std::vector<glm::dvec3>& points, const TrimOptions& options);
 

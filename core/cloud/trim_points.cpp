@@ -365,9 +365,9 @@ namespace {
 //! d + gather, so it falls just outside the first radius. Facing means what it means in that
 //! rule: within kMinCreaseAngle of opposite.
 std::vector<glm::dvec3> meeting_at(const TriangleTree& grid, const glm::dvec3& x, double d, double gather,
-                                   std::vector<uint32_t>* triangles = nullptr)
+                                   std::vector<uint32_t>* triangles = nullptr, bool* behind = nullptr)
 {
-    auto dirs = meeting_normals(grid, x, d + gather, triangles);
+    auto dirs = meeting_normals(grid, x, d + gather, triangles, behind);
     if (dirs.size() != 1) return dirs;
     std::vector<uint32_t> wider;
     const auto around = meeting_normals(grid, x, d + 2 * gather, &wider);
@@ -426,11 +426,12 @@ TrimPoints find_corner_points(const TriangleTree& grid, TrimPoints& creases, con
 {
     creases.meet_sum.assign(creases.size(), glm::dvec3(0));
     creases.meet_count.assign(creases.size(), 0);
+    creases.behind.assign(creases.size(), 0);
     const double gather = o.gather;
     const TrimOptions rule{.distance = o.distance, .slack = o.slack, .search = o.search, .gather = o.gather};
     struct Found {
         glm::dvec3 p[4], sum[4];
-        uint8_t count[4];
+        uint8_t count[4], behind[4];
         int n = 0;
     };
     std::vector<Found> found(creases.size());
@@ -440,7 +441,9 @@ TrimPoints find_corner_points(const TriangleTree& grid, TrimPoints& creases, con
             BoundarySearch search(grid, rule); // fresh for each point, as in find_trim_points
             const glm::dvec3 x = creases.position[i];
             std::vector<uint32_t> pair;
-            const auto dirs = meeting_at(grid, x, o.distance, gather, &pair);
+            bool behind = false;
+            const auto dirs = meeting_at(grid, x, o.distance, gather, &pair, &behind);
+            creases.behind[i] = behind;
             record_meet(dirs, creases.meet_sum[i], creases.meet_count[i]);
             if (dirs.size() != 2) continue;
             const glm::dvec3 c = glm::cross(dirs[0], dirs[1]);
@@ -451,10 +454,12 @@ TrimPoints find_corner_points(const TriangleTree& grid, TrimPoints& creases, con
                 // sheets meet there; a curved crease leaves its tangent and fails this).
                 const glm::dvec3 half = x + sgn * fill * t;
                 if (search.valid(half)) {
-                    const auto at_half = meeting_at(grid, half, o.distance, gather);
+                    bool behind = false;
+                    const auto at_half = meeting_at(grid, half, o.distance, gather, nullptr, &behind);
                     if (at_half.size() == 2) {
                         Found& f = found[i];
                         record_meet(at_half, f.sum[f.n], f.count[f.n]);
+                        f.behind[f.n] = behind;
                         f.p[f.n++] = half;
                     }
                 }
@@ -466,7 +471,8 @@ TrimPoints find_corner_points(const TriangleTree& grid, TrimPoints& creases, con
                 // Only a corner if three sheets meet there; else the line just left the crease
                 // (a curved crease, or the end of a sheet).
                 glm::dvec3 q = x + sgn * lo * t;
-                auto at_q = meeting_at(grid, q, o.distance, gather);
+                bool behind_q = false;
+                auto at_q = meeting_at(grid, q, o.distance, gather, nullptr, &behind_q);
                 // A curved crease (two cylinders, a cylinder and a plane) leaves its tangent: the
                 // line reaches the third sheet off the corner. Newton on the three finds it.
                 const uint32_t three[3] = {pair[0], pair[1], far_by};
@@ -474,12 +480,14 @@ TrimPoints find_corner_points(const TriangleTree& grid, TrimPoints& creases, con
                 if (at_q.size() < 3 && far_by != TriangleTree::kNoTriangle && far_by != pair[0] &&
                     far_by != pair[1] && meet_of_three(grid, three, o.distance, 0.1 * o.precision, o.search, m) &&
                     search.valid(m)) {
-                    auto at_m = meeting_at(grid, m, o.distance, gather);
-                    if (at_m.size() >= 3) q = m, at_q = std::move(at_m);
+                    bool behind_m = false;
+                    auto at_m = meeting_at(grid, m, o.distance, gather, nullptr, &behind_m);
+                    if (at_m.size() >= 3) q = m, at_q = std::move(at_m), behind_q = behind_m;
                 }
                 if (at_q.size() >= 3) {
                     Found& f = found[i];
                     record_meet(at_q, f.sum[f.n], f.count[f.n]);
+                    f.behind[f.n] = behind_q;
                     f.p[f.n++] = q;
                 }
             }
@@ -492,6 +500,7 @@ TrimPoints find_corner_points(const TriangleTree& grid, TrimPoints& creases, con
             out.sheet.push_back(creases.sheet[i]);
             out.meet_sum.push_back(found[i].sum[k]);
             out.meet_count.push_back(found[i].count[k]);
+            out.behind.push_back(found[i].behind[k]);
         }
     return out;
 }

@@ -45,6 +45,13 @@ double box_distance2(const glm::dvec3& p, const glm::dvec3& lo, const glm::dvec3
     return glm::dot(q, q);
 }
 
+bool is_behind(const Mesh& m, uint32_t t, const glm::dvec3& p, const ClosestPoint& cp)
+{
+    const auto& tri = m.triangles[t];
+    const glm::dvec3 a = m.positions[tri[0]];
+    return glm::dot(p - cp.point, glm::cross(m.positions[tri[1]] - a, m.positions[tri[2]] - a)) < 0;
+}
+
 } // namespace
 
 TriangleTree::TriangleTree(const Mesh& mesh) : mesh_(mesh)
@@ -418,12 +425,15 @@ void TriangleTree::distance2_and_facing_group(const glm::dvec3* p, int n, double
 }
 
 bool TriangleTree::clear_and_unopposed(const glm::dvec3& p, double limit, double radius, double cos_limit,
-                                       uint32_t* witness) const
+                                       uint32_t* witness, bool* behind) const
 {
     FacingDirections dirs(cos_limit);
     const double l2 = limit * limit, r2 = radius * radius;
     double reach2 = std::max(r2, l2);
+    if (behind) *behind = false;
+    // A true answer walks every triangle within the radius: behind_within()'s too.
     const bool stopped = visit(p, reach2, [&](uint32_t t, const ClosestPoint& cp) {
+        if (behind && !*behind && cp.distance2 < r2) *behind = is_behind(mesh_, t, p, cp);
         if (cp.distance2 < l2) {
             if (witness) *witness = t;
             return true;
@@ -441,21 +451,16 @@ ClosestPoint TriangleTree::closest_on(const glm::dvec3& p, uint32_t t) const
     return closest_point_on_triangle(p, mesh_.positions[tri[0]], mesh_.positions[tri[1]], mesh_.positions[tri[2]]);
 }
 
-namespace {
-
-bool is_behind(const Mesh& m, uint32_t t, const glm::dvec3& p, const ClosestPoint& cp)
-{
-    const auto& tri = m.triangles[t];
-    const glm::dvec3 a = m.positions[tri[0]];
-    return glm::dot(p - cp.point, glm::cross(m.positions[tri[1]] - a, m.positions[tri[2]] - a)) < 0;
-}
-
-} // namespace
 
 bool TriangleTree::behind_within(const glm::dvec3& p, double radius) const
 {
     double r2 = radius * radius;
     return visit(p, r2, [&](uint32_t t, const ClosestPoint& cp) { return cp.distance2 < r2 && is_behind(mesh_, t, p, cp); });
+}
+
+bool TriangleTree::behind_plane(uint32_t t, const glm::dvec3& p, const ClosestPoint& cp) const
+{
+    return is_behind(mesh_, t, p, cp);
 }
 
 int TriangleTree::trim_class(const glm::dvec3& p, double deep, double limit, double radius, double cos_limit,

@@ -35,8 +35,9 @@ public:
     //! two facing walls); true else.
     //! \param witness if given, set on a false answer: the triangle found closer than \p limit,
     //! or kNoTriangle where two walls face each other (a search line asks it first next time).
+    //! \param behind if given, set on a true answer to behind_within(p, radius), from the same walk
     bool clear_and_unopposed(const glm::dvec3& p, double limit, double radius, double cos_limit,
-                             uint32_t* witness = nullptr) const;
+                             uint32_t* witness = nullptr, bool* behind = nullptr) const;
     //! distance2_within(p, radius), and in the same pass whether two triangles within \p facing
     //! (<= radius) are reached in nearly opposite directions, as clear_and_unopposed has it
     //! (distance2_and_facing_group() of one point).
@@ -67,6 +68,9 @@ public:
     //! consistently oriented solid, and none within the distance of the nearest point of M does
     //! for a point outside it.
     bool behind_within(const glm::dvec3& p, double radius) const;
+    //! Whether \p p is behind the plane of triangle \p t, \p cp its closest point on it, as
+    //! behind_within() judges each triangle.
+    bool behind_plane(uint32_t t, const glm::dvec3& p, const ClosestPoint& cp) const;
     //! Calls fn(triangle, closest) for every triangle whose distance to \p p is <= radius.
     void for_each_within(const glm::dvec3& p, double radius,
                          const std::function<void(uint32_t, const ClosestPoint&)>& fn) const;

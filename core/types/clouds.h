@@ -49,6 +49,9 @@ struct TrimPoints {
     // (meeting_normals at radius d + gather), so the normal stage need not find them again.
     std::vector<glm::dvec3> meet_sum;
     std::vector<uint8_t> meet_count;
+    // Optional, one per point when set: TriangleTree::behind_within(point, d + gather), found
+    // by the same walk.
+    std::vector<uint8_t> behind;
     size_t size() const { return position.size(); }
 };
 
