@@ -9,6 +9,7 @@
 #include <glm/geometric.hpp>
 
 #include "error.h"
+#include "parallel.h"
 
 namespace meshoffset {
 namespace {
@@ -149,69 +150,77 @@ TriangleTree::TriangleTree(const Mesh& mesh) : mesh_(mesh)
     }
     // Frames: the area-weighted mean normal and a basis around it; each box grown by a
     // relative 1e-9 of its coordinates and extent, far above the rounding of the projections.
-    for (uint32_t i = 0; i < nodes_.size(); ++i) {
-        const auto [b, e] = range[i];
-        if (e - b > kFrameTriangles) continue;
-        glm::dvec3 sum(0);
-        for (uint32_t q = b; q < e; ++q) {
-            const auto& tri = mesh.triangles[order_[q]];
-            sum += glm::cross(mesh.positions[tri[1]] - mesh.positions[tri[0]], mesh.positions[tri[2]] - mesh.positions[tri[0]]);
+    // Per node in parallel, numbered in node order.
+    std::vector<Frame> frame_of(nodes_.size());
+    std::vector<uint8_t> has_frame(nodes_.size(), 0);
+    parallel_for(nodes_.size(), [&](size_t nb, size_t ne) {
+        for (size_t i = nb; i < ne; ++i) {
+            const auto [b, e] = range[i];
+            if (e - b > kFrameTriangles) continue;
+            glm::dvec3 sum(0);
+            for (uint32_t q = b; q < e; ++q) {
+                const auto& tri = mesh.triangles[order_[q]];
+                sum += glm::cross(mesh.positions[tri[1]] - mesh.positions[tri[0]], mesh.positions[tri[2]] - mesh.positions[tri[0]]);
+            }
+            const double len = glm::length(sum);
+            if (!(len > 0) || !std::isfinite(len)) continue;
+            Frame& f = frame_of[i];
+            f.axis[0] = sum / len;
+            basis(f.axis[0], f.axis[1], f.axis[2]);
+            for (int a = 0; a < 3; ++a) f.lo[a] = std::numeric_limits<double>::infinity(), f.hi[a] = -f.lo[a];
+            for (uint32_t q = b; q < e; ++q)
+                for (const uint32_t v : mesh.triangles[order_[q]])
+                    for (int a = 0; a < 3; ++a) {
+                        const double x = glm::dot(f.axis[a], mesh.positions[v]);
+                        f.lo[a] = std::min(f.lo[a], x), f.hi[a] = std::max(f.hi[a], x);
+                    }
+            // Only where the frame's box is much thinner than the node's own (a patch at a slant
+            // to the axes): elsewhere its test costs and passes nothing over.
+            const glm::dvec3 ext = nodes_[i].hi - nodes_[i].lo;
+            if (f.hi[0] - f.lo[0] > kFrameThinness * std::min({ext.x, ext.y, ext.z})) continue;
+            const glm::dvec3 big = glm::max(glm::abs(nodes_[i].lo), glm::abs(nodes_[i].hi));
+            const double slack = 1e-9 * (big.x + big.y + big.z + glm::length(nodes_[i].hi - nodes_[i].lo));
+            for (int a = 0; a < 3; ++a) f.lo[a] -= slack, f.hi[a] += slack;
+            has_frame[i] = 1;
         }
-        const double len = glm::length(sum);
-        if (!(len > 0) || !std::isfinite(len)) continue;
-        Frame f;
-        f.axis[0] = sum / len;
-        basis(f.axis[0], f.axis[1], f.axis[2]);
-        for (int a = 0; a < 3; ++a) f.lo[a] = std::numeric_limits<double>::infinity(), f.hi[a] = -f.lo[a];
-        for (uint32_t q = b; q < e; ++q)
-            for (const uint32_t v : mesh.triangles[order_[q]])
-                for (int a = 0; a < 3; ++a) {
-                    const double x = glm::dot(f.axis[a], mesh.positions[v]);
-                    f.lo[a] = std::min(f.lo[a], x), f.hi[a] = std::max(f.hi[a], x);
-                }
-        // Only where the frame's box is much thinner than the node's own (a patch at a slant
-        // to the axes): elsewhere its test costs and passes nothing over.
-        const glm::dvec3 ext = nodes_[i].hi - nodes_[i].lo;
-        if (f.hi[0] - f.lo[0] > kFrameThinness * std::min({ext.x, ext.y, ext.z})) continue;
-        const glm::dvec3 big = glm::max(glm::abs(nodes_[i].lo), glm::abs(nodes_[i].hi));
-        const double slack = 1e-9 * (big.x + big.y + big.z + glm::length(nodes_[i].hi - nodes_[i].lo));
-        for (int a = 0; a < 3; ++a) f.lo[a] -= slack, f.hi[a] += slack;
-        nodes_[i].frame = uint32_t(frames_.size());
-        frames_.push_back(f);
-    }
+    }, 64);
+    for (uint32_t i = 0; i < nodes_.size(); ++i)
+        if (has_frame[i]) nodes_[i].frame = uint32_t(frames_.size()), frames_.push_back(frame_of[i]);
     corners_.resize(3 * nt);
     planes_.resize(nt);
     discs_.resize(nt);
     edges_.resize(nt);
-    for (size_t i = 0; i < nt; ++i) {
-        for (int j = 0; j < 3; ++j) corners_[3 * i + j] = mesh.positions[mesh.triangles[order_[i]][j]];
-        const glm::dvec3 e1 = corners_[3 * i + 1] - corners_[3 * i], e2 = corners_[3 * i + 2] - corners_[3 * i];
-        const glm::dvec3 n = glm::cross(e1, e2);
-        const double len = glm::length(n), l1 = glm::length(e1), l2 = glm::length(e2);
-        // The computed normal's direction is off by about 1e-16 / sin(angle at the corner): the
-        // triangle lies within 1e-16 L / sin of its plane. Below a sine of 1e-4 the plane is
-        // not trusted (a zero normal passes every triangle on); above it, a slack of 1e-11 L
-        // covers that and the rounding of the plane distance.
-        if (len > 1e-4 * l1 * l2 && std::isfinite(len)) {
-            const glm::dvec3 unit = n / len;
-            planes_[i] = {unit, glm::dot(unit, corners_[3 * i]), 1e-11 * std::max({l1, l2, glm::length(e2 - e1)})};
-        } else {
-            planes_[i] = {glm::dvec3(0), 0, 0};
-        }
-        const glm::dvec3 centre = (corners_[3 * i] + corners_[3 * i + 1] + corners_[3 * i + 2]) / 3.0;
-        double radius = 0;
-        for (int j = 0; j < 3; ++j) radius = std::max(radius, glm::length(corners_[3 * i + j] - centre));
-        // Rounding of the centre, the radius and the lateral distance is far below 1e-9 of them.
-        discs_[i] = {centre, radius * (1 + 1e-9) + planes_[i].slack};
-        edges_[i] = {};
-        if (planes_[i].normal != glm::dvec3(0))
-            for (int j = 0; j < 3; ++j) {
-                const glm::dvec3 a = corners_[3 * i + j], b = corners_[3 * i + (j + 1) % 3], c = corners_[3 * i + (j + 2) % 3];
-                glm::dvec3 m = glm::normalize(glm::cross(b - a, planes_[i].normal));
-                if (glm::dot(m, c - a) > 0) m = -m;
-                edges_[i].normal[j] = m, edges_[i].offset[j] = glm::dot(m, a - centre);
+    parallel_for(nt, [&](size_t sb, size_t se) {
+        for (size_t i = sb; i < se; ++i) {
+            for (int j = 0; j < 3; ++j) corners_[3 * i + j] = mesh.positions[mesh.triangles[order_[i]][j]];
+            const glm::dvec3 e1 = corners_[3 * i + 1] - corners_[3 * i], e2 = corners_[3 * i + 2] - corners_[3 * i];
+            const glm::dvec3 n = glm::cross(e1, e2);
+            const double len = glm::length(n), l1 = glm::length(e1), l2 = glm::length(e2);
+            // The computed normal's direction is off by about 1e-16 / sin(angle at the corner): the
+            // triangle lies within 1e-16 L / sin of its plane. Below a sine of 1e-4 the plane is
+            // not trusted (a zero normal passes every triangle on); above it, a slack of 1e-11 L
+            // covers that and the rounding of the plane distance.
+            if (len > 1e-4 * l1 * l2 && std::isfinite(len)) {
+                const glm::dvec3 unit = n / len;
+                planes_[i] = {unit, glm::dot(unit, corners_[3 * i]), 1e-11 * std::max({l1, l2, glm::length(e2 - e1)})};
+            } else {
+                planes_[i] = {glm::dvec3(0), 0, 0};
             }
-    }
+            const glm::dvec3 centre = (corners_[3 * i] + corners_[3 * i + 1] + corners_[3 * i + 2]) / 3.0;
+            double radius = 0;
+            for (int j = 0; j < 3; ++j) radius = std::max(radius, glm::length(corners_[3 * i + j] - centre));
+            // Rounding of the centre, the radius and the lateral distance is far below 1e-9 of them.
+            discs_[i] = {centre, radius * (1 + 1e-9) + planes_[i].slack};
+            edges_[i] = {};
+            if (planes_[i].normal != glm::dvec3(0))
+                for (int j = 0; j < 3; ++j) {
+                    const glm::dvec3 a = corners_[3 * i + j], b = corners_[3 * i + (j + 1) % 3], c = corners_[3 * i + (j + 2) % 3];
+                    glm::dvec3 m = glm::normalize(glm::cross(b - a, planes_[i].normal));
+                    if (glm::dot(m, c - a) > 0) m = -m;
+                    edges_[i].normal[j] = m, edges_[i].offset[j] = glm::dot(m, a - centre);
+                }
+        }
+    });
 }
 
 double TriangleTree::frame_distance2(uint32_t i, const glm::dvec3& p) const
