@@ -33,6 +33,29 @@ double brute_distance(const Mesh& m, const glm::dvec3& p)
     return std::sqrt(best);
 }
 
+//! The tree's radius queries at \p p against every triangle of its mesh: the triangles within
+//! \p radius, the least squared distance, whether one is closer. Returns that squared distance.
+double expect_radius_queries_exact(const TriangleTree& tree, const glm::dvec3& p, double radius)
+{
+    const Mesh& m = tree.mesh();
+    std::vector<uint32_t> within, seen;
+    double exact = INFINITY;
+    for (uint32_t f = 0; f < m.triangles.size(); ++f) {
+        const auto& t = m.triangles[f];
+        const double d2 = closest_point_on_triangle(p, m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]).distance2;
+        exact = std::min(exact, d2);
+        if (d2 <= radius * radius) within.push_back(f);
+    }
+    tree.for_each_within(p, radius, [&](uint32_t f, const ClosestPoint&) { seen.push_back(f); });
+    std::sort(seen.begin(), seen.end());
+    EXPECT_EQ(seen, within) << p.x << " " << p.y << " " << p.z;
+    const double d2 = tree.distance2_within(p, radius);
+    if (exact <= radius * radius) EXPECT_EQ(d2, exact);
+    else EXPECT_TRUE(std::isinf(d2));
+    EXPECT_EQ(tree.any_closer(p, radius), exact < radius * radius);
+    return exact;
+}
+
 //! A cluster of 1 .. kGroup points about the slot block (shapes::slot_block(0.2)) for the
 //! grouped tree walks, into \p p; its size. Spreads of 1e-3, \p middle and 0.3 by turns, and
 //! every fourth cluster about the slot's mid-plane x = 0.5, half its points on it.
@@ -109,25 +132,7 @@ TEST(TriangleTree, AgreesWithBruteForceOnSliversAmongSpecks)
         m.triangles.push_back({k, k + 1, k + 2});
     }
     const TriangleTree tree(m);
-    for (int i = 0; i < 300; ++i) {
-        const glm::dvec3 p(u(rng), u(rng), u(rng));
-        const double radius = 0.02 + 0.1 * (i % 5);
-        std::vector<uint32_t> within, seen;
-        double exact = INFINITY;
-        for (uint32_t f = 0; f < m.triangles.size(); ++f) {
-            const auto& t = m.triangles[f];
-            const double d2 = closest_point_on_triangle(p, m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]).distance2;
-            exact = std::min(exact, d2);
-            if (d2 <= radius * radius) within.push_back(f);
-        }
-        tree.for_each_within(p, radius, [&](uint32_t f, const ClosestPoint&) { seen.push_back(f); });
-        std::sort(seen.begin(), seen.end());
-        EXPECT_EQ(seen, within);
-        const double d2 = tree.distance2_within(p, radius);
-        if (exact <= radius * radius) EXPECT_EQ(d2, exact);
-        else EXPECT_TRUE(std::isinf(d2));
-        EXPECT_EQ(tree.any_closer(p, radius), exact < radius * radius);
-    }
+    for (int i = 0; i < 300; ++i) expect_radius_queries_exact(tree, {u(rng), u(rng), u(rng)}, 0.02 + 0.1 * (i % 5));
 }
 
 TEST(TriangleTree, AgreesWithBruteForceAboveAFineSheetAtASlant)
@@ -145,22 +150,8 @@ TEST(TriangleTree, AgreesWithBruteForceAboveAFineSheetAtASlant)
         const glm::dvec3 dir = glm::normalize(glm::dvec3(u(rng), u(rng), u(rng)));
         const glm::dvec3 p = (1 + d * h(rng)) * dir;
         const double radius = d * (1 + 0.01 * (i % 4));
-        std::vector<uint32_t> within, seen;
-        double exact = INFINITY;
-        for (uint32_t f = 0; f < m.triangles.size(); ++f) {
-            const auto& t = m.triangles[f];
-            const double d2 = closest_point_on_triangle(p, m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]).distance2;
-            exact = std::min(exact, d2);
-            if (d2 <= radius * radius) within.push_back(f);
-        }
-        tree.for_each_within(p, radius, [&](uint32_t f, const ClosestPoint&) { seen.push_back(f); });
-        std::sort(seen.begin(), seen.end());
-        EXPECT_EQ(seen, within) << i;
-        met += !within.empty();
-        const double d2 = tree.distance2_within(p, radius);
-        if (exact <= radius * radius) EXPECT_EQ(d2, exact);
-        else EXPECT_TRUE(std::isinf(d2));
-        EXPECT_EQ(tree.any_closer(p, radius), exact < radius * radius);
+        const double exact = expect_radius_queries_exact(tree, p, radius);
+        met += exact <= radius * radius;
         EXPECT_EQ(tree.clear_and_unopposed(p, radius, radius, std::cos(0.035)), !(exact < radius * radius));
     }
     EXPECT_GT(met, 200u); // most queries reach the sheet
