@@ -15,6 +15,7 @@
 #include <glm/geometric.hpp>
 
 #include "error.h"
+#include "index/fibonacci_hash.h"
 #include "index/point_grid.h"
 #include "parallel.h"
 #include "random.h"
@@ -23,7 +24,7 @@
 namespace meshoffset {
 namespace {
 
-//! Cell key -> cell number, by open addressing (Fibonacci hashing: the product's top bits).
+//! Cell key -> cell number, by open addressing.
 class CellTable {
 public:
     //! The number of the cell with key \p key; \p fresh where it had none yet.
@@ -47,7 +48,7 @@ private:
     size_t slot(uint64_t key) const
     {
         const size_t mask = keys_.size() - 1;
-        size_t s = size_t((key * 0x9E3779B97F4A7C15ull) >> shift_);
+        size_t s = fibonacci_slot(key, shift_);
         while (keys_[s] != key && keys_[s] != kEmpty) s = (s + 1) & mask;
         return s;
     }

@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "index/fibonacci_hash.h"
+
 namespace meshoffset {
 
 class KeySet {
@@ -34,12 +36,7 @@ public:
     {
         size_t cap = slots_.empty() ? 32 : slots_.size();
         while (2 * (n + 1) > cap) cap *= 2;
-        if (cap == slots_.size()) return;
-        std::vector<uint64_t> old(cap, kEmpty);
-        old.swap(slots_);
-        shift_ = 64 - std::countr_zero(cap);
-        for (uint64_t k : old)
-            if (k != kEmpty) slots_[slot(k)] = k;
+        if (cap != slots_.size()) rehash(cap);
     }
 
 private:
@@ -47,17 +44,17 @@ private:
     size_t slot(uint64_t k) const
     {
         const size_t mask = slots_.size() - 1;
-        // Fibonacci hashing, the product's top bits: bits 17 up, as before, saw only an edge
-        // key's second vertex (and the first's low bits), so the edges into one vertex collided.
-        size_t s = size_t((k * 0x9E3779B97F4A7C15ull) >> shift_);
+        size_t s = fibonacci_slot(k, shift_);
         while (slots_[s] != k && slots_[s] != kEmpty) s = (s + 1) & mask;
         return s;
     }
-    void grow()
+    void grow() { rehash(slots_.empty() ? 32 : 2 * slots_.size()); }
+    //! \param cap a power of two
+    void rehash(size_t cap)
     {
-        std::vector<uint64_t> old(slots_.empty() ? 32 : 2 * slots_.size(), kEmpty);
+        std::vector<uint64_t> old(cap, kEmpty);
         old.swap(slots_);
-        shift_ = 64 - std::countr_zero(slots_.size());
+        shift_ = 64 - std::countr_zero(cap);
         for (uint64_t k : old)
             if (k != kEmpty) slots_[slot(k)] = k;
     }

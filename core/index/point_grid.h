@@ -12,6 +12,8 @@
 #include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
 
+#include "index/fibonacci_hash.h"
+
 namespace meshoffset {
 
 class PointGrid {
@@ -121,9 +123,7 @@ private:
         uint32_t begin = 0, end = 0; // run in pos_ / index_
     };
 
-    //! Fibonacci hashing: the product's top bits, which every bit of the key moves (bits 20 up,
-    //! as before, never saw the x axis: cells of one y and z shared a probe run).
-    size_t hash(uint64_t k) const { return size_t((k * 0x9E3779B97F4A7C15ull) >> shift_); }
+    size_t hash(uint64_t k) const { return fibonacci_slot(k, shift_); }
     //! The slot holding key k, or the empty one where it would go.
     size_t probe(uint64_t k) const
     {

@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "error.h"
+#include "index/fibonacci_hash.h"
 #include "io/read_formats.h"
 
 namespace meshoffset {
@@ -38,15 +39,15 @@ size_t weld_exact(Mesh& mesh, size_t* dropped_faces)
     while (cap < 2 * n) cap *= 2;
     std::vector<uint32_t> slot(cap, kNone);
     const size_t mask = cap - 1;
+    const int shift = 64 - std::countr_zero(cap);
     auto bits = [](double x) { return std::bit_cast<uint64_t>(x + 0.0); };
     for (uint32_t v = 0; v < n; ++v) {
         const glm::dvec3& p = mesh.positions[v];
         rep[v] = v;
         if (std::isnan(p.x) || std::isnan(p.y) || std::isnan(p.z)) continue;
-        uint64_t h = bits(p.x) * 0x9E3779B97F4A7C15ull;
-        h = (h ^ bits(p.y)) * 0xC2B2AE3D27D4EB4Full;
-        h = (h ^ bits(p.z)) * 0x165667B19E3779F9ull;
-        for (size_t s = size_t(h >> 32) & mask;; s = (s + 1) & mask) {
+        // The coordinates folded into one key by two odd multipliers, then the tables' rule.
+        const uint64_t key = ((bits(p.x) * 0xC2B2AE3D27D4EB4Full) ^ bits(p.y)) * 0x165667B19E3779F9ull ^ bits(p.z);
+        for (size_t s = fibonacci_slot(key, shift);; s = (s + 1) & mask) {
             if (slot[s] == kNone) {
                 slot[s] = v;
                 break;
