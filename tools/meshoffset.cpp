@@ -170,27 +170,18 @@ Hooks terminal_hooks(const Args& a, TerminalProgress& progress)
     if (a.no_prefilter) return hooks;
     if (a.prefilter != "auto" && a.prefilter != "vulkan" && a.prefilter != "cpu")
         throw InputError(ExitCode::usage, "--prefilter must be auto, vulkan or cpu");
-    if (a.prefilter == "auto" && !render::may_have_gpu()) {
-        auto note = std::make_shared<bool>(hooks.progress != nullptr);
-        hooks.prefilter_later = [note]() {
-            if (*note) // once, as the probe's note
-                std::fprintf(stderr, "meshoffset: prefilter off, exact trimming only (no GPU device in /dev)\n");
-            *note = false;
-            return Prefilter{};
-        };
-        return hooks;
-    }
     if (a.prefilter == "auto") {
         // The probe runs beside the first stages; the pipeline asks for its answer when the
-        // sheets are about to be made.
-        auto probe = std::make_shared<render::ProbeApart>();
+        // sheets are about to be made. Without a GPU device node there is nothing to ask.
+        auto probe = render::may_have_gpu() ? std::make_shared<render::ProbeApart>() : nullptr;
         auto chosen = std::make_shared<std::optional<Prefilter>>();
         const bool note = hooks.progress != nullptr;
         hooks.prefilter_later = [probe, chosen, note]() {
             if (!chosen->has_value()) {
-                const render::ProbeOutcome& p = probe->answer();
+                const render::ProbeOutcome p = probe ? probe->answer() : render::ProbeOutcome{.error = "no GPU device in /dev"};
                 if (!p.ok || !p.device.is_gpu || !p.device.float64) {
-                    const std::string why = !p.ok             ? "no Vulkan device: " + p.error
+                    const std::string why = !probe             ? p.error
+                                            : !p.ok            ? "no Vulkan device: " + p.error
                                             : !p.device.is_gpu ? "no GPU; " + p.device.name + " is slower than exact trimming"
                                                                : p.device.name + " has no 64-bit floats in shaders";
                     if (note) // a note for the terminal, like the progress lines (the stats say it too)
