@@ -157,6 +157,52 @@ TEST(TriangleTree, AgreesWithBruteForceAboveAFineSheetAtASlant)
     EXPECT_GT(met, 200u); // most queries reach the sheet
 }
 
+TEST(TriangleTree, AClearWalkListsWhatForEachWithinMeets)
+{
+    // The corner search takes the sheets meeting at a point it found valid from the walk that
+    // found it so: on a true answer the list must be for_each_within's, triangle for triangle in
+    // its order, and the meeting normals and the behind flag what their own walks say.
+    const Mesh m = shapes::slot_block(0.2);
+    const TriangleTree tree(m);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(-0.3, 1.3), h(0.0499, 0.0501), e(0, 2e-6);
+    const double d = 0.05, limit = d - 1e-4, radius = d + 4e-6, cos_limit = std::cos(kMinCreaseAngle);
+    std::vector<std::pair<uint32_t, ClosestPoint>> within;
+    size_t clear = 0, creases = 0;
+    for (int i = 0; i < 3000; ++i) {
+        // Points near distance d from the block; every other one on the crease over a concave
+        // edge of the slot's floor (x = 0.4 or 0.6, z = 0.3), where two sheets meet.
+        glm::dvec3 p(u(rng), u(rng), u(rng));
+        if (i % 2) {
+            p = {i % 4 == 1 ? 0.4 + d + e(rng) : 0.6 - d - e(rng), 0.5 * (1 + u(rng)) / 1.6, 0.3 + d + e(rng)};
+        } else {
+            const ClosestPoint c = tree.closest_within(p, 10);
+            if (!(c.distance2 > 0)) continue;
+            p = c.point + h(rng) * (p - c.point) / std::sqrt(c.distance2);
+        }
+        bool behind = true;
+        if (!tree.clear_and_unopposed(p, limit, radius, cos_limit, nullptr, &behind, &within)) continue;
+        ++clear;
+        std::vector<std::pair<uint32_t, ClosestPoint>> met;
+        tree.for_each_within(p, radius, [&](uint32_t t, const ClosestPoint& cp) { met.push_back({t, cp}); });
+        ASSERT_EQ(within.size(), met.size());
+        for (size_t k = 0; k < met.size(); ++k) {
+            EXPECT_EQ(within[k].first, met[k].first);
+            EXPECT_EQ(within[k].second.point, met[k].second.point);
+            EXPECT_EQ(within[k].second.distance2, met[k].second.distance2);
+        }
+        EXPECT_EQ(behind, tree.behind_within(p, radius));
+        std::vector<uint32_t> from_list, from_walk;
+        const auto listed = meeting_normals(p, within, &from_list);
+        const auto walked = meeting_normals(tree, p, radius, &from_walk);
+        EXPECT_EQ(listed, walked);
+        EXPECT_EQ(from_list, from_walk);
+        creases += listed.size() >= 2;
+    }
+    EXPECT_GT(clear, 500u);
+    EXPECT_GT(creases, 500u); // the crease points
+}
+
 TEST(TriangleTree, AGroupOfPointsGetsWhatEachGetsAlone)
 {
     // The check sends a triangle's test points down the tree together; each must get exactly

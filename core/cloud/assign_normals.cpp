@@ -12,6 +12,19 @@
 namespace meshoffset {
 namespace {
 
+//! The direction to \p x from triangle \p tri's closest point, unless one listed is within
+//! kMinCreaseAngle of it: a face split into coplanar triangles, an edge reached through both
+//! faces, or a neighbour's near miss is one sheet.
+void add_direction(std::vector<glm::dvec3>& dirs, std::vector<uint32_t>* triangles, const glm::dvec3& x, uint32_t tri,
+                   const ClosestPoint& cp)
+{
+    const glm::dvec3 u = glm::normalize(x - cp.point);
+    for (const auto& v : dirs)
+        if (glm::dot(u, v) > std::cos(kMinCreaseAngle)) return;
+    dirs.push_back(u);
+    if (triangles) triangles->push_back(tri);
+}
+
 } // namespace
 
 std::vector<glm::dvec3> meeting_normals(const TriangleTree& grid, const glm::dvec3& x, double radius,
@@ -23,14 +36,17 @@ std::vector<glm::dvec3> meeting_normals(const TriangleTree& grid, const glm::dve
     const double r2 = radius * radius;
     grid.for_each_within(x, radius, [&](uint32_t tri, const ClosestPoint& cp) {
         if (behind && !*behind && cp.distance2 < r2) *behind = grid.behind_plane(tri, x, cp);
-        const glm::dvec3 u = glm::normalize(x - cp.point);
-        // Directions closer than kMinCreaseAngle are one sheet: a face split into coplanar
-        // triangles, an edge reached through both faces, or a neighbour's near miss.
-        for (const auto& v : dirs)
-            if (glm::dot(u, v) > std::cos(kMinCreaseAngle)) return;
-        dirs.push_back(u);
-        if (triangles) triangles->push_back(tri);
+        add_direction(dirs, triangles, x, tri, cp);
     });
+    return dirs;
+}
+
+std::vector<glm::dvec3> meeting_normals(const glm::dvec3& x, const std::vector<std::pair<uint32_t, ClosestPoint>>& within,
+                                        std::vector<uint32_t>* triangles)
+{
+    std::vector<glm::dvec3> dirs;
+    if (triangles) triangles->clear();
+    for (const auto& [tri, cp] : within) add_direction(dirs, triangles, x, tri, cp);
     return dirs;
 }
 

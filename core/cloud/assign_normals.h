@@ -31,6 +31,10 @@ struct NormalResult {
 //! given, says what TriangleTree::behind_within(x, radius) says, from the same walk.
 std::vector<glm::dvec3> meeting_normals(const TriangleTree& grid, const glm::dvec3& x, double radius,
                                         std::vector<uint32_t>* triangles = nullptr, bool* behind = nullptr);
+//! meeting_normals() from a walk already made: \p within the triangles within the radius and
+//! their closest points in the order the walk met them (TriangleTree::clear_and_unopposed's).
+std::vector<glm::dvec3> meeting_normals(const glm::dvec3& x, const std::vector<std::pair<uint32_t, ClosestPoint>>& within,
+                                        std::vector<uint32_t>* triangles = nullptr);
 
 //! Below this length the mean of the meeting normals has no direction (two sheets face each other).
 inline constexpr double kMinMeanNormal = 1e-3;

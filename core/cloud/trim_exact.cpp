@@ -35,9 +35,11 @@ std::vector<uint8_t> behind_a_closer_wall(const TriangleTree& grid, const std::v
     return behind;
 }
 
-bool on_offset(const TriangleTree& grid, const glm::dvec3& x, const TrimOptions& o, uint32_t* witness, bool* behind)
+bool on_offset(const TriangleTree& grid, const glm::dvec3& x, const TrimOptions& o, uint32_t* witness, bool* behind,
+               std::vector<std::pair<uint32_t, ClosestPoint>>* within)
 {
-    return grid.clear_and_unopposed(x, o.distance - o.slack, o.distance + o.gather, std::cos(kMinCreaseAngle), witness, behind);
+    return grid.clear_and_unopposed(x, o.distance - o.slack, o.distance + o.gather, std::cos(kMinCreaseAngle), witness, behind,
+                                    within);
 }
 
 TrimResult trim_exact(const TriangleTree& grid, const OffsetCloud& cloud, const ValidMask& surely_valid,

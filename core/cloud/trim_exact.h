@@ -22,8 +22,9 @@ struct TrimOptions {
 //! on both sides of x, and x is not on its boundary).
 //! \param witness as TriangleTree::clear_and_unopposed's.
 //! \param behind if given, set where x is on the offset: TriangleTree::behind_within(x, d + gather)
+//! \param within as TriangleTree::clear_and_unopposed's, at radius d + gather
 bool on_offset(const TriangleTree& grid, const glm::dvec3& x, const TrimOptions& options, uint32_t* witness = nullptr,
-               bool* behind = nullptr);
+               bool* behind = nullptr, std::vector<std::pair<uint32_t, ClosestPoint>>* within = nullptr);
 
 enum class TrimState : uint8_t { deep = 0, near = 1, valid = 2 };
 

@@ -51,10 +51,22 @@ double along_face(const glm::dvec3& p, const glm::dvec3& dir, const glm::dvec3& 
 //! The validity rule along search lines, and the bisection to where it changes.
 class BoundarySearch {
 public:
-    BoundarySearch(const TriangleTree& grid, const TrimOptions& rule)
-        : grid_(grid), rule_(rule), limit2_((rule.distance - rule.slack) * (rule.distance - rule.slack))
+    //! The last walk that found a point valid: every triangle within d + gather of it, in the
+    //! order met, and whether the point is behind one of them (what meeting_at() needs there).
+    struct Walked {
+        glm::dvec3 at{0};
+        std::vector<std::pair<uint32_t, ClosestPoint>> within;
+        bool behind = false, set = false;
+    };
+
+    //! \param keep_walk whether valid() keeps its last valid walk (walked_at())
+    BoundarySearch(const TriangleTree& grid, const TrimOptions& rule, bool keep_walk = false)
+        : grid_(grid), rule_(rule), limit2_((rule.distance - rule.slack) * (rule.distance - rule.slack)),
+          keep_walk_(keep_walk)
     {
     }
+    //! The last valid walk where it was at \p x, else null.
+    const Walked* walked_at(const glm::dvec3& x) const { return last_.set && last_.at == x ? &last_ : nullptr; }
     //! on_offset(); where \p x is closer than the limit to a triangle, \p by is that triangle
     //! (kNoTriangle where walls facing each other made it invalid).
     bool valid(const glm::dvec3& x, uint32_t& by)
@@ -66,7 +78,16 @@ public:
                 return false;
             }
         uint32_t w = TriangleTree::kNoTriangle;
-        if (on_offset(grid_, x, rule_, &w)) return true;
+        if (keep_walk_) {
+            bool behind = false;
+            if (on_offset(grid_, x, rule_, &w, &behind, &scratch_)) {
+                std::swap(scratch_, last_.within);
+                last_.at = x, last_.behind = behind, last_.set = true;
+                return true;
+            }
+        } else if (on_offset(grid_, x, rule_, &w)) {
+            return true;
+        }
         by = w;
         if (w != TriangleTree::kNoTriangle) {
             std::rotate(cache_, cache_ + kCache - 1, cache_ + kCache);
@@ -126,6 +147,9 @@ private:
     static constexpr int kCache = 4;
     uint32_t cache_[kCache] = {TriangleTree::kNoTriangle, TriangleTree::kNoTriangle, TriangleTree::kNoTriangle,
                                TriangleTree::kNoTriangle};
+    bool keep_walk_;
+    Walked last_;
+    std::vector<std::pair<uint32_t, ClosestPoint>> scratch_;
 };
 
 //! A bound on the turning angle of the crease that the invalid seed \p x, on a plane sheet of
@@ -364,10 +388,13 @@ namespace {
 //! tangent over a slot of exactly 2d): the bisection stops where the facing sheet is at
 //! d + gather, so it falls just outside the first radius. Facing means what it means in that
 //! rule: within kMinCreaseAngle of opposite.
+//! \param walked where given, the walk at radius d + gather already made at \p x
 std::vector<glm::dvec3> meeting_at(const TriangleTree& grid, const glm::dvec3& x, double d, double gather,
-                                   std::vector<uint32_t>* triangles = nullptr, bool* behind = nullptr)
+                                   std::vector<uint32_t>* triangles = nullptr, bool* behind = nullptr,
+                                   const BoundarySearch::Walked* walked = nullptr)
 {
-    auto dirs = meeting_normals(grid, x, d + gather, triangles, behind);
+    auto dirs = walked ? meeting_normals(x, walked->within, triangles) : meeting_normals(grid, x, d + gather, triangles, behind);
+    if (walked && behind) *behind = walked->behind;
     if (dirs.size() != 1) return dirs;
     std::vector<uint32_t> wider;
     const auto around = meeting_normals(grid, x, d + 2 * gather, &wider);
@@ -438,7 +465,10 @@ TrimPoints find_corner_points(const TriangleTree& grid, TrimPoints& creases, con
     const double fill = 0.5 * o.search, reach = kCornerReachOfSearch * o.search;
     parallel_for(creases.size(), [&](size_t b, size_t e) {
         for (size_t i = b; i < e; ++i) {
-            BoundarySearch search(grid, rule); // fresh for each point, as in find_trim_points
+            // Fresh for each point, as in find_trim_points. Each point found valid is asked which
+            // sheets meet there next: the walk that found it valid has met them all (a second
+            // walk had been a third of the stage, 2026-12-22).
+            BoundarySearch search(grid, rule, true);
             const glm::dvec3 x = creases.position[i];
             std::vector<uint32_t> pair;
             bool behind = false;
@@ -455,7 +485,7 @@ TrimPoints find_corner_points(const TriangleTree& grid, TrimPoints& creases, con
                 const glm::dvec3 half = x + sgn * fill * t;
                 if (search.valid(half)) {
                     bool behind = false;
-                    const auto at_half = meeting_at(grid, half, o.distance, gather, nullptr, &behind);
+                    const auto at_half = meeting_at(grid, half, o.distance, gather, nullptr, &behind, search.walked_at(half));
                     if (at_half.size() == 2) {
                         Found& f = found[i];
                         record_meet(at_half, f.sum[f.n], f.count[f.n]);
@@ -472,7 +502,7 @@ TrimPoints find_corner_points(const TriangleTree& grid, TrimPoints& creases, con
                 // (a curved crease, or the end of a sheet).
                 glm::dvec3 q = x + sgn * lo * t;
                 bool behind_q = false;
-                auto at_q = meeting_at(grid, q, o.distance, gather, nullptr, &behind_q);
+                auto at_q = meeting_at(grid, q, o.distance, gather, nullptr, &behind_q, search.walked_at(q));
                 // A curved crease (two cylinders, a cylinder and a plane) leaves its tangent: the
                 // line reaches the third sheet off the corner. Newton on the three finds it.
                 const uint32_t three[3] = {pair[0], pair[1], far_by};
@@ -481,7 +511,7 @@ TrimPoints find_corner_points(const TriangleTree& grid, TrimPoints& creases, con
                     far_by != pair[1] && meet_of_three(grid, three, o.distance, 0.1 * o.precision, o.search, m) &&
                     search.valid(m)) {
                     bool behind_m = false;
-                    auto at_m = meeting_at(grid, m, o.distance, gather, nullptr, &behind_m);
+                    auto at_m = meeting_at(grid, m, o.distance, gather, nullptr, &behind_m, search.walked_at(m));
                     if (at_m.size() >= 3) q = m, at_q = std::move(at_m), behind_q = behind_m;
                 }
                 if (at_q.size() >= 3) {

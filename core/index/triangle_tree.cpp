@@ -434,15 +434,19 @@ void TriangleTree::distance2_and_facing_group(const glm::dvec3* p, int n, double
 }
 
 bool TriangleTree::clear_and_unopposed(const glm::dvec3& p, double limit, double radius, double cos_limit,
-                                       uint32_t* witness, bool* behind) const
+                                       uint32_t* witness, bool* behind,
+                                       std::vector<std::pair<uint32_t, ClosestPoint>>* within) const
 {
     FacingDirections dirs(cos_limit);
     const double l2 = limit * limit, r2 = radius * radius;
+    // The same walk as for_each_within(p, radius) where limit <= radius (the rule's case).
     double reach2 = std::max(r2, l2);
     if (behind) *behind = false;
+    if (within) within->clear();
     // A true answer walks every triangle within the radius: behind_within()'s too.
     const bool stopped = visit(p, reach2, [&](uint32_t t, const ClosestPoint& cp) {
         if (behind && !*behind && cp.distance2 < r2) *behind = is_behind(mesh_, t, p, cp);
+        if (within && cp.distance2 <= r2) within->push_back({t, cp});
         if (cp.distance2 < l2) {
             if (witness) *witness = t;
             return true;

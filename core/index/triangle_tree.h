@@ -36,8 +36,11 @@ public:
     //! \param witness if given, set on a false answer: the triangle found closer than \p limit,
     //! or kNoTriangle where two walls face each other (a search line asks it first next time).
     //! \param behind if given, set on a true answer to behind_within(p, radius), from the same walk
+    //! \param within if given, the triangles within \p radius and their closest points, in the
+    //! order for_each_within(p, radius) meets them: all of them on a true answer
     bool clear_and_unopposed(const glm::dvec3& p, double limit, double radius, double cos_limit,
-                             uint32_t* witness = nullptr, bool* behind = nullptr) const;
+                             uint32_t* witness = nullptr, bool* behind = nullptr,
+                             std::vector<std::pair<uint32_t, ClosestPoint>>* within = nullptr) const;
     //! distance2_within(p, radius), and in the same pass whether two triangles within \p facing
     //! (<= radius) are reached in nearly opposite directions, as clear_and_unopposed has it
     //! (distance2_and_facing_group() of one point).
