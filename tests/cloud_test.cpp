@@ -20,6 +20,7 @@
 #include "cloud/sample_surface.h"
 #include "cloud/spacing.h"
 #include "cloud/trim_exact.h"
+#include "cloud/trim_points.h"
 
 using namespace meshoffset;
 
@@ -201,6 +202,40 @@ TEST(TriangleTree, AClearWalkListsWhatForEachWithinMeets)
     }
     EXPECT_GT(clear, 500u);
     EXPECT_GT(creases, 500u); // the crease points
+}
+
+TEST(CreaseSearch, MeetingSheetsKeptFromItsWalksAreWhatAWalkFinds)
+{
+    // The corner search reads the sheets meeting at each crease point from the crease search's
+    // record instead of walking there again: the record must name the first triangle of each
+    // direction that a walk at d + gather meets, and its behind flag, wherever it says it knows.
+    const Mesh m = shapes::staircase();
+    const MeshTopology topo = build_topology(m);
+    const TriangleTree tree(m);
+    const double d = 0.1, slack = 1e-6, spacing = 0.01, gather = 4e-6;
+    const Samples samples = sample_surface(m, topo, {.spacing = spacing, .seed = 1});
+    const OffsetCloud sheets = make_offset_sheets(m, topo, samples, {.distance = d, .spacing = spacing}).cloud;
+    const TrimResult trim = trim_exact(tree, sheets, {}, {.distance = d, .slack = slack, .search = 2 * spacing, .gather = gather});
+    const TrimPointResult found = find_trim_points(
+        m, topo, tree, sheets, trim,
+        {.distance = d, .slack = slack, .search = 2 * spacing, .precision = 1e-7, .gather = gather, .thin = 1.0 / 6});
+    const TrimPoints& creases = found.points;
+    ASSERT_EQ(creases.met.size(), creases.size());
+    size_t known = 0, two = 0;
+    for (size_t i = 0; i < creases.size(); ++i) {
+        const TrimPoints::Met& met = creases.met[i];
+        if (met.count == 0) continue;
+        ++known;
+        std::vector<uint32_t> first;
+        bool behind = true;
+        const auto dirs = meeting_normals(tree, creases.position[i], d + gather, &first, &behind);
+        ASSERT_EQ(dirs.size(), size_t(met.count));
+        for (size_t k = 0; k < dirs.size(); ++k) EXPECT_EQ(first[k], met.triangle[k]);
+        EXPECT_EQ(bool(met.behind), behind);
+        two += met.count == 2;
+    }
+    EXPECT_GT(known, creases.size() * 9 / 10); // nearly every point was found valid by its last walk
+    EXPECT_GT(two, 100u);
 }
 
 TEST(TriangleTree, AGroupOfPointsGetsWhatEachGetsAlone)

@@ -12,15 +12,14 @@
 namespace meshoffset {
 namespace {
 
-//! The direction to \p x from triangle \p tri's closest point, unless one listed is within
-//! kMinCreaseAngle of it: a face split into coplanar triangles, an edge reached through both
-//! faces, or a neighbour's near miss is one sheet.
+//! The direction to \p x from triangle \p tri's closest point, unless one listed is of the same
+//! sheet (one_sheet()).
 void add_direction(std::vector<glm::dvec3>& dirs, std::vector<uint32_t>* triangles, const glm::dvec3& x, uint32_t tri,
                    const ClosestPoint& cp)
 {
     const glm::dvec3 u = glm::normalize(x - cp.point);
     for (const auto& v : dirs)
-        if (glm::dot(u, v) > std::cos(kMinCreaseAngle)) return;
+        if (one_sheet(u, v)) return;
     dirs.push_back(u);
     if (triangles) triangles->push_back(tri);
 }

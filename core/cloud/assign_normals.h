@@ -4,6 +4,10 @@
 // closest features of M within d + gather (DESIGN.md: not from neighbour averaging, the paper's
 // weak point, §4.2-4.3).
 
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
 #include "geom/meeting.h"
 #include "index/triangle_tree.h"
 #include "types/clouds.h"
@@ -31,6 +35,9 @@ struct NormalResult {
 //! given, says what TriangleTree::behind_within(x, radius) says, from the same walk.
 std::vector<glm::dvec3> meeting_normals(const TriangleTree& grid, const glm::dvec3& x, double radius,
                                         std::vector<uint32_t>* triangles = nullptr, bool* behind = nullptr);
+//! Directions closer than kMinCreaseAngle are one sheet: a face split into coplanar triangles,
+//! an edge reached through both faces, or a neighbour's near miss (meeting_normals' rule).
+inline bool one_sheet(const glm::dvec3& u, const glm::dvec3& v) { return glm::dot(u, v) > std::cos(kMinCreaseAngle); }
 //! meeting_normals() from a walk already made: \p within the triangles within the radius and
 //! their closest points in the order the walk met them (TriangleTree::clear_and_unopposed's).
 std::vector<glm::dvec3> meeting_normals(const glm::dvec3& x, const std::vector<std::pair<uint32_t, ClosestPoint>>& within,

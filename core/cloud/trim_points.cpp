@@ -56,7 +56,7 @@ public:
     struct Walked {
         glm::dvec3 at{0};
         std::vector<std::pair<uint32_t, ClosestPoint>> within;
-        bool behind = false, set = false;
+        bool set = false;
     };
 
     //! \param keep_walk whether valid() keeps its last valid walk (walked_at())
@@ -65,8 +65,23 @@ public:
           keep_walk_(keep_walk)
     {
     }
+    //! As if made afresh (the same answers from here on), the buffers kept.
+    void restart()
+    {
+        std::fill(std::begin(cache_), std::end(cache_), TriangleTree::kNoTriangle);
+        last_.set = false;
+    }
     //! The last valid walk where it was at \p x, else null.
     const Walked* walked_at(const glm::dvec3& x) const { return last_.set && last_.at == x ? &last_ : nullptr; }
+    //! TriangleTree::behind_within(w.at, d + gather), from the walk (asked only where needed:
+    //! most valid walks are not the last of their search).
+    bool behind(const Walked& w) const
+    {
+        const double radius = rule_.distance + rule_.gather, r2 = radius * radius;
+        for (const auto& [t, cp] : w.within)
+            if (cp.distance2 < r2 && grid_.behind_plane(t, w.at, cp)) return true;
+        return false;
+    }
     //! on_offset(); where \p x is closer than the limit to a triangle, \p by is that triangle
     //! (kNoTriangle where walls facing each other made it invalid).
     bool valid(const glm::dvec3& x, uint32_t& by)
@@ -79,10 +94,9 @@ public:
             }
         uint32_t w = TriangleTree::kNoTriangle;
         if (keep_walk_) {
-            bool behind = false;
-            if (on_offset(grid_, x, rule_, &w, &behind, &scratch_)) {
+            if (on_offset(grid_, x, rule_, &w, nullptr, &scratch_)) {
                 std::swap(scratch_, last_.within);
-                last_.at = x, last_.behind = behind, last_.set = true;
+                last_.at = x, last_.set = true;
                 return true;
             }
         } else if (on_offset(grid_, x, rule_, &w)) {
@@ -201,7 +215,28 @@ struct Crossing {
     glm::dvec3 point, normal;
     SheetRef sheet;
     uint32_t by = TriangleTree::kNoTriangle;
+    TrimPoints::Met met;
 };
+
+//! What the walk \p w says of the sheets meeting at its point, as a TrimPoints::Met: the
+//! directions as meeting_normals() finds them from it, where there are one or two.
+TrimPoints::Met met_of(const BoundarySearch& search, const BoundarySearch::Walked& w)
+{
+    TrimPoints::Met m;
+    glm::dvec3 dirs[2];
+    int n = 0;
+    for (const auto& [t, cp] : w.within) {
+        const glm::dvec3 u = glm::normalize(w.at - cp.point);
+        bool known = false;
+        for (int k = 0; k < n && !known; ++k) known = one_sheet(u, dirs[k]);
+        if (known) continue;
+        if (n == 2) return m; // a third: not kept
+        dirs[n] = u, m.triangle[n++] = t;
+    }
+    if (n == 0) return m;
+    m.count = uint8_t(n), m.behind = search.behind(w);
+    return m;
+}
 
 } // namespace
 
@@ -228,12 +263,15 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
     parallel_for(cloud.size(), [&](size_t b, size_t e) {
         Chunk out;
         out.begin = b;
+        // Keeping its walks: the corner search starts with the sheets meeting at each crease
+        // point, which the walk that found it valid has met.
+        BoundarySearch search(grid, rule, true);
         for (size_t i = b; i < e; ++i) {
             if (trim.state[i] != TrimState::near) continue;
             // Fresh for each seed: which triangle the search names, and so where the bisection
             // ends, depends on what it tried before; carried from seed to seed it would
             // depend on how the work was split between threads.
-            BoundarySearch search(grid, rule);
+            search.restart();
             const SheetRef sh = cloud.sheet[i];
             const glm::dvec3 base = cloud.base[i], n = cloud.normal[i];
             uint32_t seed_by = TriangleTree::kNoTriangle;
@@ -260,7 +298,9 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
                 seed_asked = true;
                 g.by = seed_by;
                 search.narrow([&](double s) { return g.at(s, d); }, g.hi, g.lo, g.by, g.length, o.precision);
-                out.found.push_back({g.at(g.hi, d), g.normal_at(g.hi), g.sheet, g.by});
+                const glm::dvec3 at = g.at(g.hi, d);
+                const BoundarySearch::Walked* walked = search.walked_at(at);
+                out.found.push_back({at, g.normal_at(g.hi), g.sheet, g.by, walked ? met_of(search, *walked) : TrimPoints::Met{}});
             };
             auto line = [&](const glm::dvec3& from, const glm::dvec3& step, const SheetRef& on) {
                 Segment g{.origin = from, .a = step, .b = n, .length = glm::length(step), .sheet = on};
@@ -359,6 +399,7 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
         OrientedCloud at;
         at.position.resize(count), at.normal.resize(count), at.is_crease.assign(count, 1), at.spacing.resize(count);
         std::vector<SheetRef> sheet(count);
+        std::vector<TrimPoints::Met> met(count);
         parallel_for(count, [&](size_t b, size_t e) {
             for (size_t k = b; k < e; ++k) {
                 const Crossing& g = found[k];
@@ -369,32 +410,46 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
                     if (glm::length(p - q) > 0) m = n + glm::normalize(p - q);
                 }
                 at.position[k] = p, at.normal[k] = glm::length(m) > 1e-9 ? glm::normalize(m) : n;
-                at.spacing[k] = spacing_of(g.sheet), sheet[k] = g.sheet;
+                at.spacing[k] = spacing_of(g.sheet), sheet[k] = g.sheet, met[k] = g.met;
             }
         });
         std::vector<Crossing>().swap(found);
         const std::vector<uint32_t> keep = poisson_decimate(at, {.spacing = o.search, .crease_spacing = o.thin * o.search, .seed = o.seed}).source;
-        for (const uint32_t k : keep) res.points.position.push_back(at.position[k]), res.points.sheet.push_back(sheet[k]);
+        for (const uint32_t k : keep)
+            res.points.position.push_back(at.position[k]), res.points.sheet.push_back(sheet[k]), res.points.met.push_back(met[k]);
     } else {
-        for (const Crossing& g : found) res.points.position.push_back(g.point), res.points.sheet.push_back(g.sheet);
+        for (const Crossing& g : found)
+            res.points.position.push_back(g.point), res.points.sheet.push_back(g.sheet), res.points.met.push_back(g.met);
     }
     return res;
 }
 
 namespace {
 
+std::vector<glm::dvec3> with_facing(const TriangleTree& grid, const glm::dvec3& x, double d, double gather,
+                                    std::vector<glm::dvec3> dirs, std::vector<uint32_t>* triangles);
+
 //! The sheets meeting at \p x: those within d + gather, and where only one is, a sheet facing it
 //! within d + 2 gather. That is a fold, where the opposed rule ended both sheets (cylinders
 //! tangent over a slot of exactly 2d): the bisection stops where the facing sheet is at
 //! d + gather, so it falls just outside the first radius. Facing means what it means in that
 //! rule: within kMinCreaseAngle of opposite.
-//! \param walked where given, the walk at radius d + gather already made at \p x
+//! \param search where given and its last valid walk was at \p x, the first radius is read from that walk
 std::vector<glm::dvec3> meeting_at(const TriangleTree& grid, const glm::dvec3& x, double d, double gather,
                                    std::vector<uint32_t>* triangles = nullptr, bool* behind = nullptr,
-                                   const BoundarySearch::Walked* walked = nullptr)
+                                   const BoundarySearch* search = nullptr)
 {
+    const BoundarySearch::Walked* walked = search ? search->walked_at(x) : nullptr;
     auto dirs = walked ? meeting_normals(x, walked->within, triangles) : meeting_normals(grid, x, d + gather, triangles, behind);
-    if (walked && behind) *behind = walked->behind;
+    if (walked && behind) *behind = search->behind(*walked);
+    return with_facing(grid, x, d, gather, std::move(dirs), triangles);
+}
+
+//! meeting_at() where the first walk's directions (\p dirs, their first triangles in
+//! \p triangles) are known: a sheet facing a lone one is looked for further out.
+std::vector<glm::dvec3> with_facing(const TriangleTree& grid, const glm::dvec3& x, double d, double gather,
+                                    std::vector<glm::dvec3> dirs, std::vector<uint32_t>* triangles)
+{
     if (dirs.size() != 1) return dirs;
     std::vector<uint32_t> wider;
     const auto around = meeting_normals(grid, x, d + 2 * gather, &wider);
@@ -464,15 +519,27 @@ TrimPoints find_corner_points(const TriangleTree& grid, TrimPoints& creases, con
     std::vector<Found> found(creases.size());
     const double fill = 0.5 * o.search, reach = kCornerReachOfSearch * o.search;
     parallel_for(creases.size(), [&](size_t b, size_t e) {
+        // Each point found valid is asked which sheets meet there next: the walk that found it
+        // valid has met them all (a second walk had been a third of the stage, 2026-12-22).
+        BoundarySearch search(grid, rule, true);
         for (size_t i = b; i < e; ++i) {
-            // Fresh for each point, as in find_trim_points. Each point found valid is asked which
-            // sheets meet there next: the walk that found it valid has met them all (a second
-            // walk had been a third of the stage, 2026-12-22).
-            BoundarySearch search(grid, rule, true);
+            search.restart(); // fresh for each point, as in find_trim_points
             const glm::dvec3 x = creases.position[i];
             std::vector<uint32_t> pair;
             bool behind = false;
-            const auto dirs = meeting_at(grid, x, o.distance, gather, &pair, &behind);
+            std::vector<glm::dvec3> dirs;
+            const TrimPoints::Met* met = creases.met.size() == creases.size() && creases.met[i].count ? &creases.met[i] : nullptr;
+            if (met) {
+                // The same directions from the same closest points, without the walk.
+                for (int k = 0; k < met->count; ++k) {
+                    pair.push_back(met->triangle[k]);
+                    dirs.push_back(glm::normalize(x - grid.closest_on(x, met->triangle[k]).point));
+                }
+                behind = met->behind;
+                dirs = with_facing(grid, x, o.distance, gather, std::move(dirs), &pair);
+            } else {
+                dirs = meeting_at(grid, x, o.distance, gather, &pair, &behind);
+            }
             creases.behind[i] = behind;
             record_meet(dirs, creases.meet_sum[i], creases.meet_count[i]);
             if (dirs.size() != 2) continue;
@@ -485,7 +552,7 @@ TrimPoints find_corner_points(const TriangleTree& grid, TrimPoints& creases, con
                 const glm::dvec3 half = x + sgn * fill * t;
                 if (search.valid(half)) {
                     bool behind = false;
-                    const auto at_half = meeting_at(grid, half, o.distance, gather, nullptr, &behind, search.walked_at(half));
+                    const auto at_half = meeting_at(grid, half, o.distance, gather, nullptr, &behind, &search);
                     if (at_half.size() == 2) {
                         Found& f = found[i];
                         record_meet(at_half, f.sum[f.n], f.count[f.n]);
@@ -502,7 +569,7 @@ TrimPoints find_corner_points(const TriangleTree& grid, TrimPoints& creases, con
                 // (a curved crease, or the end of a sheet).
                 glm::dvec3 q = x + sgn * lo * t;
                 bool behind_q = false;
-                auto at_q = meeting_at(grid, q, o.distance, gather, nullptr, &behind_q, search.walked_at(q));
+                auto at_q = meeting_at(grid, q, o.distance, gather, nullptr, &behind_q, &search);
                 // A curved crease (two cylinders, a cylinder and a plane) leaves its tangent: the
                 // line reaches the third sheet off the corner. Newton on the three finds it.
                 const uint32_t three[3] = {pair[0], pair[1], far_by};
@@ -511,7 +578,7 @@ TrimPoints find_corner_points(const TriangleTree& grid, TrimPoints& creases, con
                     far_by != pair[1] && meet_of_three(grid, three, o.distance, 0.1 * o.precision, o.search, m) &&
                     search.valid(m)) {
                     bool behind_m = false;
-                    auto at_m = meeting_at(grid, m, o.distance, gather, nullptr, &behind_m, search.walked_at(m));
+                    auto at_m = meeting_at(grid, m, o.distance, gather, nullptr, &behind_m, &search);
                     if (at_m.size() >= 3) q = m, at_q = std::move(at_m), behind_q = behind_m;
                 }
                 if (at_q.size() >= 3) {
@@ -523,6 +590,7 @@ TrimPoints find_corner_points(const TriangleTree& grid, TrimPoints& creases, con
             }
         }
     });
+    std::vector<TrimPoints::Met>().swap(creases.met); // read; the points change hereafter
     TrimPoints out;
     for (size_t i = 0; i < creases.size(); ++i)
         for (int k = 0; k < found[i].n; ++k) {

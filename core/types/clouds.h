@@ -52,6 +52,15 @@ struct TrimPoints {
     // Optional, one per point when set: TriangleTree::behind_within(point, d + gather), found
     // by the same walk.
     std::vector<uint8_t> behind;
+    //! The sheets meeting at a point as the walk that found it valid met them (meeting_normals
+    //! at radius d + gather): the first triangle of each direction where there are one or two
+    //! (count 1 or 2; 0 where not known), and whether the point is behind a triangle within it.
+    struct Met {
+        uint32_t triangle[2];
+        uint8_t count = 0, behind = 0;
+    };
+    // Optional, one per point when set (the crease search's, for the corner search).
+    std::vector<Met> met;
     size_t size() const { return position.size(); }
 };
 
