@@ -192,25 +192,52 @@ TrimmedSheets sheets_trimmed_in_blocks(const Mesh& mesh, const MeshTopology& top
     const ValidMask none;
     OffsetCloud carry; // the last few of a block, whose group of 16 the next block completes
     // Keeps the points of \p from that \p part (its trim from point \p at on) did not find deep.
+    // The arrays grow side by side and are filled chunk by chunk in parallel: touching their
+    // fresh pages is most of the work (0.15 s, one thread, on the golf stand-in at 2 %).
     auto keep_trimmed = [&](const OffsetCloud& from, const TrimResult& part, size_t at) {
-        size_t kept = 0;
-        for (const TrimState x : part.state) kept += x != TrimState::deep;
-        if (cloud.position.capacity() < cloud.size() + kept) {
+        constexpr size_t kChunk = size_t(1) << 14;
+        const size_t n = part.state.size(), chunks = (n + kChunk - 1) / kChunk;
+        std::vector<size_t> before(chunks + 1, 0); // kept points before each chunk
+        parallel_for(chunks, [&](size_t b, size_t e) {
+            for (size_t c = b; c < e; ++c)
+                for (size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) before[c + 1] += part.state[i] != TrimState::deep;
+        }, 1);
+        for (size_t c = 0; c < chunks; ++c) before[c + 1] += before[c];
+        const size_t base = cloud.size(), kept = before[chunks];
+        if (cloud.position.capacity() < base + kept) {
             // Room for what the rest will likely keep, at the rate so far: one move of the
             // arrays instead of one at every doubling.
-            const double rate = double(cloud.size() + kept) / double(std::max<size_t>(out.made, 1));
-            const size_t want = std::max(cloud.size() + kept, size_t(1.1 * rate * double(total)));
+            const double rate = double(base + kept) / double(std::max<size_t>(out.made, 1));
+            const size_t want = std::max(base + kept, size_t(1.1 * rate * double(total)));
             cloud.position.reserve(want), cloud.base.reserve(want), cloud.normal.reserve(want), cloud.sheet.reserve(want);
             trim.valid.reserve(want), trim.state.reserve(want), trim.closer.reserve(want), trim.by.reserve(want);
         }
-        for (size_t i = 0; i < part.state.size(); ++i) {
-            if (part.state[i] == TrimState::deep) continue;
-            const size_t k = at + i;
-            cloud.position.push_back(from.position[k]), cloud.base.push_back(from.base[k]);
-            cloud.normal.push_back(from.normal[k]), cloud.sheet.push_back(from.sheet[k]);
-            trim.valid.push_back(part.valid[i]), trim.state.push_back(part.state[i]);
-            trim.closer.push_back(part.closer[i]), trim.by.push_back(part.by[i]);
-        }
+        parallel_for(8, [&](size_t b, size_t e) {
+            for (size_t array = b; array < e; ++array) switch (array) {
+                case 0: cloud.position.resize(base + kept); break;
+                case 1: cloud.base.resize(base + kept); break;
+                case 2: cloud.normal.resize(base + kept); break;
+                case 3: cloud.sheet.resize(base + kept); break;
+                case 4: trim.valid.resize(base + kept); break;
+                case 5: trim.state.resize(base + kept); break;
+                case 6: trim.closer.resize(base + kept); break;
+                default: trim.by.resize(base + kept); break;
+                }
+        }, 1);
+        parallel_for(chunks, [&](size_t b, size_t e) {
+            for (size_t c = b; c < e; ++c) {
+                size_t to = base + before[c];
+                for (size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) {
+                    if (part.state[i] == TrimState::deep) continue;
+                    const size_t k = at + i;
+                    cloud.position[to] = from.position[k], cloud.base[to] = from.base[k];
+                    cloud.normal[to] = from.normal[k], cloud.sheet[to] = from.sheet[k];
+                    trim.valid[to] = part.valid[i], trim.state[to] = part.state[i];
+                    trim.closer[to] = part.closer[i], trim.by[to] = part.by[i];
+                    ++to;
+                }
+            }
+        }, 1);
         trim.valid_count += part.valid_count, trim.near_count += part.near_count;
     };
     for (size_t first = 0; first < samples.size();) {
