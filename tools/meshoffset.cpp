@@ -509,12 +509,16 @@ namespace {
 // arrays, allocated stage after stage, made them a quarter to a third of the run (rotor at
 // 1 %: 3.0 s against 2.0 s). glibc reads its allocator's tunables only as a program starts: with
 // none given, the tool starts itself again with transparent huge pages for the heap (one fault
-// per 2 MiB), large blocks from the heap and freed memory kept there for reuse. Any
-// GLIBC_TUNABLES of the caller's, even empty, is left as it is.
+// per 2 MiB), large blocks from the heap, freed memory kept there for reuse, and one heap for
+// all threads (a worker's own heap had its blocks fresh: the sample part's ball pivoting on two
+// threads 67 -> 58 ms with one). Any GLIBC_TUNABLES of the caller's, even empty, is left as it is.
 void restart_with_allocator_tunables(char** argv)
 {
     if (std::getenv("GLIBC_TUNABLES")) return;
-    setenv("GLIBC_TUNABLES", "glibc.malloc.hugetlb=1:glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold=1073741824", 1);
+    setenv("GLIBC_TUNABLES",
+           "glibc.malloc.hugetlb=1:glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold=1073741824:"
+           "glibc.malloc.arena_max=1",
+           1);
     execv("/proc/self/exe", argv);
     unsetenv("GLIBC_TUNABLES"); // not restarted: go on as we are
 }
