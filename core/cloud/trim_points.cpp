@@ -51,18 +51,16 @@ double along_face(const glm::dvec3& p, const glm::dvec3& dir, const glm::dvec3& 
 //! The validity rule along search lines, and the bisection to where it changes.
 class BoundarySearch {
 public:
-    //! The last walk that found a point valid: every triangle within d + gather of it, in the
-    //! order met, and whether the point is behind one of them (what meeting_at() needs there).
+    //! The last walk that found a point valid: every triangle within d + gather of it and its
+    //! closest point, in the order met (what meeting_at() needs there).
     struct Walked {
         glm::dvec3 at{0};
         std::vector<std::pair<uint32_t, ClosestPoint>> within;
         bool set = false;
     };
 
-    //! \param keep_walk whether valid() keeps its last valid walk (walked_at())
-    BoundarySearch(const TriangleTree& grid, const TrimOptions& rule, bool keep_walk = false)
-        : grid_(grid), rule_(rule), limit2_((rule.distance - rule.slack) * (rule.distance - rule.slack)),
-          keep_walk_(keep_walk)
+    BoundarySearch(const TriangleTree& grid, const TrimOptions& rule)
+        : grid_(grid), rule_(rule), limit2_((rule.distance - rule.slack) * (rule.distance - rule.slack))
     {
     }
     //! As if made afresh (the same answers from here on), the buffers kept.
@@ -93,13 +91,9 @@ public:
                 return false;
             }
         uint32_t w = TriangleTree::kNoTriangle;
-        if (keep_walk_) {
-            if (on_offset(grid_, x, rule_, &w, nullptr, &scratch_)) {
-                std::swap(scratch_, last_.within);
-                last_.at = x, last_.set = true;
-                return true;
-            }
-        } else if (on_offset(grid_, x, rule_, &w)) {
+        if (on_offset(grid_, x, rule_, &w, nullptr, &scratch_)) {
+            std::swap(scratch_, last_.within);
+            last_.at = x, last_.set = true;
             return true;
         }
         by = w;
@@ -161,7 +155,6 @@ private:
     static constexpr int kCache = 4;
     uint32_t cache_[kCache] = {TriangleTree::kNoTriangle, TriangleTree::kNoTriangle, TriangleTree::kNoTriangle,
                                TriangleTree::kNoTriangle};
-    bool keep_walk_;
     Walked last_;
     std::vector<std::pair<uint32_t, ClosestPoint>> scratch_;
 };
@@ -263,9 +256,9 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
     parallel_for(cloud.size(), [&](size_t b, size_t e) {
         Chunk out;
         out.begin = b;
-        // Keeping its walks: the corner search starts with the sheets meeting at each crease
-        // point, which the walk that found it valid has met.
-        BoundarySearch search(grid, rule, true);
+        // One search a task, restarted per seed so that its buffers stay. Its last valid walk
+        // gives each crossing the sheets meeting there (the corner search's first question).
+        BoundarySearch search(grid, rule);
         for (size_t i = b; i < e; ++i) {
             if (trim.state[i] != TrimState::near) continue;
             // Fresh for each seed: which triangle the search names, and so where the bisection
@@ -521,7 +514,7 @@ TrimPoints find_corner_points(const TriangleTree& grid, TrimPoints& creases, con
     parallel_for(creases.size(), [&](size_t b, size_t e) {
         // Each point found valid is asked which sheets meet there next: the walk that found it
         // valid has met them all (a second walk had been a third of the stage, 2026-12-22).
-        BoundarySearch search(grid, rule, true);
+        BoundarySearch search(grid, rule);
         for (size_t i = b; i < e; ++i) {
             search.restart(); // fresh for each point, as in find_trim_points
             const glm::dvec3 x = creases.position[i];
