@@ -212,7 +212,9 @@ struct Crossing {
 };
 
 //! What the walk \p w says of the sheets meeting at its point, as a TrimPoints::Met: the
-//! directions as meeting_normals() finds them from it, where there are one or two.
+//! directions as meeting_normals() finds them from it, where there are one or two. Its merge
+//! rule in place, stopping at a third direction: meeting_normals() itself, two vectors a crossing,
+//! made the crease search 4-5 % slower on the golf stand-in.
 TrimPoints::Met met_of(const BoundarySearch& search, const BoundarySearch::Walked& w)
 {
     TrimPoints::Met m;
@@ -419,8 +421,22 @@ TrimPointResult find_trim_points(const Mesh& mesh, const MeshTopology& topo, con
 
 namespace {
 
+//! The rest of meeting_at() once the first radius's directions (\p dirs, their first triangles in
+//! \p triangles) are known: a sheet facing a lone one is looked for further out.
 std::vector<glm::dvec3> with_facing(const TriangleTree& grid, const glm::dvec3& x, double d, double gather,
-                                    std::vector<glm::dvec3> dirs, std::vector<uint32_t>* triangles);
+                                    std::vector<glm::dvec3> dirs, std::vector<uint32_t>* triangles)
+{
+    if (dirs.size() != 1) return dirs;
+    std::vector<uint32_t> wider;
+    const auto around = meeting_normals(grid, x, d + 2 * gather, &wider);
+    for (size_t k = 0; k < around.size(); ++k)
+        if (glm::dot(around[k], dirs[0]) < -std::cos(kMinCreaseAngle)) { // facing, as the opposed rule has it
+            dirs.push_back(around[k]);
+            if (triangles) triangles->push_back(wider[k]);
+            break;
+        }
+    return dirs;
+}
 
 //! The sheets meeting at \p x: those within d + gather, and where only one is, a sheet facing it
 //! within d + 2 gather. That is a fold, where the opposed rule ended both sheets (cylinders
@@ -436,23 +452,6 @@ std::vector<glm::dvec3> meeting_at(const TriangleTree& grid, const glm::dvec3& x
     auto dirs = walked ? meeting_normals(x, walked->within, triangles) : meeting_normals(grid, x, d + gather, triangles, behind);
     if (walked && behind) *behind = search->behind(*walked);
     return with_facing(grid, x, d, gather, std::move(dirs), triangles);
-}
-
-//! meeting_at() where the first walk's directions (\p dirs, their first triangles in
-//! \p triangles) are known: a sheet facing a lone one is looked for further out.
-std::vector<glm::dvec3> with_facing(const TriangleTree& grid, const glm::dvec3& x, double d, double gather,
-                                    std::vector<glm::dvec3> dirs, std::vector<uint32_t>* triangles)
-{
-    if (dirs.size() != 1) return dirs;
-    std::vector<uint32_t> wider;
-    const auto around = meeting_normals(grid, x, d + 2 * gather, &wider);
-    for (size_t k = 0; k < around.size(); ++k)
-        if (glm::dot(around[k], dirs[0]) < -std::cos(kMinCreaseAngle)) { // facing, as the opposed rule has it
-            dirs.push_back(around[k]);
-            if (triangles) triangles->push_back(wider[k]);
-            break;
-        }
-    return dirs;
 }
 
 //! The point at distance \p d from all three triangles, by Newton's method from \p x (each
