@@ -8,7 +8,8 @@
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
-#include "geom/winding.h"
+#include "error.h"
+#include "geom/fast_angle.h"
 
 namespace meshoffset {
 namespace {
@@ -17,60 +18,80 @@ constexpr uint32_t kLeafSize = 8;
 
 } // namespace
 
-FastWinding::FastWinding(const Mesh& mesh) : mesh_(mesh)
+FastWinding::FastWinding(const Mesh& mesh)
 {
     const size_t n = mesh.triangles.size();
-    order_.resize(n);
-    std::iota(order_.begin(), order_.end(), 0u);
-    centroid_.resize(n);
+    std::vector<uint32_t> order(n);
+    std::iota(order.begin(), order.end(), 0u);
+    std::vector<glm::dvec3> centroid(n);
     for (size_t f = 0; f < n; ++f) {
         const auto& t = mesh.triangles[f];
-        centroid_[f] = (mesh.positions[t[0]] + mesh.positions[t[1]] + mesh.positions[t[2]]) / 3.0;
+        centroid[f] = (mesh.positions[t[0]] + mesh.positions[t[1]] + mesh.positions[t[2]]) / 3.0;
     }
     nodes_.reserve(2 * (n / kLeafSize + 1));
-    if (n) build(0, uint32_t(n));
+    far_.reserve(nodes_.capacity());
+    tri_.resize(n);
+    if (n) build(mesh, order, centroid, 0, uint32_t(n));
 }
 
-uint32_t FastWinding::build(uint32_t first, uint32_t count)
+uint32_t FastWinding::build(const Mesh& mesh, std::vector<uint32_t>& order, const std::vector<glm::dvec3>& centroid,
+                            uint32_t first, uint32_t count)
 {
     const uint32_t id = uint32_t(nodes_.size());
     nodes_.push_back({});
+    far_.push_back({});
     Node node;
-    double weight = 0;
+    Far far;
+    double weight = 0, radius = 0;
     glm::dvec3 lo(1e300), hi(-1e300);
     for (uint32_t k = first; k < first + count; ++k) {
-        const auto& t = mesh_.triangles[order_[k]];
-        const glm::dvec3 a = mesh_.positions[t[0]], b = mesh_.positions[t[1]], c = mesh_.positions[t[2]];
+        const auto& t = mesh.triangles[order[k]];
+        const glm::dvec3 a = mesh.positions[t[0]], b = mesh.positions[t[1]], c = mesh.positions[t[2]];
         const glm::dvec3 va = 0.5 * glm::cross(b - a, c - a);
         const double w = glm::length(va);
-        node.area += va;
-        node.centre += w * centroid_[order_[k]];
+        far.area += va;
+        node.centre += w * centroid[order[k]];
         weight += w;
-        lo = glm::min(lo, centroid_[order_[k]]), hi = glm::max(hi, centroid_[order_[k]]);
+        lo = glm::min(lo, centroid[order[k]]), hi = glm::max(hi, centroid[order[k]]);
     }
     node.centre = weight > 0 ? node.centre / weight : 0.5 * (lo + hi);
     for (uint32_t k = first; k < first + count; ++k) {
-        const auto& t = mesh_.triangles[order_[k]];
-        for (uint32_t v : t) node.radius = std::max(node.radius, glm::length(mesh_.positions[v] - node.centre));
+        const auto& t = mesh.triangles[order[k]];
+        for (uint32_t v : t) radius = std::max(radius, glm::length(mesh.positions[v] - node.centre));
         // The second moment: the integral of (x - centre) over a triangle is its area times
         // (centroid - centre), exactly, so the order-2 term needs nothing finer.
-        const glm::dvec3 va = 0.5 * glm::cross(mesh_.positions[t[1]] - mesh_.positions[t[0]], mesh_.positions[t[2]] - mesh_.positions[t[0]]);
-        const glm::dvec3 off = centroid_[order_[k]] - node.centre;
-        for (int i = 0; i < 3; ++i) node.moment[i] += va[i] * off;
+        const glm::dvec3 va = 0.5 * glm::cross(mesh.positions[t[1]] - mesh.positions[t[0]], mesh.positions[t[2]] - mesh.positions[t[0]]);
+        const glm::dvec3 off = centroid[order[k]] - node.centre;
+        for (int i = 0; i < 3; ++i) far.moment[i] += va[i] * off;
     }
+    node.far = kFarRatio * radius;
+    far.trace = far.moment[0].x + far.moment[1].y + far.moment[2].z;
     if (count <= kLeafSize) {
-        node.first = first, node.count = count;
+        node.first = first, node.count = uint16_t(count), node.corner = uint32_t(corner_.size());
+        uint32_t ids[3 * kLeafSize];
+        uint32_t distinct = 0;
+        for (uint32_t k = first; k < first + count; ++k)
+            for (int j = 0; j < 3; ++j) {
+                const uint32_t v = mesh.triangles[order[k]][j];
+                uint32_t at = 0;
+                while (at < distinct && ids[at] != v) ++at;
+                if (at == distinct) ids[distinct++] = v, corner_.push_back(mesh.positions[v]);
+                tri_[k][j] = uint8_t(at);
+            }
+        node.corners = uint16_t(distinct);
     } else {
         // Median split of the centroids along the box's longest axis.
         const glm::dvec3 ext = hi - lo;
         const int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : ext.y >= ext.z ? 1 : 2;
         const uint32_t half = count / 2;
-        std::nth_element(order_.begin() + first, order_.begin() + first + half, order_.begin() + first + count,
-                         [&](uint32_t x, uint32_t y) { return centroid_[x][axis] < centroid_[y][axis]; });
-        node.left = build(first, half);
-        node.right = build(first + half, count - half);
+        std::nth_element(order.begin() + first, order.begin() + first + half, order.begin() + first + count,
+                         [&](uint32_t x, uint32_t y) { return centroid[x][axis] < centroid[y][axis]; });
+        const uint32_t left = build(mesh, order, centroid, first, half);
+        MO_ASSERT(left == id + 1);
+        node.right = build(mesh, order, centroid, first + half, count - half);
     }
     nodes_[id] = node;
+    far_[id] = far;
     return id;
 }
 
@@ -82,23 +103,37 @@ double FastWinding::operator()(const glm::dvec3& q) const
     int top = 0;
     stack[top++] = 0;
     while (top) {
-        const Node& node = nodes_[stack[--top]];
+        const uint32_t id = stack[--top];
+        const Node& node = nodes_[id];
         const glm::dvec3 r = node.centre - q;
-        const double dist = glm::length(r);
-        if (dist > kFarRatio * node.radius) {
+        const double r2 = glm::dot(r, r);
+        // Well inside the far ball: no square root to say so (the test below decides the rest
+        // exactly as it always did).
+        const bool near = r2 < node.far * node.far * (1 - 1e-9);
+        const double dist = near ? 0.0 : std::sqrt(r2);
+        if (!near && dist > node.far) {
             // Order 2 (Barill et al. 2018): the dipole, and the gradient of its kernel
             // (I / |r|^3 - 3 r r^T / |r|^5) / 4 pi against the second moment.
+            const Far& f = far_[id];
             const double d2 = dist * dist, d3 = d2 * dist;
-            const double trace = node.moment[0].x + node.moment[1].y + node.moment[2].z;
-            const double rmr = r.x * glm::dot(node.moment[0], r) + r.y * glm::dot(node.moment[1], r) + r.z * glm::dot(node.moment[2], r);
-            w += (glm::dot(r, node.area) + trace - 3 * rmr / d2) / (4 * std::numbers::pi * d3);
+            const double rmr = r.x * glm::dot(f.moment[0], r) + r.y * glm::dot(f.moment[1], r) + r.z * glm::dot(f.moment[2], r);
+            w += (glm::dot(r, f.area) + f.trace - 3 * rmr / d2) / (4 * std::numbers::pi * d3);
         } else if (node.count) {
+            // Van Oosterom and Strackee per triangle, as triangle_winding_fast() has it, with
+            // each distinct corner's offset and length once.
+            glm::dvec3 x[3 * kLeafSize];
+            double len[3 * kLeafSize];
+            for (uint32_t c = 0; c < node.corners; ++c) x[c] = corner_[node.corner + c] - q, len[c] = glm::length(x[c]);
             for (uint32_t k = node.first; k < node.first + node.count; ++k) {
-                const auto& t = mesh_.triangles[order_[k]];
-                w += triangle_winding_fast(q, mesh_.positions[t[0]], mesh_.positions[t[1]], mesh_.positions[t[2]]);
+                const auto& t = tri_[k];
+                const glm::dvec3 &a = x[t[0]], &b = x[t[1]], &c = x[t[2]];
+                const double la = len[t[0]], lb = len[t[1]], lc = len[t[2]];
+                const double det = glm::dot(a, glm::cross(b, c));
+                const double den = la * lb * lc + glm::dot(a, b) * lc + glm::dot(b, c) * la + glm::dot(c, a) * lb;
+                w += fast_angle(det, den) / (2 * std::numbers::pi);
             }
         } else {
-            stack[top++] = node.left;
+            stack[top++] = id + 1;
             stack[top++] = node.right;
         }
     }
