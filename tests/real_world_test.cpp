@@ -24,6 +24,8 @@
 #include "cloud/trim_exact.h"
 #include "index/triangle_tree.h"
 #include "input/solid.h"
+#include "geom/winding.h"
+#include "types/topology.h"
 
 using namespace meshoffset;
 
@@ -238,6 +240,43 @@ TEST(RealWorld, PointsShareTheWindingNumberOnlyWithinTheirClearance)
         EXPECT_GT(n_each, 1000u);
         EXPECT_EQ(n_shared, n_each);
         EXPECT_TRUE(shared == each);
+    }
+}
+
+TEST(RealWorld, ClosedShellsThatCrossNothingAreJudgedAsEachFaceWouldBe)
+{
+    // Closed, oriented shells that cross nothing take one reading a shell (none for a single
+    // one): the answer for every face must be the exact winding number's just in front of it.
+    const Mesh outer = shapes::box({-1, -1, -1}, {2, 2, 2}), inner = shapes::cube(), far = shapes::box({5, 5, 5}, {6, 6, 6});
+    struct Case {
+        Mesh mesh;
+        bool complement;
+        size_t off; // faces with the solid in front
+    };
+    const std::vector<Case> cases = {
+        {inner, false, 0},
+        {reversed(inner), true, 0},
+        {joined(outer, inner), false, inner.triangles.size()},           // nested, facing out: inside the union
+        {joined(outer, reversed(inner)), false, 0},                      // a cavity
+        {joined(inner, far), false, 0},                                  // apart
+        {reversed(joined(outer, inner)), true, 0},                       // its complement
+    };
+    for (const Case& c : cases) {
+        const MeshTopology topo = build_topology(c.mesh);
+        const Solid solid(c.mesh, topo, {.complement = c.complement});
+        size_t off = 0;
+        for (uint32_t f = 0; f < c.mesh.triangles.size(); ++f) {
+            const auto& t = c.mesh.triangles[f];
+            const glm::dvec3 a = c.mesh.positions[t[0]], b = c.mesh.positions[t[1]], e = c.mesh.positions[t[2]];
+            const glm::dvec3 n = glm::normalize(glm::cross(b - a, e - a));
+            const double w = winding_number(c.mesh, (a + b + e) / 3.0 + 1e-4 * n);
+            const OnBoundary want = solid.inside_at(w) ? OnBoundary::no : OnBoundary::yes;
+            EXPECT_EQ(solid.sheet({SheetKind::plane, f}), want) << "face " << f;
+            off += want == OnBoundary::no;
+        }
+        EXPECT_EQ(off, c.off);
+        EXPECT_EQ(solid.faces_off, c.off);
+        EXPECT_EQ(solid.faces_crossed, 0u);
     }
 }
 

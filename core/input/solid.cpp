@@ -7,6 +7,7 @@
 #include <glm/geometric.hpp>
 
 #include "check/crossing_pairs.h"
+#include "types/topology.h"
 #include "parallel.h"
 
 namespace meshoffset {
@@ -39,31 +40,86 @@ std::vector<std::pair<uint32_t, uint32_t>> meeting_pairs(const Mesh& mesh)
     return crossing_or_stacked_pairs(mesh, kProbeOfEdge * longest);
 }
 
-Solid::Solid(const Mesh& mesh, const MeshTopology& topo, const SolidOptions& o)
-    : winding_(mesh), complement_(o.complement)
+namespace {
+
+//! Every edge between exactly two faces that run along it in opposite directions, no face
+//! without three distinct corners or without area, and no vertex whose faces form more than
+//! one fan: each component is a closed, oriented 2-manifold.
+bool closed_and_oriented(const Mesh& mesh, const MeshTopology& topo, const std::vector<uint8_t>& generous)
+{
+    for (uint8_t g : generous)
+        if (g) return false;
+    std::vector<int> turn(topo.edges.size(), 0);
+    for (size_t f = 0; f < mesh.triangles.size(); ++f) {
+        const auto& t = mesh.triangles[f];
+        const glm::dvec3 a = mesh.positions[t[0]];
+        if (!(glm::length(glm::cross(mesh.positions[t[1]] - a, mesh.positions[t[2]] - a)) > 0)) return false;
+        for (int k = 0; k < 3; ++k) {
+            const uint32_t e = topo.face_edges[f][k];
+            if (e == kNone || topo.edges[e].face_count != 2) return false;
+            turn[e] += t[k] == topo.edges[e].v[0] ? 1 : -1;
+        }
+    }
+    for (int x : turn)
+        if (x != 0) return false;
+    return true;
+}
+
+} // namespace
+
+Solid::Solid(const Mesh& mesh, const MeshTopology& topo, const SolidOptions& o) : mesh_(mesh), complement_(o.complement)
 {
     const size_t nf = mesh.triangles.size();
     face_.assign(nf, OnBoundary::yes);
-    parallel_for(nf, [&](size_t b, size_t e) {
-        for (size_t f = b; f < e; ++f) {
-            const auto& t = mesh.triangles[f];
-            const glm::dvec3 a = mesh.positions[t[0]], bb = mesh.positions[t[1]], c = mesh.positions[t[2]];
-            const glm::dvec3 n = glm::cross(bb - a, c - a);
-            const double len = glm::length(n);
-            if (!(len > 0)) { // no side to look from: its edges and vertices decide
-                face_[f] = OnBoundary::unsure;
-                continue;
-            }
-            const double h = kProbeOfEdge * std::max({glm::length(bb - a), glm::length(c - bb), glm::length(a - c)});
-            const glm::dvec3 centre = (a + bb + c) / 3.0, step = (h / len) * n;
-            // Off the boundary only where the solid lies in front: a face with the outside on
-            // both sides (a thickened sheet's two-sided surface, a loose fin) is offset as part
-            // of what is offset, the solid together with the surface itself.
-            face_[f] = inside(centre + step) ? OnBoundary::no : OnBoundary::yes;
+    // The winding number is read just in front of a face's centroid; none where it has no side.
+    auto in_front = [&](size_t f, glm::dvec3& at) {
+        const auto& t = mesh.triangles[f];
+        const glm::dvec3 a = mesh.positions[t[0]], bb = mesh.positions[t[1]], c = mesh.positions[t[2]];
+        const glm::dvec3 n = glm::cross(bb - a, c - a);
+        const double len = glm::length(n);
+        if (!(len > 0)) return false;
+        const double h = kProbeOfEdge * std::max({glm::length(bb - a), glm::length(c - bb), glm::length(a - c)});
+        at = (a + bb + c) / 3.0 + (h / len) * n;
+        return true;
+    };
+    // Off the boundary only where the solid lies in front: a face with the outside on both sides
+    // (a thickened sheet's two-sided surface, a loose fin) is offset as part of what is offset,
+    // the solid together with the surface itself.
+    const std::vector<std::pair<uint32_t, uint32_t>> pairs = meeting_pairs(mesh);
+    const std::vector<uint8_t> generous = generous_vertices(mesh, topo);
+    if (pairs.empty() && closed_and_oriented(mesh, topo, generous)) {
+        // Components that are closed, oriented and cross nothing: just in front of each face
+        // the winding number is the component's own (0 in front of an outward surface, -1 in
+        // front of an inward one) plus whole turns of the components that hold it, the same
+        // all over the component. One reading a component instead of one a face (the golf-ball
+        // stand-in: 60 k readings near the surface, a tenth of its trim stage); a single
+        // component needs none, its orientation says which.
+        size_t count = 0;
+        const std::vector<uint32_t> component = face_components(mesh, count);
+        std::vector<uint8_t> off(count, 0), known(count, 0);
+        if (count == 1) {
+            double volume = 0;
+            for (const auto& t : mesh.triangles)
+                volume += glm::dot(mesh.positions[t[0]], glm::cross(mesh.positions[t[1]], mesh.positions[t[2]]));
+            if (volume != 0) off[0] = inside_at(volume > 0 ? 0.0 : -1.0), known[0] = 1;
         }
-    }, 64);
+        glm::dvec3 at;
+        for (size_t f = 0; f < nf; ++f) {
+            const uint32_t c = component[f];
+            if (!known[c] && in_front(f, at)) off[c] = inside(at), known[c] = 1;
+            face_[f] = off[c] ? OnBoundary::no : OnBoundary::yes;
+        }
+    } else {
+        parallel_for(nf, [&](size_t b, size_t e) {
+            glm::dvec3 at;
+            for (size_t f = b; f < e; ++f)
+                face_[f] = !in_front(f, at) ? OnBoundary::unsure // its edges and vertices decide
+                           : inside(at)     ? OnBoundary::no
+                                            : OnBoundary::yes;
+        }, 64);
+    }
     // A face crossed by another, or lying on another (two parts stacked face to face).
-    for (const auto& [i, j] : meeting_pairs(mesh)) face_[i] = face_[j] = OnBoundary::unsure;
+    for (const auto& [i, j] : pairs) face_[i] = face_[j] = OnBoundary::unsure;
     for (OnBoundary s : face_) faces_off += s == OnBoundary::no, faces_crossed += s == OnBoundary::unsure;
 
     // An edge's cylinder and a vertex's sphere are sure only where every face around is on the
@@ -77,7 +133,6 @@ Solid::Solid(const Mesh& mesh, const MeshTopology& topo, const SolidOptions& o)
     }
     // A whole sphere reaches into the solid wherever its vertex is: ask each point.
     vertex_.assign(mesh.positions.size(), OnBoundary::yes);
-    const std::vector<uint8_t> generous = generous_vertices(mesh, topo);
     for (size_t v = 0; v < generous.size(); ++v)
         if (generous[v]) vertex_[v] = OnBoundary::unsure;
     for (uint32_t f = 0; f < nf; ++f)
@@ -89,7 +144,13 @@ Solid::Solid(const Mesh& mesh, const MeshTopology& topo, const SolidOptions& o)
         }
 }
 
-bool Solid::inside(const glm::dvec3& p) const { return inside_at(winding_(p)); }
+double Solid::winding(const glm::dvec3& p) const
+{
+    std::call_once(made_, [&] { winding_ = std::make_unique<FastWinding>(mesh_); });
+    return (*winding_)(p);
+}
+
+bool Solid::inside(const glm::dvec3& p) const { return inside_at(winding(p)); }
 
 bool Solid::inside_at(double w) const { return complement_ ? w > threshold() : w >= threshold(); }
 

@@ -13,6 +13,8 @@
 // touch such faces or faces in the solid, need a winding number at each point.
 
 #include <cstdint>
+#include <memory>
+#include <mutex>
 #include <utility>
 #include <vector>
 
@@ -42,11 +44,12 @@ struct SolidOptions {
 
 class Solid {
 public:
+    //! \param mesh kept by reference; must outlive this
     Solid(const Mesh& mesh, const MeshTopology& topo, const SolidOptions& options = {});
 
     bool inside(const glm::dvec3& p) const;
     //! The (fast) winding number at \p p, whether it means inside, and the value between.
-    double winding(const glm::dvec3& p) const { return winding_(p); }
+    double winding(const glm::dvec3& p) const;
     bool inside_at(double w) const;
     double threshold() const { return complement_ ? -0.5 : 0.5; }
     //! How the sheet of \p ref relates to the boundary of S.
@@ -57,7 +60,11 @@ public:
     bool trivial() const { return faces_off == 0 && faces_crossed == 0; }
 
 private:
-    FastWinding winding_;
+    const Mesh& mesh_;
+    //! Built at the first reading: a part whose faces are decided without one (closed, oriented
+    //! shells that cross nothing) and whose points need none never pays for it.
+    mutable std::once_flag made_;
+    mutable std::unique_ptr<FastWinding> winding_;
     bool complement_;
     std::vector<OnBoundary> face_, edge_, vertex_;
 };
