@@ -75,11 +75,10 @@ TriangleTree::TriangleTree(const Mesh& mesh) : mesh_(mesh)
         uint32_t node, b, e;
         int depth;
     };
-    std::vector<Task> tasks{{0, 0, uint32_t(nt), 0}};
-    std::vector<std::pair<uint32_t, uint32_t>> range(1); // of order_, per node
-    while (!tasks.empty()) {
-        const Task k = tasks.back();
-        tasks.pop_back();
+    using Range = std::pair<uint32_t, uint32_t>; // of order_, per node
+    // Splits node k.node of \p nodes (its box, then a leaf or two children appended, their
+    // tasks pushed); every split reorders only its own range of order_.
+    auto split = [&](const Task& k, std::vector<Node>& nodes, std::vector<Range>& range, std::vector<Task>& tasks) {
         range[k.node] = {k.b, k.e};
         glm::dvec3 blo(std::numeric_limits<double>::infinity()), bhi(-std::numeric_limits<double>::infinity());
         glm::dvec3 clo = blo, chi = bhi;
@@ -88,10 +87,10 @@ TriangleTree::TriangleTree(const Mesh& mesh) : mesh_(mesh)
             blo = glm::min(blo, lo[t]), bhi = glm::max(bhi, hi[t]);
             clo = glm::min(clo, mid[t]), chi = glm::max(chi, mid[t]);
         }
-        nodes_[k.node].lo = blo, nodes_[k.node].hi = bhi;
+        nodes[k.node].lo = blo, nodes[k.node].hi = bhi;
         if (k.e - k.b <= kLeaf) {
-            nodes_[k.node].first = k.b, nodes_[k.node].count = k.e - k.b;
-            continue;
+            nodes[k.node].first = k.b, nodes[k.node].count = k.e - k.b;
+            return;
         }
         const glm::dvec3 ext = chi - clo;
         uint32_t m = 0;
@@ -141,12 +140,51 @@ TriangleTree::TriangleTree(const Mesh& mesh) : mesh_(mesh)
                 return mid[s][axis] < mid[t][axis] || (mid[s][axis] == mid[t][axis] && s < t);
             });
         }
-        const uint32_t left = uint32_t(nodes_.size());
-        nodes_.push_back({}), nodes_.push_back({});
-        range.resize(nodes_.size());
-        nodes_[k.node].first = left;
+        const uint32_t left = uint32_t(nodes.size());
+        nodes.push_back({}), nodes.push_back({});
+        range.resize(nodes.size());
+        nodes[k.node].first = left;
         tasks.push_back({left, k.b, m, k.depth + 1});
         tasks.push_back({left + 1, m, k.e, k.depth + 1});
+    };
+    // The upper levels one split after another; subtrees of at most kSubtree triangles each
+    // apart (in parallel), then appended in a fixed order: the same tree for any thread count
+    // (the golf-ball stand-in's 60 k triangles: 89 ms on one thread).
+    constexpr uint32_t kSubtree = 2048;
+    std::vector<Task> tasks{{0, 0, uint32_t(nt), 0}}, subtrees;
+    std::vector<Range> range(1);
+    while (!tasks.empty()) {
+        const Task k = tasks.back();
+        tasks.pop_back();
+        if (k.e - k.b <= kSubtree) {
+            subtrees.push_back(k);
+            continue;
+        }
+        split(k, nodes_, range, tasks);
+    }
+    std::vector<std::vector<Node>> sub_nodes(subtrees.size());
+    std::vector<std::vector<Range>> sub_range(subtrees.size());
+    parallel_for(subtrees.size(), [&](size_t b, size_t e) {
+        for (size_t s = b; s < e; ++s) {
+            std::vector<Node>& nodes = sub_nodes[s];
+            std::vector<Range>& r = sub_range[s];
+            nodes.assign(1, Node{}), r.assign(1, Range{});
+            std::vector<Task> local{{0, subtrees[s].b, subtrees[s].e, subtrees[s].depth}};
+            while (!local.empty()) {
+                const Task k = local.back();
+                local.pop_back();
+                split(k, nodes, r, local);
+            }
+        }
+    }, 1);
+    for (size_t s = 0; s < subtrees.size(); ++s) {
+        // Local node i > 0 becomes base + i - 1; local 0 is the subtree's root, already numbered.
+        const uint32_t base = uint32_t(nodes_.size());
+        for (Node& node : sub_nodes[s])
+            if (node.count == 0) node.first = base + node.first - 1;
+        nodes_[subtrees[s].node] = sub_nodes[s][0], range[subtrees[s].node] = sub_range[s][0];
+        nodes_.insert(nodes_.end(), sub_nodes[s].begin() + 1, sub_nodes[s].end());
+        range.insert(range.end(), sub_range[s].begin() + 1, sub_range[s].end());
     }
     // Frames: the area-weighted mean normal and a basis around it; each box grown by a
     // relative 1e-9 of its coordinates and extent, far above the rounding of the projections.
