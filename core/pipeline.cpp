@@ -655,7 +655,14 @@ OffsetResult offset_outward(const Mesh& mesh, const OffsetOptions& o, const Hook
     size_t last_failures = SIZE_MAX, first_points = 0;
     double last_deviation = kUnlimited;
     OffsetResult best;
+    // The input's index, for the trim, the crease searches, the check and every repair round:
+    // its own line, so that the stages' seconds add up to the run (60 ms of the golf-ball
+    // stand-in's were counted nowhere).
+    const auto t0 = std::chrono::steady_clock::now();
     const TriangleTree grid(mesh);
+    const double tree_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    stages.push_back({"triangle tree", tree_seconds, mesh.num_triangles(), peak_rss_kb()});
+    seconds += tree_seconds;
     for (size_t round = 0;; ++round) {
         CloudResult cloud = make_offset_cloud(mesh, o, hooks, false, refine, complement, &grid);
         OffsetResult res = triangulate(std::move(cloud.cloud), std::move(cloud.stats), grid, hooks, round > 0);
