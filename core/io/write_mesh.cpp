@@ -62,6 +62,19 @@ std::string encode(const Mesh& m, const std::string& ext, bool binary)
               " 1.0\ncomment meshoffset\nelement vertex " + std::to_string(m.positions.size()) +
               "\nproperty double x\nproperty double y\nproperty double z\nelement face " + std::to_string(m.triangles.size()) +
               "\nproperty list uchar uint vertex_indices\nend_header\n";
+        if (binary && std::endian::native == std::endian::little) {
+            // The arrays' bytes as they lie (a face: its count byte, then three indices), into
+            // a buffer sized once: 0.8 M appends of a few bytes each took 4-7 ms for the golf-ball
+            // stand-in's offset.
+            static_assert(sizeof(glm::dvec3) == 24 && sizeof(m.triangles[0]) == 12);
+            const size_t head = out.size();
+            out.resize(head + 24 * m.positions.size() + 13 * m.triangles.size());
+            char* at = out.data() + head;
+            if (!m.positions.empty()) std::memcpy(at, m.positions.data(), 24 * m.positions.size());
+            at += 24 * m.positions.size();
+            for (const auto& t : m.triangles) *at = 3, std::memcpy(at + 1, t.data(), 12), at += 13;
+            return out;
+        }
         for (const auto& p : m.positions) {
             if (binary) {
                 put_binary(out, p.x), put_binary(out, p.y), put_binary(out, p.z);
