@@ -114,11 +114,22 @@ PoissonResult poisson_decimate(const OrientedCloud& in, const PoissonOptions& o)
     });
     // Neighbour cell ids (27, kNone where empty), so the parallel phase reads only; slot
     // 9 (dz + 1) + 3 (dy + 1) + dx + 1. Keys wrap at 2^21 cells an axis, as the points' do.
+    // A cell looks up the 13 neighbours before it in slot order and tells each that it is its
+    // neighbour in the mirrored slot 26 - k: half the lookups (the table is larger than the
+    // caches), and each slot has one writer.
     std::vector<std::array<uint32_t, 27>> nb(nc);
     parallel_for(nc, [&](size_t b, size_t e) {
-        for (size_t c = b; c < e; ++c)
-            for (int k = 0; k < 27; ++k)
-                nb[c][k] = table.find(PointGrid::cell_key(keys[c] + glm::ivec3(k % 3 - 1, (k / 3) % 3 - 1, k / 9 - 1)));
+        for (size_t c = b; c < e; ++c) nb[c].fill(kNone);
+    });
+    parallel_for(nc, [&](size_t b, size_t e) {
+        for (size_t c = b; c < e; ++c) {
+            for (int k = 0; k < 13; ++k) {
+                const uint32_t m = table.find(PointGrid::cell_key(keys[c] + glm::ivec3(k % 3 - 1, (k / 3) % 3 - 1, k / 9 - 1)));
+                nb[c][k] = m;
+                if (m != kNone) nb[m][26 - k] = uint32_t(c);
+            }
+            nb[c][13] = uint32_t(c);
+        }
     });
     std::vector<std::vector<uint32_t>> phase_cells(8);
     for (uint32_t c = 0; c < nc; ++c)
