@@ -291,9 +291,21 @@ size_t split_pinched_vertices(Mesh& mesh)
     std::vector<uint8_t> pinched(nv, 0);
     parallel_for(nv, [&](size_t b, size_t e) {
         std::vector<uint32_t> parent, low;
+        uint32_t next[kPlainFan];
+        uint8_t corner[kPlainFan];
         for (size_t v = b; v < e; ++v) {
             const uint32_t first = around.offsets[v], n = around.offsets[v + 1] - first;
             if (n < 2) continue;
+            if (plain_fan(mesh, around, uint32_t(v), next, corner)) {
+                // The fans are the cycles of next, each by its lowest slot.
+                uint32_t seen = 0;
+                for (uint32_t k = 0; k < n; ++k) {
+                    if (seen >> k & 1) continue;
+                    for (uint32_t x = k; !(seen >> x & 1); x = next[x]) seen |= 1u << x, fan[first + x] = k;
+                    pinched[v] |= k != 0;
+                }
+                continue;
+            }
             parent.resize(n);
             for (uint32_t i = 0; i < n; ++i) parent[i] = i;
             auto find = [&](uint32_t x) {

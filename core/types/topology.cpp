@@ -111,6 +111,32 @@ uint32_t find(std::vector<uint32_t>& parent, uint32_t x)
 
 } // namespace
 
+bool plain_fan(const Mesh& mesh, const VertexFaces& vf, uint32_t v, uint32_t* next, uint8_t* corner)
+{
+    const uint32_t first = vf.offsets[v], n = vf.offsets[v + 1] - first;
+    if (n > kPlainFan) return false;
+    uint32_t out[kPlainFan], in[kPlainFan];
+    for (uint32_t k = 0; k < n; ++k) {
+        const auto& t = mesh.triangles[vf.faces[first + k]];
+        const int i = t[0] == v ? 0 : t[1] == v ? 1 : 2;
+        out[k] = t[(i + 1) % 3], in[k] = t[(i + 2) % 3];
+        if (t[i] != v || out[k] == v || in[k] == v || out[k] == in[k]) return false;
+        corner[k] = uint8_t(i);
+    }
+    uint32_t entered = 0; // slots met as next[] so far, a bit each
+    for (uint32_t k = 0; k < n; ++k) {
+        uint32_t j = kNone;
+        for (uint32_t q = 0; q < n; ++q)
+            if (in[q] == out[k]) {
+                if (j != kNone) return false;
+                j = q;
+            }
+        if (j == kNone || (entered >> j & 1)) return false;
+        entered |= 1u << j, next[k] = j;
+    }
+    return true;
+}
+
 SurfaceCounts surface_counts(const Mesh& mesh)
 {
     const VertexFaces around = vertex_faces(mesh);
@@ -125,9 +151,28 @@ SurfaceCounts surface_counts(const Mesh& mesh)
         };
         std::vector<Half> half;
         std::vector<uint32_t> parent;
+        uint32_t next[kPlainFan];
+        uint8_t corner[kPlainFan];
         for (uint32_t v = uint32_t(b); v < e; ++v) {
             const uint32_t first = around.offsets[v], n = around.offsets[v + 1] - first;
             if (n == 0) continue;
+            if (plain_fan(mesh, around, v, next, corner)) {
+                // Every edge at v has two faces; the fans are the cycles of next (the reading
+                // below, without its sort, for most vertices of an offset).
+                uint32_t seen = 0, cycles = 0;
+                for (uint32_t k = 0; k < n; ++k) {
+                    const uint32_t j = next[k], f = around.faces[first + k], g = around.faces[first + j];
+                    if (v < mesh.triangles[f][(corner[k] + 1) % 3]) {
+                        const uint32_t low = around.faces[first + std::min(k, j)]; // faces around v ascend
+                        lowest[3 * f + corner[k]] = low, lowest[3 * g + (corner[j] + 2) % 3] = low;
+                    }
+                    if (seen >> k & 1) continue;
+                    ++cycles;
+                    for (uint32_t x = k; !(seen >> x & 1); x = next[x]) seen |= 1u << x;
+                }
+                pinched[v] = cycles > 1;
+                continue;
+            }
             half.clear();
             for (uint32_t k = 0; k < n; ++k) {
                 const uint32_t f = around.faces[first + k];

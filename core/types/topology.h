@@ -41,6 +41,14 @@ struct VertexFaces {
 };
 VertexFaces vertex_faces(const Mesh& mesh);
 
+//! The faces around \p v (slots vf.offsets[v] .. vf.offsets[v + 1]) in the plain case: each
+//! holds v once, and along every edge at v exactly one of them leaves v and one enters it, so
+//! that they join into fans across those edges alone. Then \p next[k] is the slot of the face
+//! entering v along the edge on which face k leaves it, and \p corner[k] is v's place in face k;
+//! false otherwise, or with more than kPlainFan faces (the general reading decides).
+constexpr uint32_t kPlainFan = 32;
+bool plain_fan(const Mesh& mesh, const VertexFaces& vf, uint32_t v, uint32_t* next, uint8_t* corner);
+
 //! Vertices whose faces do not form one fan, or that end an edge without exactly two faces:
 //! their neighbourhood is no disk, and they get whole spheres (offset_sheets).
 std::vector<uint8_t> generous_vertices(const Mesh& mesh, const MeshTopology& topo);
