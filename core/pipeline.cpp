@@ -788,7 +788,7 @@ OffsetResult offset_mesh(const Mesh& mesh, const OffsetOptions& o, const Hooks& 
         // reversed back. Distances to M are unsigned, so the trim is unchanged.
         OffsetOptions inward = o;
         inward.distance = -o.distance;
-        OffsetResult r = offset_outward(reversed(mesh), inward, hooks, true);
+        OffsetResult r = offset_outward(without_walls_inside(reversed(mesh)), inward, hooks, true);
         r.mesh = reversed(std::move(r.mesh));
         for (auto& n : r.cloud.normal) n = -n;
         r.stats.distance = o.distance;

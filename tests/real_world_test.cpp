@@ -125,6 +125,20 @@ TEST(RealWorld, BoxesStackedFaceToFaceOffsetAsOneBlock)
     EXPECT_GT(o.result.stats.inside_points, 0u);
 }
 
+TEST(RealWorld, NestedCubeFacingOutIsNoWallOfTheInwardOffset)
+{
+    // Inward, the nested cube is a wall inside the part with material on both sides: no part of
+    // the surface. Within d of the shrunk box it must not trim it (1210 boundary edges when it
+    // did), nor grow a shell of its own around it (a second component at smaller d).
+    const Mesh outer = shapes::box({-1, -1, -1}, {2, 2, 2});
+    const Mesh nested = joined(outer, shapes::cube());
+    for (const double d : {0.1, 0.6}) {
+        const Offset o = offset_defective(nested, outer, -d);
+        expect_closed_within_t(o);
+        EXPECT_NEAR(o.eval.volume, std::pow(3 - 2 * d, 3), 24 * o.t) << d; // the box, shrunk by d
+    }
+}
+
 TEST(RealWorld, NestedCubeFacingInIsACavity)
 {
     const Mesh outer = shapes::cube();
@@ -246,7 +260,9 @@ TEST(RealWorld, PointsShareTheWindingNumberOnlyWithinTheirClearance)
 TEST(RealWorld, ClosedShellsThatCrossNothingAreJudgedAsEachFaceWouldBe)
 {
     // Closed, oriented shells that cross nothing take one reading a shell (none for a single
-    // one): the answer for every face must be the exact winding number's just in front of it.
+    // one): the answer for every face must be the exact winding number's just in front of it
+    // (and, for the complement, just behind it: the part's material on both sides is a wall
+    // inside the part).
     const Mesh outer = shapes::box({-1, -1, -1}, {2, 2, 2}), inner = shapes::cube(), far = shapes::box({5, 5, 5}, {6, 6, 6});
     struct Case {
         Mesh mesh;
@@ -259,7 +275,8 @@ TEST(RealWorld, ClosedShellsThatCrossNothingAreJudgedAsEachFaceWouldBe)
         {joined(outer, inner), false, inner.triangles.size()},           // nested, facing out: inside the union
         {joined(outer, reversed(inner)), false, 0},                      // a cavity
         {joined(inner, far), false, 0},                                  // apart
-        {reversed(joined(outer, inner)), true, 0},                       // its complement
+        {reversed(joined(outer, inner)), true, inner.triangles.size()},  // its complement: a wall inside the part
+        {reversed(joined(outer, reversed(inner))), true, 0},             // the complement of a hollow box
     };
     for (const Case& c : cases) {
         const MeshTopology topo = build_topology(c.mesh);
@@ -269,8 +286,10 @@ TEST(RealWorld, ClosedShellsThatCrossNothingAreJudgedAsEachFaceWouldBe)
             const auto& t = c.mesh.triangles[f];
             const glm::dvec3 a = c.mesh.positions[t[0]], b = c.mesh.positions[t[1]], e = c.mesh.positions[t[2]];
             const glm::dvec3 n = glm::normalize(glm::cross(b - a, e - a));
-            const double w = winding_number(c.mesh, (a + b + e) / 3.0 + 1e-4 * n);
-            const OnBoundary want = solid.inside_at(w) ? OnBoundary::no : OnBoundary::yes;
+            const double front = winding_number(c.mesh, (a + b + e) / 3.0 + 1e-4 * n);
+            const double behind = winding_number(c.mesh, (a + b + e) / 3.0 - 1e-4 * n);
+            const bool wall = solid.inside_at(front) || (c.complement && !solid.inside_at(behind));
+            const OnBoundary want = wall ? OnBoundary::no : OnBoundary::yes;
             EXPECT_EQ(solid.sheet({SheetKind::plane, f}), want) << "face " << f;
             off += want == OnBoundary::no;
         }

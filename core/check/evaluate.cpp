@@ -86,7 +86,7 @@ EvalResult evaluate_offset(const Mesh& input, const Mesh& offset, const EvalOpti
         // The reference of an inward offset is the outward one of the complement (pipeline.cpp).
         EvalOptions outward = o;
         outward.distance = -o.distance;
-        EvalResult r = evaluate_outward(reversed(input), reversed(offset), outward, true);
+        EvalResult r = evaluate_outward(without_walls_inside(reversed(input)), reversed(offset), outward, true);
         r.volume = -r.volume;
         return r;
     }

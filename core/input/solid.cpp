@@ -71,29 +71,35 @@ Solid::Solid(const Mesh& mesh, const MeshTopology& topo, const SolidOptions& o) 
 {
     const size_t nf = mesh.triangles.size();
     face_.assign(nf, OnBoundary::yes);
-    // The winding number is read just in front of a face's centroid; none where it has no side.
-    auto in_front = [&](size_t f, glm::dvec3& at) {
+    // The winding number is read just in front of a face's centroid and just behind it; none
+    // where it has no side.
+    auto probes = [&](size_t f, glm::dvec3& front, glm::dvec3& behind) {
         const auto& t = mesh.triangles[f];
         const glm::dvec3 a = mesh.positions[t[0]], bb = mesh.positions[t[1]], c = mesh.positions[t[2]];
         const glm::dvec3 n = glm::cross(bb - a, c - a);
         const double len = glm::length(n);
         if (!(len > 0)) return false;
         const double h = kProbeOfEdge * std::max({glm::length(bb - a), glm::length(c - bb), glm::length(a - c)});
-        at = (a + bb + c) / 3.0 + (h / len) * n;
+        const glm::dvec3 centre = (a + bb + c) / 3.0, step = (h / len) * n;
+        front = centre + step, behind = centre - step;
         return true;
     };
-    // Off the boundary only where the solid lies in front: a face with the outside on both sides
-    // (a thickened sheet's two-sided surface, a loose fin) is offset as part of what is offset,
-    // the solid together with the surface itself.
+    // Off the boundary where the solid lies in front. A face with the outside on both sides is,
+    // offset outward, a thickened sheet's two-sided surface or a loose fin, offset with the
+    // solid; offset inward (the complement's outward offset) it is a wall inside the part,
+    // where shells overlap or nest, with the part's material on both sides: off the boundary
+    // (taken as a fin of the complement, it grew tubes inside the part: two overlapping cubes at
+    // -2 % had 1399 boundary edges, a cube nested in a box an extra shell around it).
+    auto off_boundary = [&](double front, double behind) { return inside_at(front) || (complement_ && !inside_at(behind)); };
     const std::vector<std::pair<uint32_t, uint32_t>> pairs = meeting_pairs(mesh);
     const std::vector<uint8_t> generous = generous_vertices(mesh, topo);
     if (pairs.empty() && closed_and_oriented(mesh, topo, generous)) {
         // Components that are closed, oriented and cross nothing: just in front of each face
         // the winding number is the component's own (0 in front of an outward surface, -1 in
         // front of an inward one) plus whole turns of the components that hold it, the same
-        // all over the component. One reading a component instead of one a face (the golf-ball
-        // stand-in: 60 k readings near the surface, a tenth of its trim stage); a single
-        // component needs none, its orientation says which.
+        // all over the component, and one more just behind. One reading a component instead of
+        // one a face (the golf-ball stand-in: 60 k readings near the surface, a tenth of its
+        // trim stage); a single component needs none, its orientation says which.
         size_t count = 0;
         const std::vector<uint32_t> component = face_components(mesh, count);
         std::vector<uint8_t> off(count, 0), known(count, 0);
@@ -101,21 +107,31 @@ Solid::Solid(const Mesh& mesh, const MeshTopology& topo, const SolidOptions& o) 
             double volume = 0;
             for (const auto& t : mesh.triangles)
                 volume += glm::dot(mesh.positions[t[0]], glm::cross(mesh.positions[t[1]], mesh.positions[t[2]]));
-            if (volume != 0) off[0] = inside_at(volume > 0 ? 0.0 : -1.0), known[0] = 1;
+            const double w = volume > 0 ? 0.0 : -1.0;
+            if (volume != 0) off[0] = off_boundary(w, w + 1), known[0] = 1;
         }
-        glm::dvec3 at;
+        glm::dvec3 front, behind;
         for (size_t f = 0; f < nf; ++f) {
             const uint32_t c = component[f];
-            if (!known[c] && in_front(f, at)) off[c] = inside(at), known[c] = 1;
+            if (!known[c] && probes(f, front, behind)) {
+                const double w = winding(front);
+                off[c] = off_boundary(w, w + 1), known[c] = 1;
+            }
             face_[f] = off[c] ? OnBoundary::no : OnBoundary::yes;
         }
     } else {
         parallel_for(nf, [&](size_t b, size_t e) {
-            glm::dvec3 at;
-            for (size_t f = b; f < e; ++f)
-                face_[f] = !in_front(f, at) ? OnBoundary::unsure // its edges and vertices decide
-                           : inside(at)     ? OnBoundary::no
-                                            : OnBoundary::yes;
+            glm::dvec3 front, behind;
+            for (size_t f = b; f < e; ++f) {
+                if (!probes(f, front, behind)) { // its edges and vertices decide
+                    face_[f] = OnBoundary::unsure;
+                    continue;
+                }
+                const double w = winding(front);
+                // Behind only where it decides: inward, with the outside in front.
+                const bool off = inside_at(w) || (complement_ && !inside(behind));
+                face_[f] = off ? OnBoundary::no : OnBoundary::yes;
+            }
         }, 64);
     }
     // A face crossed by another, or lying on another (two parts stacked face to face).
@@ -162,6 +178,25 @@ OnBoundary Solid::sheet(SheetRef ref) const
     case SheetKind::sphere: return vertex_[ref.entity];
     }
     return OnBoundary::unsure;
+}
+
+Mesh without_walls_inside(Mesh reversed)
+{
+    std::vector<uint8_t> wall(reversed.triangles.size(), 0);
+    size_t walls = 0;
+    {
+        const MeshTopology topo = build_topology(reversed);
+        const Solid solid(reversed, topo, {.complement = true});
+        if (solid.faces_off == 0) return reversed;
+        for (uint32_t f = 0; f < reversed.triangles.size(); ++f)
+            walls += wall[f] = solid.sheet({SheetKind::plane, f}) == OnBoundary::no;
+    }
+    size_t at = 0;
+    for (size_t f = 0; f < reversed.triangles.size(); ++f)
+        if (!wall[f]) reversed.triangles[at++] = reversed.triangles[f];
+    reversed.triangles.resize(at);
+    weld_unreferenced(reversed);
+    return reversed;
 }
 
 size_t keep_outside(const Solid& solid, const std::vector<glm::dvec3>& position, const std::vector<SheetRef>& sheet,

@@ -69,6 +69,13 @@ private:
     std::vector<OnBoundary> face_, edge_, vertex_;
 };
 
+//! \p reversed (a part's mesh turned inside out, as inward offsets read it) without the faces
+//! that the complement's solid reads as off its boundary: walls inside the part, where its
+//! shells nest or overlap, with the part's material on both sides. Offset inward, such a wall
+//! is no part of the surface, yet by distance it would trim the offset it lies within d of (a
+//! cube nested in a box, at -10 %: 1210 boundary edges). Unchanged where there are none.
+Mesh without_walls_inside(Mesh reversed);
+
 //! Clears the \p valid bits of points inside S (and counts what it cleared). A point flagged in
 //! \p closer (TrimResult::closer; may be null) is asked whatever its sheet says.
 //! \p clearance > 0: every valid point is at least this far from M. Then points closer than that
