@@ -25,8 +25,13 @@ bool segment_crosses_triangle(const glm::dvec3& p, const glm::dvec3& q, const gl
         const double scale2 = k * k * glm::dot(e1, e1) * glm::dot(e2, e2);
         if (hp * hq > 0 && hp * hp > scale2 * glm::dot(wp, wp) && hq * hq > scale2 * glm::dot(wq, wq)) return false;
     }
-    const int sp = orient3d(a, b, c, p), sq = orient3d(a, b, c, q);
-    if (sp == 0 || sq == 0 || sp == sq) return false;
+    // One side at a time: for a segment in the plane (neighbours in a flat fan) each sign takes
+    // the exact arithmetic, and the first zero settles it (a third of reading blade.off was
+    // exact orientations).
+    const int sp = orient3d(a, b, c, p);
+    if (sp == 0) return false;
+    const int sq = orient3d(a, b, c, q);
+    if (sq == 0 || sp == sq) return false;
     const int s0 = orient3d(p, q, a, b);
     if (s0 == 0) return false;
     return orient3d(p, q, b, c) == s0 && orient3d(p, q, c, a) == s0;
@@ -34,17 +39,26 @@ bool segment_crosses_triangle(const glm::dvec3& p, const glm::dvec3& q, const gl
 
 bool triangles_cross(const std::array<glm::dvec3, 3>& t, const std::array<glm::dvec3, 3>& u)
 {
-    // A triangle strictly on one side of the other's plane meets nothing of it.
-    auto one_side = [](const std::array<glm::dvec3, 3>& plane, const std::array<glm::dvec3, 3>& x) {
-        const int s0 = orient3d(plane[0], plane[1], plane[2], x[0]);
-        return s0 != 0 && orient3d(plane[0], plane[1], plane[2], x[1]) == s0 &&
-               orient3d(plane[0], plane[1], plane[2], x[2]) == s0;
+    // Each corner's side of the other's plane once: a triangle strictly on one side meets
+    // nothing of it, and an edge crosses the other triangle only where its ends lie strictly on
+    // opposite sides and the line through it passes each edge of the other on the same side (as
+    // segment_crosses_triangle() has it, without taking each sign twice: neighbours in a flat
+    // region, in each other's plane, took eight exact zeros a pair, a third of reading blade.off).
+    int s[3], r[3];
+    for (int k = 0; k < 3; ++k) s[k] = orient3d(u[0], u[1], u[2], t[k]);
+    if (s[0] != 0 && s[1] == s[0] && s[2] == s[0]) return false;
+    for (int k = 0; k < 3; ++k) r[k] = orient3d(t[0], t[1], t[2], u[k]);
+    if (r[0] != 0 && r[1] == r[0] && r[2] == r[0]) return false;
+    auto line_through = [](const glm::dvec3& p, const glm::dvec3& q, const std::array<glm::dvec3, 3>& x) {
+        const int e0 = orient3d(p, q, x[0], x[1]);
+        return e0 != 0 && orient3d(p, q, x[1], x[2]) == e0 && orient3d(p, q, x[2], x[0]) == e0;
     };
-    if (one_side(u, t) || one_side(t, u)) return false;
-    for (int k = 0; k < 3; ++k)
-        if (segment_crosses_triangle(t[k], t[(k + 1) % 3], u[0], u[1], u[2]) ||
-            segment_crosses_triangle(u[k], u[(k + 1) % 3], t[0], t[1], t[2]))
-            return true;
+    auto opposite = [](int a, int b) { return a != 0 && b != 0 && a != b; };
+    for (int k = 0; k < 3; ++k) {
+        const int j = (k + 1) % 3;
+        if (opposite(s[k], s[j]) && line_through(t[k], t[j], u)) return true;
+        if (opposite(r[k], r[j]) && line_through(u[k], u[j], t)) return true;
+    }
     return false;
 }
 
