@@ -279,7 +279,7 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
         // the inward offset solid.
         OffsetOptions outward = o;
         outward.distance = -o.distance;
-        CloudResult r = make_offset_cloud(reversed(mesh), outward, hooks, false, {}, true);
+        CloudResult r = make_offset_cloud(without_walls_inside(reversed(mesh)), outward, hooks, false, {}, true);
         for (auto& n : r.cloud.normal) n = -n;
         r.stats.distance = o.distance;
         return r;
