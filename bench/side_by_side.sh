@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# Two builds of meshoffset side by side (run by hand): each model offset by OLD and then by NEW,
-# back to back, so that the machine's load is shared alike; exit code, faces written, the
-# check's deviation (in t), wall seconds and peak memory of each, NEW's wall over OLD's, and
-# whether the two wrote the same file byte for byte.
+# Two builds of meshoffset side by side (run by hand): each model offset by OLD, NEW, NEW and
+# OLD, back to back, so that the machine's load is shared alike; exit code, faces written, the
+# check's deviation (in t), wall seconds (the faster of each build's two) and peak memory of
+# each, NEW's wall over OLD's, and whether the two wrote the same file byte for byte.
 # Usage: OLD=/path/to/old/meshoffset bash bench/side_by_side.sh [PERCENT ...] > result.md
 #        MODELS="a.off b.stl" ... (only these files; default every sample and wild mesh)
 set -euo pipefail
@@ -31,14 +31,22 @@ for pct in "${percents[@]}"; do
     for f in ${MODELS:-../shared/models/*.off ../shared/models/*.obj ../shared/models-wild/*.stl ../shared/models-wild/*.off}; do
         [ -e "$f" ] || continue
         rm -f "$tmp"/*.json "$tmp"/*.ply
+        # Old, new, new, old, each wall the faster of its two: the first run of a pair is slower
+        # here (its fresh pages come from the host, the second reuses them), which flattered
+        # whichever build ran second by up to a fifth on small meshes.
         run "$old" "$f" "$pct" old
         run "$new" "$f" "$pct" new
+        run "$new" "$f" "$pct" new2
+        run "$old" "$f" "$pct" old2
         read -r wo mo < <(tail -1 "$tmp/old.time")
         read -r wn mn < <(tail -1 "$tmp/new.time")
+        read -r wo2 _ < <(tail -1 "$tmp/old2.time")
+        read -r wn2 _ < <(tail -1 "$tmp/new2.time")
+        wo=$(echo "if ($wo2 < $wo) $wo2 else $wo" | bc -l) wn=$(echo "if ($wn2 < $wn) $wn2 else $wn" | bc -l)
         dev_o=$(field old check_deviation_of_tolerance) dev_n=$(field new check_deviation_of_tolerance)
         same=no
         cmp -s "$tmp/old.ply" "$tmp/new.ply" && same=yes
-        printf '| %s | %s %% | %s / %s | %s / %s | %.2f / %.2f | %s / %s | %.2f | %d / %d | %s |\n' "$(basename "$f")" "$pct" \
+        printf '| %s | %s %% | %s / %s | %s / %s | %.2f / %.2f | %.2f / %.2f | %.2f | %d / %d | %s |\n' "$(basename "$f")" "$pct" \
             "$(cat "$tmp/old.rc")" "$(cat "$tmp/new.rc")" "$(field old triangles)" "$(field new triangles)" \
             "${dev_o/-/0}" "${dev_n/-/0}" "$wo" "$wn" "$(echo "$wn / $wo" | bc -l)" $((mo / 1024)) $((mn / 1024)) "$same"
     done
