@@ -89,14 +89,40 @@ NormalResult assign_normals(const TriangleTree& grid, const OffsetCloud& cloud, 
     auto spacing_of = [&](const SheetRef& s) {
         return sheet_spacing(s, o.face_spacing, o.edge_spacing, o.vertex_spacing, o.spacing);
     };
-    // Allocated once: doubling, the arrays were copied some twenty times (on a heap that keeps
-    // freed memory each copy is a block first touched).
-    size_t n = creases.size();
-    for (size_t i = 0; i < cloud.size(); ++i) n += valid[i];
-    res.cloud.reserve(n);
-    for (size_t i = 0; i < cloud.size(); ++i)
-        if (valid[i]) res.cloud.push(cloud.position[i], cloud.normal[i], 0, spacing_of(cloud.sheet[i]));
-    res.sheet_points = res.cloud.size();
+    // Allocated once (doubling, the arrays were copied some twenty times, and on a heap that
+    // keeps freed memory each copy is a block first touched), the valid points counted, the
+    // arrays grown and filled chunk by chunk in parallel, in order.
+    constexpr size_t kChunk = size_t(1) << 14;
+    const size_t chunks = (cloud.size() + kChunk - 1) / kChunk;
+    std::vector<size_t> before(chunks + 1, 0);
+    parallel_for(chunks, [&](size_t b, size_t e) {
+        for (size_t c = b; c < e; ++c)
+            for (size_t i = c * kChunk; i < std::min(cloud.size(), (c + 1) * kChunk); ++i) before[c + 1] += valid[i];
+    }, 1);
+    for (size_t c = 0; c < chunks; ++c) before[c + 1] += before[c];
+    const size_t kept = before[chunks];
+    res.cloud.reserve(kept + creases.size());
+    OrientedCloud& out = res.cloud;
+    parallel_for(4, [&](size_t b, size_t e) {
+        for (size_t array = b; array < e; ++array) switch (array) {
+            case 0: out.position.resize(kept); break;
+            case 1: out.normal.resize(kept); break;
+            case 2: out.is_crease.resize(kept, 0); break;
+            default: out.spacing.resize(kept); break;
+            }
+    }, 1);
+    parallel_for(chunks, [&](size_t b, size_t e) {
+        for (size_t c = b; c < e; ++c) {
+            size_t to = before[c];
+            for (size_t i = c * kChunk; i < std::min(cloud.size(), (c + 1) * kChunk); ++i) {
+                if (!valid[i]) continue;
+                out.position[to] = cloud.position[i], out.normal[to] = cloud.normal[i];
+                out.spacing[to] = spacing_of(cloud.sheet[i]);
+                ++to;
+            }
+        }
+    }, 1);
+    res.sheet_points = kept;
 
     std::vector<glm::dvec3> normal(creases.size());
     std::vector<uint8_t> ok(creases.size(), 0); // 0 dropped, 1 crease, 2 corner, 3 smooth junction
