@@ -28,6 +28,11 @@ namespace {
 class CellTable {
 public:
     //! The number of the cell with key \p key; \p fresh where it had none yet.
+    //! Room for \p n cells without growing (each growth moves every key again).
+    void reserve(size_t n)
+    {
+        while (2 * (n + 1) > keys_.size()) grow();
+    }
     uint32_t find_or_add(uint64_t key, uint32_t fresh)
     {
         if (2 * (used_ + 1) > keys_.size()) grow();
@@ -87,6 +92,8 @@ PoissonResult poisson_decimate(const OrientedCloud& in, const PoissonOptions& o)
         for (size_t i = b; i < e; ++i) point_key[i] = PointGrid::cell_key(PointGrid::cell_of(in.position[i], r));
     });
     CellTable table;
+    // Dense points lie some r / 2 apart on their sheets: a few to a cell of r.
+    table.reserve(n / 4);
     std::vector<uint32_t> cell_of_point(n);
     std::vector<glm::ivec3> keys;
     for (size_t i = 0; i < n; ++i) {
