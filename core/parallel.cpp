@@ -19,6 +19,13 @@ void parallel_for(size_t n, const std::function<void(size_t, size_t)>& body, siz
                       [&](const tbb::blocked_range<size_t>& r) { body(r.begin(), r.end()); });
 }
 
+void parallel_jobs(const std::vector<std::function<void()>>& jobs)
+{
+    parallel_for(jobs.size(), [&](size_t b, size_t e) {
+        for (size_t k = b; k < e; ++k) jobs[k]();
+    }, 1);
+}
+
 void parallel_sort_pairs(std::vector<std::pair<uint64_t, uint64_t>>& v) { tbb::parallel_sort(v.begin(), v.end()); }
 
 struct ThreadLimit::Control {

@@ -195,49 +195,30 @@ TrimmedSheets sheets_trimmed_in_blocks(const Mesh& mesh, const MeshTopology& top
     // The arrays grow side by side and are filled chunk by chunk in parallel: touching their
     // fresh pages is most of the work (0.15 s, one thread, on the golf stand-in at 2 %).
     auto keep_trimmed = [&](const OffsetCloud& from, const TrimResult& part, size_t at) {
-        constexpr size_t kChunk = size_t(1) << 14;
-        const size_t n = part.state.size(), chunks = (n + kChunk - 1) / kChunk;
-        std::vector<size_t> before(chunks + 1, 0); // kept points before each chunk
-        parallel_for(chunks, [&](size_t b, size_t e) {
-            for (size_t c = b; c < e; ++c)
-                for (size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) before[c + 1] += part.state[i] != TrimState::deep;
-        }, 1);
-        for (size_t c = 0; c < chunks; ++c) before[c + 1] += before[c];
-        const size_t base = cloud.size(), kept = before[chunks];
-        if (cloud.position.capacity() < base + kept) {
-            // Room for what the rest will likely keep, at the rate so far: one move of the
-            // arrays instead of one at every doubling.
-            const double rate = double(base + kept) / double(std::max<size_t>(out.made, 1));
-            const size_t want = std::max(base + kept, size_t(1.1 * rate * double(total)));
-            cloud.position.reserve(want), cloud.base.reserve(want), cloud.normal.reserve(want), cloud.sheet.reserve(want);
-            trim.valid.reserve(want), trim.state.reserve(want), trim.closer.reserve(want), trim.by.reserve(want);
-        }
-        parallel_for(8, [&](size_t b, size_t e) {
-            for (size_t array = b; array < e; ++array) switch (array) {
-                case 0: cloud.position.resize(base + kept); break;
-                case 1: cloud.base.resize(base + kept); break;
-                case 2: cloud.normal.resize(base + kept); break;
-                case 3: cloud.sheet.resize(base + kept); break;
-                case 4: trim.valid.resize(base + kept); break;
-                case 5: trim.state.resize(base + kept); break;
-                case 6: trim.closer.resize(base + kept); break;
-                default: trim.by.resize(base + kept); break;
-                }
-        }, 1);
-        parallel_for(chunks, [&](size_t b, size_t e) {
-            for (size_t c = b; c < e; ++c) {
-                size_t to = base + before[c];
-                for (size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) {
-                    if (part.state[i] == TrimState::deep) continue;
-                    const size_t k = at + i;
-                    cloud.position[to] = from.position[k], cloud.base[to] = from.base[k];
-                    cloud.normal[to] = from.normal[k], cloud.sheet[to] = from.sheet[k];
-                    trim.valid[to] = part.valid[i], trim.state[to] = part.state[i];
-                    trim.closer[to] = part.closer[i], trim.by[to] = part.by[i];
-                    ++to;
-                }
+        const size_t base = cloud.size();
+        auto grow = [&](size_t kept) {
+            if (cloud.position.capacity() < base + kept) {
+                // Room for what the rest will likely keep, at the rate so far: one move of the
+                // arrays instead of one at every doubling.
+                const double rate = double(base + kept) / double(std::max<size_t>(out.made, 1));
+                const size_t want = std::max(base + kept, size_t(1.1 * rate * double(total)));
+                cloud.position.reserve(want), cloud.base.reserve(want), cloud.normal.reserve(want), cloud.sheet.reserve(want);
+                trim.valid.reserve(want), trim.state.reserve(want), trim.closer.reserve(want), trim.by.reserve(want);
             }
-        }, 1);
+            const size_t n = base + kept;
+            parallel_jobs({[&] { cloud.position.resize(n); }, [&] { cloud.base.resize(n); }, [&] { cloud.normal.resize(n); },
+                           [&] { cloud.sheet.resize(n); }, [&] { trim.valid.resize(n); }, [&] { trim.state.resize(n); },
+                           [&] { trim.closer.resize(n); }, [&] { trim.by.resize(n); }});
+        };
+        parallel_compact(
+            part.state.size(), [&](size_t i) { return part.state[i] != TrimState::deep; }, grow,
+            [&](size_t i, size_t kept) {
+                const size_t k = at + i, to = base + kept;
+                cloud.position[to] = from.position[k], cloud.base[to] = from.base[k];
+                cloud.normal[to] = from.normal[k], cloud.sheet[to] = from.sheet[k];
+                trim.valid[to] = part.valid[i], trim.state[to] = part.state[i];
+                trim.closer[to] = part.closer[i], trim.by[to] = part.by[i];
+            });
         trim.valid_count += part.valid_count, trim.near_count += part.near_count;
     };
     for (size_t first = 0; first < samples.size();) {

@@ -90,38 +90,21 @@ NormalResult assign_normals(const TriangleTree& grid, const OffsetCloud& cloud, 
         return sheet_spacing(s, o.face_spacing, o.edge_spacing, o.vertex_spacing, o.spacing);
     };
     // Allocated once (doubling, the arrays were copied some twenty times, and on a heap that
-    // keeps freed memory each copy is a block first touched), the valid points counted, the
-    // arrays grown and filled chunk by chunk in parallel, in order.
-    constexpr size_t kChunk = size_t(1) << 14;
-    const size_t chunks = (cloud.size() + kChunk - 1) / kChunk;
-    std::vector<size_t> before(chunks + 1, 0);
-    parallel_for(chunks, [&](size_t b, size_t e) {
-        for (size_t c = b; c < e; ++c)
-            for (size_t i = c * kChunk; i < std::min(cloud.size(), (c + 1) * kChunk); ++i) before[c + 1] += valid[i];
-    }, 1);
-    for (size_t c = 0; c < chunks; ++c) before[c + 1] += before[c];
-    const size_t kept = before[chunks];
-    res.cloud.reserve(kept + creases.size());
+    // keeps freed memory each copy is a block first touched), grown and filled in parallel.
     OrientedCloud& out = res.cloud;
-    parallel_for(4, [&](size_t b, size_t e) {
-        for (size_t array = b; array < e; ++array) switch (array) {
-            case 0: out.position.resize(kept); break;
-            case 1: out.normal.resize(kept); break;
-            case 2: out.is_crease.resize(kept, 0); break;
-            default: out.spacing.resize(kept); break;
-            }
-    }, 1);
-    parallel_for(chunks, [&](size_t b, size_t e) {
-        for (size_t c = b; c < e; ++c) {
-            size_t to = before[c];
-            for (size_t i = c * kChunk; i < std::min(cloud.size(), (c + 1) * kChunk); ++i) {
-                if (!valid[i]) continue;
-                out.position[to] = cloud.position[i], out.normal[to] = cloud.normal[i];
-                out.spacing[to] = spacing_of(cloud.sheet[i]);
-                ++to;
-            }
-        }
-    }, 1);
+    size_t kept = 0;
+    parallel_compact(
+        cloud.size(), [&](size_t i) { return valid[i] != 0; },
+        [&](size_t n) {
+            kept = n;
+            out.reserve(n + creases.size());
+            parallel_jobs({[&] { out.position.resize(n); }, [&] { out.normal.resize(n); }, [&] { out.is_crease.resize(n, 0); },
+                           [&] { out.spacing.resize(n); }});
+        },
+        [&](size_t i, size_t to) {
+            out.position[to] = cloud.position[i], out.normal[to] = cloud.normal[i];
+            out.spacing[to] = spacing_of(cloud.sheet[i]);
+        });
     res.sheet_points = kept;
 
     std::vector<glm::dvec3> normal(creases.size());

@@ -279,15 +279,8 @@ SheetResult sheets_of(const Mesh& mesh, const MeshTopology& topo, const Samples&
     const size_t total = offset.back();
     // Grown one array a task: zero-filling a block's 40 MB is first touches of fresh pages (32 ms
     // of the sample part's sheet stage in a run whose pages came cold from the host).
-    parallel_for(5, [&](size_t b, size_t e) {
-        for (size_t array = b; array < e; ++array) switch (array) {
-            case 0: cloud.position.resize(total); break;
-            case 1: cloud.base.resize(total); break;
-            case 2: cloud.normal.resize(total); break;
-            case 3: cloud.sheet.resize(total); break;
-            default: res.repeat.resize(total); break;
-            }
-    }, 1);
+    parallel_jobs({[&] { cloud.position.resize(total); }, [&] { cloud.base.resize(total); }, [&] { cloud.normal.resize(total); },
+                   [&] { cloud.sheet.resize(total); }, [&] { res.repeat.resize(total); }});
     parallel_for(count, [&](size_t b, size_t e) {
         for (size_t i = b; i < e; ++i) {
             size_t at = offset[i];

@@ -225,14 +225,7 @@ TriangleTree::TriangleTree(const Mesh& mesh) : mesh_(mesh)
     for (uint32_t i = 0; i < nodes_.size(); ++i)
         if (has_frame[i]) nodes_[i].frame = uint32_t(frames_.size()), frames_.push_back(frame_of[i]);
     // Grown one array a task: their zero-fill is the first touch of some 230 bytes a triangle.
-    parallel_for(4, [&](size_t ab, size_t ae) {
-        for (size_t array = ab; array < ae; ++array) switch (array) {
-            case 0: corners_.resize(3 * nt); break;
-            case 1: planes_.resize(nt); break;
-            case 2: discs_.resize(nt); break;
-            default: edges_.resize(nt); break;
-            }
-    }, 1);
+    parallel_jobs({[&] { corners_.resize(3 * nt); }, [&] { planes_.resize(nt); }, [&] { discs_.resize(nt); }, [&] { edges_.resize(nt); }});
     parallel_for(nt, [&](size_t sb, size_t se) {
         for (size_t i = sb; i < se; ++i) {
             for (int j = 0; j < 3; ++j) corners_[3 * i + j] = mesh.positions[mesh.triangles[order_[i]][j]];

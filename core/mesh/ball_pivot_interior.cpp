@@ -345,30 +345,26 @@ BallPivotResult ball_pivot_interior(const OrientedCloud& cloud, const BallPivotO
     std::unique_ptr<PointGrid> grid_made;
     std::vector<uint32_t> order;
     int axis = 0;
-    parallel_for(2, [&](size_t b, size_t e) {
-        for (size_t job = b; job < e; ++job) {
-            if (job == 0) {
-                grid_made = std::make_unique<PointGrid>(cloud.position, 2 * std::max(options.radius, options.max_radius));
-                continue;
+    auto make_grid = [&] { grid_made = std::make_unique<PointGrid>(cloud.position, 2 * std::max(options.radius, options.max_radius)); };
+    auto make_order = [&] {
+        if (slabs < 2) return;
+        Box box;
+        for (const auto& p : cloud.position) box.extend(p);
+        const glm::dvec3 ext = box.hi - box.lo;
+        axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : ext.y >= ext.z ? 1 : 2;
+        // By coordinate, then index: the keys order as the doubles do (-0 as +0), and are unique.
+        std::vector<std::pair<uint64_t, uint64_t>> keyed(n);
+        parallel_for(n, [&](size_t b, size_t e) {
+            for (size_t i = b; i < e; ++i) {
+                const uint64_t bits = std::bit_cast<uint64_t>(cloud.position[i][axis] + 0.0);
+                keyed[i] = {bits >> 63 ? ~bits : bits | (uint64_t(1) << 63), i};
             }
-            if (slabs < 2) continue;
-            Box box;
-            for (const auto& p : cloud.position) box.extend(p);
-            const glm::dvec3 ext = box.hi - box.lo;
-            axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : ext.y >= ext.z ? 1 : 2;
-            // By coordinate, then index: the keys order as the doubles do (-0 as +0), and are unique.
-            std::vector<std::pair<uint64_t, uint64_t>> keyed(n);
-            parallel_for(n, [&](size_t b2, size_t e2) {
-                for (size_t i = b2; i < e2; ++i) {
-                    const uint64_t bits = std::bit_cast<uint64_t>(cloud.position[i][axis] + 0.0);
-                    keyed[i] = {bits >> 63 ? ~bits : bits | (uint64_t(1) << 63), i};
-                }
-            });
-            parallel_sort_pairs(keyed);
-            order.resize(n);
-            for (size_t i = 0; i < n; ++i) order[i] = uint32_t(keyed[i].second);
-        }
-    }, 1);
+        });
+        parallel_sort_pairs(keyed);
+        order.resize(n);
+        for (size_t i = 0; i < n; ++i) order[i] = uint32_t(keyed[i].second);
+    };
+    parallel_jobs({make_grid, make_order});
     const PointGrid& grid = *grid_made;
     std::vector<glm::dvec3> inner(n);
     for (size_t i = 0; i < n; ++i) inner[i] = -cloud.normal[i]; // ball on the inner side
