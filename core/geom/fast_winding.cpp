@@ -9,7 +9,7 @@
 #include <glm/geometric.hpp>
 
 #include "error.h"
-#include "geom/fast_angle.h"
+#include "geom/winding.h"
 
 namespace meshoffset {
 namespace {
@@ -119,18 +119,13 @@ double FastWinding::operator()(const glm::dvec3& q) const
             const double rmr = r.x * glm::dot(f.moment[0], r) + r.y * glm::dot(f.moment[1], r) + r.z * glm::dot(f.moment[2], r);
             w += (glm::dot(r, f.area) + f.trace - 3 * rmr / d2) / (4 * std::numbers::pi * d3);
         } else if (node.count) {
-            // Van Oosterom and Strackee per triangle, as triangle_winding_fast() has it, with
-            // each distinct corner's offset and length once.
+            // Each distinct corner's offset and length once.
             glm::dvec3 x[3 * kLeafSize];
             double len[3 * kLeafSize];
             for (uint32_t c = 0; c < node.corners; ++c) x[c] = corner_[node.corner + c] - q, len[c] = glm::length(x[c]);
             for (uint32_t k = node.first; k < node.first + node.count; ++k) {
                 const auto& t = tri_[k];
-                const glm::dvec3 &a = x[t[0]], &b = x[t[1]], &c = x[t[2]];
-                const double la = len[t[0]], lb = len[t[1]], lc = len[t[2]];
-                const double det = glm::dot(a, glm::cross(b, c));
-                const double den = la * lb * lc + glm::dot(a, b) * lc + glm::dot(b, c) * la + glm::dot(c, a) * lb;
-                w += fast_angle(det, den) / (2 * std::numbers::pi);
+                w += triangle_winding_fast(x[t[0]], x[t[1]], x[t[2]], len[t[0]], len[t[1]], len[t[2]]);
             }
         } else {
             stack[top++] = id + 1;

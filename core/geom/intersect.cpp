@@ -8,6 +8,17 @@
 #include "geom/predicates.h"
 
 namespace meshoffset {
+namespace {
+
+//! The line through \p p and \p q passes each edge of triangle abc on the same side, strictly:
+//! it meets the triangle's interior.
+bool line_through(const glm::dvec3& p, const glm::dvec3& q, const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c)
+{
+    const int s0 = orient3d(p, q, a, b);
+    return s0 != 0 && orient3d(p, q, b, c) == s0 && orient3d(p, q, c, a) == s0;
+}
+
+} // namespace
 
 bool segment_crosses_triangle(const glm::dvec3& p, const glm::dvec3& q, const glm::dvec3& a, const glm::dvec3& b,
                               const glm::dvec3& c)
@@ -32,9 +43,7 @@ bool segment_crosses_triangle(const glm::dvec3& p, const glm::dvec3& q, const gl
     if (sp == 0) return false;
     const int sq = orient3d(a, b, c, q);
     if (sq == 0 || sp == sq) return false;
-    const int s0 = orient3d(p, q, a, b);
-    if (s0 == 0) return false;
-    return orient3d(p, q, b, c) == s0 && orient3d(p, q, c, a) == s0;
+    return line_through(p, q, a, b, c);
 }
 
 bool triangles_cross(const std::array<glm::dvec3, 3>& t, const std::array<glm::dvec3, 3>& u)
@@ -49,15 +58,11 @@ bool triangles_cross(const std::array<glm::dvec3, 3>& t, const std::array<glm::d
     if (s[0] != 0 && s[1] == s[0] && s[2] == s[0]) return false;
     for (int k = 0; k < 3; ++k) r[k] = orient3d(t[0], t[1], t[2], u[k]);
     if (r[0] != 0 && r[1] == r[0] && r[2] == r[0]) return false;
-    auto line_through = [](const glm::dvec3& p, const glm::dvec3& q, const std::array<glm::dvec3, 3>& x) {
-        const int e0 = orient3d(p, q, x[0], x[1]);
-        return e0 != 0 && orient3d(p, q, x[1], x[2]) == e0 && orient3d(p, q, x[2], x[0]) == e0;
-    };
     auto opposite = [](int a, int b) { return a != 0 && b != 0 && a != b; };
     for (int k = 0; k < 3; ++k) {
         const int j = (k + 1) % 3;
-        if (opposite(s[k], s[j]) && line_through(t[k], t[j], u)) return true;
-        if (opposite(r[k], r[j]) && line_through(u[k], u[j], t)) return true;
+        if (opposite(s[k], s[j]) && line_through(t[k], t[j], u[0], u[1], u[2])) return true;
+        if (opposite(r[k], r[j]) && line_through(u[k], u[j], t[0], t[1], t[2])) return true;
     }
     return false;
 }

@@ -31,7 +31,8 @@ double triangle_winding(const glm::dvec3& q, const glm::dvec3& a, const glm::dve
 
 double triangle_winding_fast(const glm::dvec3& q, const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c)
 {
-    return solid_angle_over_4pi(q, a, b, c, fast_angle);
+    const glm::dvec3 x = a - q, y = b - q, z = c - q;
+    return triangle_winding_fast(x, y, z, glm::length(x), glm::length(y), glm::length(z));
 }
 
 double winding_number(const Mesh& m, const glm::dvec3& q)
