@@ -27,12 +27,12 @@ namespace {
 //! Cell key -> cell number, by open addressing.
 class CellTable {
 public:
-    //! The number of the cell with key \p key; \p fresh where it had none yet.
     //! Room for \p n cells without growing (each growth moves every key again).
     void reserve(size_t n)
     {
         while (2 * (n + 1) > keys_.size()) grow();
     }
+    //! The number of the cell with key \p key; \p fresh where it had none yet.
     uint32_t find_or_add(uint64_t key, uint32_t fresh)
     {
         if (2 * (used_ + 1) > keys_.size()) grow();

@@ -90,7 +90,8 @@ Solid::Solid(const Mesh& mesh, const MeshTopology& topo, const SolidOptions& o) 
     // where shells overlap or nest, with the part's material on both sides: off the boundary
     // (taken as a fin of the complement, it grew tubes inside the part: two overlapping cubes at
     // -2 % had 1399 boundary edges, a cube nested in a box an extra shell around it).
-    auto off_boundary = [&](double front, double behind) { return inside_at(front) || (complement_ && !inside_at(behind)); };
+    // \p behind() gives w behind the face; it is asked only where it decides.
+    auto off_boundary = [&](double front, auto behind) { return inside_at(front) || (complement_ && !inside_at(behind())); };
     const std::vector<std::pair<uint32_t, uint32_t>> pairs = meeting_pairs(mesh);
     const std::vector<uint8_t> generous = generous_vertices(mesh, topo);
     if (pairs.empty() && closed_and_oriented(mesh, topo, generous)) {
@@ -108,14 +109,14 @@ Solid::Solid(const Mesh& mesh, const MeshTopology& topo, const SolidOptions& o) 
             for (const auto& t : mesh.triangles)
                 volume += glm::dot(mesh.positions[t[0]], glm::cross(mesh.positions[t[1]], mesh.positions[t[2]]));
             const double w = volume > 0 ? 0.0 : -1.0;
-            if (volume != 0) off[0] = off_boundary(w, w + 1), known[0] = 1;
+            if (volume != 0) off[0] = off_boundary(w, [&] { return w + 1; }), known[0] = 1;
         }
         glm::dvec3 front, behind;
         for (size_t f = 0; f < nf; ++f) {
             const uint32_t c = component[f];
             if (!known[c] && probes(f, front, behind)) {
                 const double w = winding(front);
-                off[c] = off_boundary(w, w + 1), known[c] = 1;
+                off[c] = off_boundary(w, [&] { return w + 1; }), known[c] = 1;
             }
             face_[f] = off[c] ? OnBoundary::no : OnBoundary::yes;
         }
@@ -127,9 +128,7 @@ Solid::Solid(const Mesh& mesh, const MeshTopology& topo, const SolidOptions& o) 
                     face_[f] = OnBoundary::unsure;
                     continue;
                 }
-                const double w = winding(front);
-                // Behind only where it decides: inward, with the outside in front.
-                const bool off = inside_at(w) || (complement_ && !inside(behind));
+                const bool off = off_boundary(winding(front), [&] { return winding(behind); });
                 face_[f] = off ? OnBoundary::no : OnBoundary::yes;
             }
         }, 64);
