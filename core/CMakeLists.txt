@@ -7,6 +7,7 @@ add_library(meshoffset_core STATIC
     types/topology.cpp
     geom/point_triangle.cpp
     geom/intersect.cpp
+    geom/triangle_distance.cpp
     geom/predicates.cpp
     geom/winding.cpp
     geom/fast_winding.cpp
@@ -23,6 +24,7 @@ add_library(meshoffset_core STATIC
     cloud/local_spacing.cpp
     cloud/sample_surface.cpp
     cloud/offset_sheets.cpp
+    cloud/clear_sheets.cpp
     cloud/trim_exact.cpp
     cloud/trim_points.cpp
     cloud/assign_normals.cpp

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "cloud/assign_normals.h"
+#include "cloud/clear_sheets.h"
 #include "check/check_offset.h"
 #include "index/point_grid.h"
 #include "mesh/ball_pivot_interior.h"
@@ -117,6 +118,7 @@ std::string OffsetStats::json() const
         {"distance", distance}, {"tolerance", tolerance}, {"spacing", spacing}, {"dense_spacing", dense_spacing},
         {"ball_radius", ball_radius}, {"spacing_capped", spacing_capped}, {"refined_faces", refined_faces},
         {"finest_spacing", finest_spacing}, {"dense_points", dense_points}, {"repeat_points", repeat_points}, {"valid_points", valid_points},
+        {"clear_points", clear_points}, {"clear_tests", clear_tests},
         {"near_points", near_points}, {"crease_points", crease_points}, {"crease_seeds", crease_seeds},
         {"crease_bisections", crease_bisections}, {"shallow_seeds", shallow_seeds}, {"dropped_opposed", dropped_opposed},
         {"solid_faces_off", solid_faces_off}, {"solid_faces_crossed", solid_faces_crossed},
@@ -161,7 +163,7 @@ std::vector<glm::dvec3> one_per_cell(const std::vector<glm::dvec3>& points, doub
 struct TrimmedSheets {
     OffsetCloud cloud; // the sheet points the trim did not find deep, in sample order
     TrimResult trim;   // of those points
-    size_t made = 0, repeats = 0;
+    size_t made = 0, repeats = 0, clear = 0;
     double trim_seconds = 0; // of the work, the trim's share
 };
 
@@ -180,7 +182,7 @@ void append_points(OffsetCloud& to, const OffsetCloud& from, size_t b, size_t e)
 //! block's last few wait for the next), so every answer is what the whole cloud gets.
 TrimmedSheets sheets_trimmed_in_blocks(const Mesh& mesh, const MeshTopology& topo, const Samples& samples,
                                        const SheetOptions& sheet_options, const TriangleTree& tree,
-                                       const TrimOptions& trim_options)
+                                       const TrimOptions& trim_options, const ClearSheets& clear)
 {
     TrimmedSheets out;
     OffsetCloud& cloud = out.cloud;
@@ -244,7 +246,17 @@ TrimmedSheets sheets_trimmed_in_blocks(const Mesh& mesh, const MeshTopology& top
         // Whole groups from there; the rest waits for the next block.
         const size_t body = last_block ? block_cloud.size() - lead
                                        : (block_cloud.size() - lead) / TriangleTree::kGroup * TriangleTree::kGroup;
-        keep_trimmed(block_cloud, trim_exact(tree, block_cloud, none, trim_options, lead, lead + body), lead);
+        // Plane points on parts of their face certified clear skip the trim: it would find each
+        // valid, with nothing behind it (clear_sheets.h).
+        ValidMask clear_mask(block_cloud.size(), 0);
+        parallel_for(block_cloud.size(), [&](size_t b, size_t e) {
+            for (size_t i = b; i < e; ++i) {
+                const SheetRef& sh = block_cloud.sheet[i];
+                clear_mask[i] = sh.kind == SheetKind::plane && clear.contains(mesh, sh.entity, block_cloud.base[i]);
+            }
+        });
+        for (uint8_t c : clear_mask) out.clear += c;
+        keep_trimmed(block_cloud, trim_exact(tree, block_cloud, clear_mask, trim_options, lead, lead + body), lead);
         append_points(carry, block_cloud, lead + body, block_cloud.size());
         out.trim_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
@@ -347,8 +359,13 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
         st.prefilter = "none";
         const auto t0 = std::chrono::steady_clock::now();
         tree_of_mesh();
+        const std::vector<glm::dvec3> normals = face_normals(mesh);
+        const ClearSheets clear = clear_sheets(mesh, *tree, {.distance = s.distance, .gather = gather, .spacing = s.dense,
+                                                             .face_spacing = &dense_face, .normals = &normals});
+        st.clear_tests = clear.tests;
         trim_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        TrimmedSheets sheets = sheets_trimmed_in_blocks(mesh, topo, samples, sheet_options, *tree, trim_options);
+        TrimmedSheets sheets = sheets_trimmed_in_blocks(mesh, topo, samples, sheet_options, *tree, trim_options, clear);
+        st.clear_points = sheets.clear;
         cloud = std::move(sheets.cloud), trim = std::move(sheets.trim);
         st.dense_points = sheets.made, st.repeat_points = sheets.repeats, trim_seconds += sheets.trim_seconds;
         timer.end(st.dense_points, std::to_string(st.dense_points) + " sheet points, " + std::to_string(st.repeat_points) +

@@ -40,6 +40,9 @@ struct OffsetStats {
     size_t crease_seeds = 0, crease_bisections = 0; // invalid points searched from; segments bisected
     size_t shallow_seeds = 0; // near points not searched from: their crease is meshed straight across
     size_t dropped_opposed = 0, prefilter_valid = 0;
+    // Plane points on parts of faces certified clear (clear_sheets.h), which skipped the trim,
+    // and the certificate's tests.
+    size_t clear_points = 0, clear_tests = 0;
     // The solid (solid.h): input faces off its boundary, faces crossed by others, and points
     // valid by distance that lie inside it; closer_points: valid points behind a triangle within
     // d, each asked by the winding number (TrimResult::closer).

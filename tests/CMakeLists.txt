@@ -7,6 +7,7 @@ add_executable(meshoffset_tests
     mesh_io_test.cpp
     read_formats_test.cpp
     cloud_test.cpp
+    clear_sheets_test.cpp
     pipeline_test.cpp
     patch_holes_test.cpp
     ball_pivot_test.cpp

@@ -1,4 +1,5 @@
 #include "index/triangle_tree.h"
+#include "geom/triangle_distance.h"
 
 #include <algorithm>
 #include <cmath>
@@ -386,6 +387,46 @@ template <class F> bool TriangleTree::visit(const glm::dvec3& p, double& r2, F&&
         const Entry far = dl <= dr ? Entry{n.first + 1, dr} : Entry{n.first, dl};
         if (far.box2 <= r2) stack[top++] = far;
         if (near.box2 <= r2) stack[top++] = near;
+    }
+    return false;
+}
+
+bool TriangleTree::any_near_triangle(const std::array<glm::dvec3, 3>& s, double radius, uint32_t except) const
+{
+    if (nodes_.empty()) return false;
+    const glm::dvec3 lo = glm::min(s[0], glm::min(s[1], s[2])), hi = glm::max(s[0], glm::max(s[1], s[2]));
+    const glm::dvec3 cross = glm::cross(s[1] - s[0], s[2] - s[0]);
+    const double len = glm::length(cross);
+    const glm::dvec3 n = len > 0 ? cross / len : glm::dvec3(0);
+    const double h0 = glm::dot(n, s[0]);
+    const double r2 = radius * radius;
+    // Lower bounds on the distance from s to a box: the boxes' gap, and the gap between the
+    // box's extent along s's normal and s's plane.
+    auto box_gap2 = [&](const glm::dvec3& blo, const glm::dvec3& bhi) {
+        const glm::dvec3 g = glm::max(glm::max(blo - hi, lo - bhi), glm::dvec3(0));
+        const glm::dvec3 c = 0.5 * (blo + bhi), e = 0.5 * (bhi - blo);
+        const double along = glm::dot(n, c) - h0, reach = glm::dot(glm::abs(n), e);
+        const double plane = std::max(0.0, std::abs(along) - reach);
+        return std::max(glm::dot(g, g), plane * plane);
+    };
+    uint32_t stack[kMaxDepth + 2];
+    int top = 0;
+    if (box_gap2(nodes_[0].lo, nodes_[0].hi) >= r2) return false;
+    stack[top++] = 0;
+    while (top) {
+        const Node& nd = nodes_[stack[--top]];
+        if (nd.count) {
+            for (uint32_t k = nd.first; k < nd.first + nd.count; ++k) {
+                if (order_[k] == except) continue;
+                const std::array<glm::dvec3, 3> t{corners_[3 * k], corners_[3 * k + 1], corners_[3 * k + 2]};
+                const glm::dvec3 tlo = glm::min(t[0], glm::min(t[1], t[2])), thi = glm::max(t[0], glm::max(t[1], t[2]));
+                if (box_gap2(tlo, thi) >= r2) continue;
+                if (triangle_distance2(s, t) < r2) return true;
+            }
+            continue;
+        }
+        for (uint32_t c = nd.first; c < nd.first + 2; ++c)
+            if (box_gap2(nodes_[c].lo, nodes_[c].hi) < r2) stack[top++] = c;
     }
     return false;
 }

@@ -6,6 +6,7 @@
 // the tree visits only the boxes within the radius: a few triangles next to the foot point of a
 // sheet point. bench/results/triangle-index.md has the measurement that replaced the grid.
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -74,6 +75,9 @@ public:
     //! Whether \p p is behind the plane of triangle \p t, \p cp its closest point on it, as
     //! behind_within() judges each triangle.
     bool behind_plane(uint32_t t, const glm::dvec3& p, const ClosestPoint& cp) const;
+    //! True if a triangle other than \p except is strictly closer than \p radius to the closed
+    //! triangle \p s (early exit; exact up to the rounding of the distance).
+    bool any_near_triangle(const std::array<glm::dvec3, 3>& s, double radius, uint32_t except) const;
     //! Calls fn(triangle, closest) for every triangle whose distance to \p p is <= radius.
     void for_each_within(const glm::dvec3& p, double radius,
                          const std::function<void(uint32_t, const ClosestPoint&)>& fn) const;
