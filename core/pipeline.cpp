@@ -51,6 +51,13 @@ constexpr double kShallowCreaseOfTolerance = 0.5;
 // by less than 0.5 dense / d = r / (4 d) = 0.23 t / r (r = 0.68 sqrt(2 d t)), below the turn of
 // a shallow crease (kShallowCreaseOfTolerance), which is meshed straight across in any case.
 constexpr double kRepeatOfSpacing = 0.5;
+// Parts of faces with nothing in front of them within d + kCoarseMarginOfSpacing r are sampled at
+// kClearCoarsening times the dense spacing: their sheet is flat and no crease comes nearer than
+// about r (with the trim's own certificate instead, d + gather, coarse points came up to creases
+// and the crease error of the CAD parts at 2 % grew by 0.02 t on average, part 0.32 -> 0.41 t);
+// the decimation still has two points to choose from for each it keeps.
+constexpr double kClearCoarsening = 1.41421356237309515;
+constexpr double kCoarseMarginOfSpacing = 1;
 // Sheet points made and trimmed at a time, where no prefilter needs the whole cloud.
 constexpr size_t kSheetBlockPoints = size_t(1) << 19;
 // Hole patching closes a long loop when its patch stays within this fraction of t of it.
@@ -191,8 +198,18 @@ TrimmedSheets sheets_trimmed_in_blocks(const Mesh& mesh, const MeshTopology& top
     const std::vector<uint32_t> counts = sheet_counts(mesh, topo, samples, sheet_options, geometry);
     size_t total = 0;
     for (const uint32_t c : counts) total += c;
-    const ValidMask none;
     OffsetCloud carry; // the last few of a block, whose group of 16 the next block completes
+    // Plane points on parts of their face certified clear skip the trim: it would find each
+    // valid, with nothing behind it (clear_sheets.h). A mask over all of \p c, set in b .. e - 1.
+    auto clear_points = [&](const OffsetCloud& c, size_t b, size_t e) {
+        ValidMask mask(c.size(), 0);
+        parallel_for(e - b, [&](size_t i0, size_t i1) {
+            for (size_t i = b + i0; i < b + i1; ++i)
+                mask[i] = c.sheet[i].kind == SheetKind::plane && clear.contains(mesh, c.sheet[i].entity, c.base[i]);
+        });
+        for (size_t i = b; i < e; ++i) out.clear += mask[i];
+        return mask;
+    };
     // Keeps the points of \p from that \p part (its trim from point \p at on) did not find deep.
     // The arrays grow side by side and are filled chunk by chunk in parallel: touching their
     // fresh pages is most of the work (0.15 s, one thread, on the golf stand-in at 2 %).
@@ -240,23 +257,13 @@ TrimmedSheets sheets_trimmed_in_blocks(const Mesh& mesh, const MeshTopology& top
         const size_t lead = carry.size() == 0 ? 0 : std::min(block_cloud.size(), TriangleTree::kGroup - carry.size());
         append_points(carry, block_cloud, 0, lead);
         if (carry.size() == size_t(TriangleTree::kGroup) || (last_block && carry.size() > 0)) {
-            keep_trimmed(carry, trim_exact(tree, carry, none, trim_options), 0);
+            keep_trimmed(carry, trim_exact(tree, carry, clear_points(carry, 0, carry.size()), trim_options), 0);
             carry = {};
         }
         // Whole groups from there; the rest waits for the next block.
         const size_t body = last_block ? block_cloud.size() - lead
                                        : (block_cloud.size() - lead) / TriangleTree::kGroup * TriangleTree::kGroup;
-        // Plane points on parts of their face certified clear skip the trim: it would find each
-        // valid, with nothing behind it (clear_sheets.h).
-        ValidMask clear_mask(block_cloud.size(), 0);
-        parallel_for(block_cloud.size(), [&](size_t b, size_t e) {
-            for (size_t i = b; i < e; ++i) {
-                const SheetRef& sh = block_cloud.sheet[i];
-                clear_mask[i] = sh.kind == SheetKind::plane && clear.contains(mesh, sh.entity, block_cloud.base[i]);
-            }
-        });
-        for (uint8_t c : clear_mask) out.clear += c;
-        keep_trimmed(block_cloud, trim_exact(tree, block_cloud, clear_mask, trim_options, lead, lead + body), lead);
+        keep_trimmed(block_cloud, trim_exact(tree, block_cloud, clear_points(block_cloud, lead, lead + body), trim_options, lead, lead + body), lead);
         append_points(carry, block_cloud, lead + body, block_cloud.size());
         out.trim_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
@@ -292,7 +299,14 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
     const double gather = kGatherOfPrecision * kCreasePrecisionOfTolerance * s.tolerance;
     res.sheets = {{}, s.distance, s.dense, s.trim_slack, s.final, gather};
 
-    timer.begin("dense sampling");
+    // The caller's tree of the mesh where it has one (offset_mesh() keeps one for the check and
+    // the repair rounds: built a second time here, it was 25 ms of the golf stand-in's wall).
+    std::unique_ptr<TriangleTree> own_tree;
+    auto tree_of_mesh = [&]() -> const TriangleTree& {
+        if (!tree) own_tree = std::make_unique<TriangleTree>(mesh), tree = own_tree.get();
+        return *tree;
+    };
+    timer.begin("local spacing");
     const MeshTopology topo = build_topology(mesh);
     LocalSpacingResult local =
         local_spacing(mesh, topo, {.distance = s.distance, .tolerance = s.tolerance, .spacing = s.final});
@@ -310,8 +324,30 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
     };
     const std::vector<double> dense_face = dense_of(local.face), dense_edge = dense_of(local.edge),
                               dense_vertex = dense_of(local.vertex);
-    Samples samples = sample_surface(
-        mesh, topo, {.spacing = s.dense, .face_spacing = &dense_face, .edge_spacing = &dense_edge, .seed = o.seed});
+    timer.end(local.refined_faces, std::to_string(local.refined_faces) + " faces refined");
+
+    // Parts of faces whose sheets no other triangle comes near (clear_sheets.h): clear of
+    // everything within d + gather, their points skip the trim; clear of everything in front of
+    // the face within d + r (tried only on faces with a clear part), they are sampled at the
+    // coarser spacing. Not for the sheets alone,
+    // which the evaluation and the prefilter profile take as the dense cloud.
+    ClearSheets clear, coarse;
+    if (!sheets_only) {
+        timer.begin("clear face sheets");
+        const std::vector<glm::dvec3> normals = face_normals(mesh);
+        clear = clear_sheets(mesh, tree_of_mesh(), {.distance = s.distance, .gather = gather, .spacing = s.dense,
+                                                    .face_spacing = &dense_face, .normals = &normals});
+        coarse = clear_sheets(mesh, tree_of_mesh(), {.distance = s.distance, .gather = kCoarseMarginOfSpacing * s.final,
+                                                     .spacing = s.dense, .face_spacing = &dense_face, .normals = &normals,
+                                                     .ignore_behind = true, .within = &clear});
+        st.clear_tests = clear.tests + coarse.tests;
+        timer.end(st.clear_tests, std::to_string(clear.tried_faces) + " faces tried, " + std::to_string(st.clear_tests) + " tests");
+    }
+    timer.begin("dense sampling");
+    Samples samples = sample_surface(mesh, topo,
+                                     {.spacing = s.dense, .face_spacing = &dense_face, .edge_spacing = &dense_edge,
+                                      .clear = sheets_only ? nullptr : &coarse, .clear_coarsening = kClearCoarsening,
+                                      .seed = o.seed});
     timer.end(samples.size(), std::to_string(samples.size()) + " surface samples");
 
     const Prefilter prefilter = hooks.prefilter         ? hooks.prefilter
@@ -324,13 +360,6 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
     OffsetCloud cloud;
     TrimResult trim;
     double trim_seconds = 0;
-    // The caller's tree of the mesh where it has one (offset_mesh() keeps one for the check and
-    // the repair rounds: built a second time here, it was 25 ms of the golf stand-in's wall).
-    std::unique_ptr<TriangleTree> own_tree;
-    auto tree_of_mesh = [&]() -> const TriangleTree& {
-        if (!tree) own_tree = std::make_unique<TriangleTree>(mesh), tree = own_tree.get();
-        return *tree;
-    };
     if (sheets_only || prefilter) {
         SheetResult sheets = make_offset_sheets(mesh, topo, samples, sheet_options);
         st.dense_points = sheets.cloud.size(), st.repeat_points = sheets.repeats;
@@ -351,6 +380,12 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
             st.prefilter = "none (" + (pf.error.empty() ? std::string("wrong mask size") : pf.error) + ")";
         }
         for (uint8_t b : surely) st.prefilter_valid += b;
+        if (surely.empty()) surely.assign(cloud.size(), 0);
+        for (size_t i = 0; i < cloud.size(); ++i) {
+            const bool is_clear = cloud.sheet[i].kind == SheetKind::plane && clear.contains(mesh, cloud.sheet[i].entity, cloud.base[i]);
+            st.clear_points += is_clear && !surely[i];
+            surely[i] |= is_clear;
+        }
         timer.end(st.prefilter_valid, std::to_string(st.prefilter_valid) + " points surely valid");
         drop_points(cloud, sheets.repeat, surely);
         timer.begin("exact trim");
@@ -359,10 +394,6 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
         st.prefilter = "none";
         const auto t0 = std::chrono::steady_clock::now();
         tree_of_mesh();
-        const std::vector<glm::dvec3> normals = face_normals(mesh);
-        const ClearSheets clear = clear_sheets(mesh, *tree, {.distance = s.distance, .gather = gather, .spacing = s.dense,
-                                                             .face_spacing = &dense_face, .normals = &normals});
-        st.clear_tests = clear.tests;
         trim_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         TrimmedSheets sheets = sheets_trimmed_in_blocks(mesh, topo, samples, sheet_options, *tree, trim_options, clear);
         st.clear_points = sheets.clear;

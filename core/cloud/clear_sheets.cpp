@@ -50,16 +50,22 @@ Corners child(const Corners& c, int k)
 
 bool ClearSheets::contains(const Mesh& mesh, uint32_t face, const glm::dvec3& base) const
 {
-    uint32_t at = root[face];
-    if (at == kNone) return false;
+    if (face >= root.size() || root[face] == kNone) return false;
     const auto& t = mesh.triangles[face];
     const glm::dvec3 a = mesh.positions[t[0]], e1 = mesh.positions[t[1]] - a, e2 = mesh.positions[t[2]] - a, w = base - a;
     const double d00 = glm::dot(e1, e1), d01 = glm::dot(e1, e2), d11 = glm::dot(e2, e2);
     const double d20 = glm::dot(w, e1), d21 = glm::dot(w, e2), den = d00 * d11 - d01 * d01;
-    const glm::dvec2 uv((d11 * d20 - d01 * d21) / den, (d00 * d21 - d01 * d20) / den);
+    return contains_uv(face, (d11 * d20 - d01 * d21) / den, (d00 * d21 - d01 * d20) / den);
+}
+
+bool ClearSheets::contains_uv(uint32_t face, double u0, double v0) const
+{
+    if (face >= root.size()) return false;
+    uint32_t at = root[face];
+    if (at == kNone) return false;
     const Inset& in = inset[face];
     // In the inset triangle's own coordinates (its corners I + scale (corner - I)).
-    const glm::dvec2 q = in.centre + (uv - in.centre) / in.scale;
+    const glm::dvec2 q = in.centre + (glm::dvec2(u0, v0) - in.centre) / in.scale;
     double u = q.x, v = q.y;
     if (!(u >= 0 && v >= 0 && u + v <= 1)) return false;
     // The same halving as the split: each step exact in binary arithmetic.
@@ -93,6 +99,11 @@ ClearSheets clear_sheets(const Mesh& mesh, const TriangleTree& tree, const Clear
             const double area = 0.5 * glm::length(glm::cross(e1, e2));
             const double sp = o.face_spacing ? (*o.face_spacing)[f] : o.spacing;
             if (!(area / (sp * sp) >= kTryPoints) || !(d00 * d11 - d01 * d01 > kFlattest * d00 * d11)) continue;
+            if (o.within && !o.within->some_clear[f]) continue;
+            // A face sampled finer than the rest lies where the offset bends tighter than d: in a
+            // concave region whose sheets the trim takes apart (cat_01.stl at 2 %: 42 k tests
+            // for 43 k points clear).
+            if (sp < o.spacing) continue;
             // The face less a band of kInsetOfSpacing dense spacings along its edges (a
             // neighbour meets its sheet at distance d at the edge), scaled about its incentre.
             const double la = glm::length(e2 - e1), lb = std::sqrt(d11), lc = std::sqrt(d00), perimeter = la + lb + lc;
@@ -103,13 +114,14 @@ ClearSheets clear_sheets(const Mesh& mesh, const TriangleTree& tree, const Clear
             const double points = area * in.scale * in.scale / (sp * sp);
             if (!(points >= kTryPoints)) continue;
             const glm::dvec3 lift = o.distance * (*o.normals)[f];
+            const TriangleTree::Plane3 behind{(*o.normals)[f], glm::dot((*o.normals)[f], a) + kRoundingOfMagnitude * magnitude};
             std::vector<uint32_t>& nodes = own[f];
             // Depth first; a node's value is written once its test is done.
             auto test = [&](auto&& self, uint32_t at, const Corners& c, double part_points, int level) -> void {
                 std::array<glm::dvec3, 3> s;
                 for (int k = 0; k < 3; ++k) s[k] = a + c.p[k].x * e1 + c.p[k].y * e2 + lift;
                 ++tests[f];
-                if (!tree.any_near_triangle(s, radius, uint32_t(f))) {
+                if (!tree.any_near_triangle(s, radius, uint32_t(f), o.ignore_behind ? &behind : nullptr)) {
                     nodes[at] = ClearSheets::kClear;
                     return;
                 }
@@ -131,6 +143,7 @@ ClearSheets clear_sheets(const Mesh& mesh, const TriangleTree& tree, const Clear
     }, 16);
     ClearSheets out;
     out.root.assign(nf, ClearSheets::kNone);
+    out.some_clear.assign(nf, 0);
     out.inset = std::move(insets);
     for (size_t f = 0; f < nf; ++f) {
         out.tests += tests[f];
@@ -138,7 +151,10 @@ ClearSheets clear_sheets(const Mesh& mesh, const TriangleTree& tree, const Clear
         ++out.tried_faces;
         const uint32_t base = uint32_t(out.nodes.size());
         out.root[f] = base;
-        for (uint32_t n : own[f]) out.nodes.push_back(n > ClearSheets::kClear ? n + base : n);
+        for (uint32_t n : own[f]) {
+            out.nodes.push_back(n > ClearSheets::kClear ? n + base : n);
+            out.some_clear[f] |= n == ClearSheets::kClear;
+        }
         MO_ASSERT(out.nodes.size() < ClearSheets::kNone);
     }
     return out;

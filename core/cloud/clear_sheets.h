@@ -19,12 +19,21 @@
 
 namespace meshoffset {
 
+struct ClearSheets;
+
 struct ClearSheetOptions {
     double distance = 0; // d, world units; > 0
     double gather = 0;   // the trim's reach beyond d (walls facing each other), world units
-    double spacing = 0;  // dense sample spacing, world units, where face_spacing is not given
+    double spacing = 0;  // dense sample spacing, world units; faces sampled finer are not tried
     const std::vector<double>* face_spacing = nullptr; // per face, dense sample spacing
     const std::vector<glm::dvec3>* normals = nullptr;  // unit face normals (face_normals()); required
+    //! Triangles wholly on or behind a face's plane do not count: they never come nearer than d
+    //! to its sheet and make no crease on it, but the trim may still find a point behind one of
+    //! them within d (at a convex edge), so such parts are not what the trim finds (only for
+    //! choosing where to sample coarsely).
+    bool ignore_behind = false;
+    //! Where given, only the faces with some part clear in it are tried.
+    const ClearSheets* within = nullptr;
 };
 
 struct ClearSheets {
@@ -39,10 +48,13 @@ struct ClearSheets {
         double scale = 0;
     };
     std::vector<Inset> inset;
+    std::vector<uint8_t> some_clear; // per face: 1 where some part is clear
     size_t tried_faces = 0, tests = 0;
 
     //! Whether \p base, a point of face \p face of \p mesh, lies in a part certified clear.
     bool contains(const Mesh& mesh, uint32_t face, const glm::dvec3& base) const;
+    //! The same for the point at barycentric (u, v) of the face (a + u (b - a) + v (c - a)).
+    bool contains_uv(uint32_t face, double u, double v) const;
 };
 
 //! \param tree the tree of \p mesh

@@ -41,17 +41,25 @@ Samples sample_surface(const Mesh& mesh, const MeshTopology& topo, const SampleO
         const double area = 0.5 * glm::length(glm::cross(b - a, c - a));
         // Fractional counts are resolved by a per-face hash so that many tiny faces still get
         // their share on average.
-        const double want = area / (face_sp(f) * face_sp(f));
-        const size_t n = size_t(want) + (hash01(o.seed, f) < want - std::floor(want) ? 1 : 0);
-        const double u0 = hash01(o.seed ^ 0xA5A5A5A5ull, f), v0 = hash01(o.seed ^ 0x5A5A5A5Aull, f);
-        for (size_t i = 0; i < n; ++i) {
-            // The fractional parts, as fmod(x, 1) has them (both exact for x >= 0), without its
-            // cost: fmod was two thirds of the stage on the sample part.
-            const double x = u0 + kR2a1 * double(i + 1), y = v0 + kR2a2 * double(i + 1);
-            double u = x - std::floor(x), v = y - std::floor(y);
-            if (u + v > 1) u = 1 - u, v = 1 - v;
-            s.position.push_back(a + u * (b - a) + v * (c - a));
-            s.feature.push_back({FeatureKind::face, f});
+        const bool has_clear = o.clear && o.clear->root[f] != ClearSheets::kNone;
+        // The dense sequence where the face is not clear, then (where some of it is) a coarser
+        // one of its own where it is.
+        for (int pass = 0; pass < (has_clear ? 2 : 1); ++pass) {
+            const double sp = face_sp(f) * (pass ? o.clear_coarsening : 1.0);
+            const uint64_t seed = pass ? o.seed ^ 0xC1EA5C1EA5ull : o.seed;
+            const double want = area / (sp * sp);
+            const size_t n = size_t(want) + (hash01(seed, f) < want - std::floor(want) ? 1 : 0);
+            const double u0 = hash01(seed ^ 0xA5A5A5A5ull, f), v0 = hash01(seed ^ 0x5A5A5A5Aull, f);
+            for (size_t i = 0; i < n; ++i) {
+                // The fractional parts, as fmod(x, 1) has them (both exact for x >= 0), without its
+                // cost: fmod was two thirds of the stage on the sample part.
+                const double x = u0 + kR2a1 * double(i + 1), y = v0 + kR2a2 * double(i + 1);
+                double u = x - std::floor(x), v = y - std::floor(y);
+                if (u + v > 1) u = 1 - u, v = 1 - v;
+                if (has_clear && o.clear->contains_uv(f, u, v) != (pass == 1)) continue;
+                s.position.push_back(a + u * (b - a) + v * (c - a));
+                s.feature.push_back({FeatureKind::face, f});
+            }
         }
     }
     for (uint32_t e = 0; e < topo.edges.size(); ++e) {

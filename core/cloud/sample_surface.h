@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "cloud/clear_sheets.h"
 #include "types/mesh.h"
 #include "types/topology.h"
 
@@ -29,6 +30,10 @@ struct SampleOptions {
     double spacing = 0; // mean distance between neighbouring samples, world units; > 0
     const std::vector<double>* face_spacing = nullptr; // per face, overrides spacing (<= it)
     const std::vector<double>* edge_spacing = nullptr; // per edge, a further bound on edges
+    //! Where given, the parts of faces it certifies clear are sampled at clear_coarsening
+    //! times the face's spacing instead (their own R2 sequence), the rest as before.
+    const ClearSheets* clear = nullptr;
+    double clear_coarsening = 1;
     uint64_t seed = 1;  // offsets the R2 sequence per face; same seed -> same samples
 };
 

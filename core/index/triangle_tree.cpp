@@ -391,7 +391,8 @@ template <class F> bool TriangleTree::visit(const glm::dvec3& p, double& r2, F&&
     return false;
 }
 
-bool TriangleTree::any_near_triangle(const std::array<glm::dvec3, 3>& s, double radius, uint32_t except) const
+bool TriangleTree::any_near_triangle(const std::array<glm::dvec3, 3>& s, double radius, uint32_t except,
+                                     const Plane3* behind) const
 {
     if (nodes_.empty()) return false;
     const glm::dvec3 lo = glm::min(s[0], glm::min(s[1], s[2])), hi = glm::max(s[0], glm::max(s[1], s[2]));
@@ -407,6 +408,7 @@ bool TriangleTree::any_near_triangle(const std::array<glm::dvec3, 3>& s, double 
         const glm::dvec3 c = 0.5 * (blo + bhi), e = 0.5 * (bhi - blo);
         const double along = glm::dot(n, c) - h0, reach = glm::dot(glm::abs(n), e);
         const double plane = std::max(0.0, std::abs(along) - reach);
+        if (behind && glm::dot(behind->normal, c) + glm::dot(glm::abs(behind->normal), e) <= behind->offset) return r2;
         return std::max(glm::dot(g, g), plane * plane);
     };
     uint32_t stack[kMaxDepth + 2];
@@ -421,6 +423,9 @@ bool TriangleTree::any_near_triangle(const std::array<glm::dvec3, 3>& s, double 
                 const std::array<glm::dvec3, 3> t{corners_[3 * k], corners_[3 * k + 1], corners_[3 * k + 2]};
                 const glm::dvec3 tlo = glm::min(t[0], glm::min(t[1], t[2])), thi = glm::max(t[0], glm::max(t[1], t[2]));
                 if (box_gap2(tlo, thi) >= r2) continue;
+                if (behind && glm::dot(behind->normal, t[0]) <= behind->offset && glm::dot(behind->normal, t[1]) <= behind->offset &&
+                    glm::dot(behind->normal, t[2]) <= behind->offset)
+                    continue;
                 if (triangle_distance2(s, t) < r2) return true;
             }
             continue;

@@ -76,8 +76,14 @@ public:
     //! behind_within() judges each triangle.
     bool behind_plane(uint32_t t, const glm::dvec3& p, const ClosestPoint& cp) const;
     //! True if a triangle other than \p except is strictly closer than \p radius to the closed
-    //! triangle \p s (early exit; exact up to the rounding of the distance).
-    bool any_near_triangle(const std::array<glm::dvec3, 3>& s, double radius, uint32_t except) const;
+    //! triangle \p s (early exit; exact up to the rounding of the distance). With \p behind, a
+    //! plane (unit normal, offset), triangles with no corner above it (n.c > offset) do not count.
+    struct Plane3 {
+        glm::dvec3 normal;
+        double offset;
+    };
+    bool any_near_triangle(const std::array<glm::dvec3, 3>& s, double radius, uint32_t except,
+                           const Plane3* behind = nullptr) const;
     //! Calls fn(triangle, closest) for every triangle whose distance to \p p is <= radius.
     void for_each_within(const glm::dvec3& p, double radius,
                          const std::function<void(uint32_t, const ClosestPoint&)>& fn) const;
