@@ -65,7 +65,7 @@ bool ClearSheets::contains_uv(uint32_t face, double u0, double v0) const
     if (at == kNone) return false;
     const Inset& in = inset[face];
     // In the inset triangle's own coordinates (its corners I + scale (corner - I)).
-    const glm::dvec2 q = in.centre + (glm::dvec2(u0, v0) - in.centre) / in.scale;
+    const glm::dvec2 q = in.centre + (glm::dvec2(u0, v0) - in.centre) * in.inverse;
     double u = q.x, v = q.y;
     if (!(u >= 0 && v >= 0 && u + v <= 1)) return false;
     // The same halving as the split: each step exact in binary arithmetic.
@@ -110,7 +110,7 @@ ClearSheets clear_sheets(const Mesh& mesh, const TriangleTree& tree, const Clear
             const double inradius = 2 * area / perimeter, band = kInsetOfSpacing * sp;
             if (!(inradius > 2 * band)) continue;
             ClearSheets::Inset& in = insets[f];
-            in.centre = glm::dvec2(lb, lc) / perimeter, in.scale = 1 - band / inradius;
+            in.centre = glm::dvec2(lb, lc) / perimeter, in.scale = 1 - band / inradius, in.inverse = 1 / in.scale;
             const double points = area * in.scale * in.scale / (sp * sp);
             if (!(points >= kTryPoints)) continue;
             const glm::dvec3 lift = o.distance * (*o.normals)[f];

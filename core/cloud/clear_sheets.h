@@ -45,7 +45,7 @@ struct ClearSheets {
     //! Per face: the part tried, the face scaled by \p scale about \p centre (barycentric u, v).
     struct Inset {
         glm::dvec2 centre{0};
-        double scale = 0;
+        double scale = 0, inverse = 0; // inverse = 1 / scale
     };
     std::vector<Inset> inset;
     std::vector<uint8_t> some_clear; // per face: 1 where some part is clear
