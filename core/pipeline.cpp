@@ -329,8 +329,8 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
     // Parts of faces whose sheets no other triangle comes near (clear_sheets.h): clear of
     // everything within d + gather, their points skip the trim; clear of everything in front of
     // the face within d + r (tried only on faces with a clear part), they are sampled at the
-    // coarser spacing. Not for the sheets alone,
-    // which the evaluation and the prefilter profile take as the dense cloud.
+    // coarser spacing. Not for the sheets alone, which the evaluation and the prefilter profile
+    // take as the dense cloud.
     ClearSheets clear, coarse;
     if (!sheets_only) {
         timer.begin("clear face sheets");
