@@ -156,3 +156,31 @@ TEST(ClearSheets, NothingClearWhereAnotherSheetLiesWithinD)
         else EXPECT_TRUE(clear.contains(m, f, centre)) << f;
     }
 }
+
+TEST(ClearSheets, ClearPartsAreSampledCoarserAndTheRestAsBefore)
+{
+    // A cube at d = 0.1, dense spacing 0.01: most of each face is clear. Its samples there are
+    // half as dense (sqrt(2) times the spacing), elsewhere exactly the dense ones of before.
+    const Mesh m = shapes::cube();
+    const MeshTopology topo = build_topology(m);
+    const TriangleTree tree(m);
+    const std::vector<glm::dvec3> normals = face_normals(m);
+    const double spacing = 0.01;
+    const ClearSheets clear = clear_sheets(m, tree, {.distance = 0.1, .gather = 4e-6, .spacing = spacing, .normals = &normals});
+    const Samples dense = sample_surface(m, topo, {.spacing = spacing, .seed = 1});
+    const Samples mixed = sample_surface(m, topo, {.spacing = spacing, .clear = &clear, .clear_coarsening = std::sqrt(2.0), .seed = 1});
+    size_t dense_clear = 0, dense_rest = 0, mixed_clear = 0, mixed_rest = 0;
+    std::vector<glm::dvec3> rest_before, rest_after;
+    for (int pass = 0; pass < 2; ++pass) {
+        const Samples& s = pass ? mixed : dense;
+        for (size_t i = 0; i < s.size(); ++i) {
+            if (s.feature[i].kind != FeatureKind::face) continue;
+            const bool in = clear.contains(m, s.feature[i].entity, s.position[i]);
+            (pass ? (in ? mixed_clear : mixed_rest) : (in ? dense_clear : dense_rest)) += 1;
+            if (!in) (pass ? rest_after : rest_before).push_back(s.position[i]);
+        }
+    }
+    EXPECT_GT(dense_clear, 3 * dense_rest);
+    EXPECT_NEAR(double(mixed_clear), 0.5 * double(dense_clear), 0.03 * double(dense_clear));
+    EXPECT_TRUE(rest_after == rest_before);
+}
