@@ -56,7 +56,7 @@ Samples sample_surface(const Mesh& mesh, const MeshTopology& topo, const SampleO
                 const auto& t = mesh.triangles[f];
                 const glm::dvec3 a = mesh.positions[t[0]], b = mesh.positions[t[1]], c = mesh.positions[t[2]];
                 const double area = 0.5 * glm::length(glm::cross(b - a, c - a));
-                const bool has_clear = o.clear && o.clear->root[f] != ClearSheets::kNone;
+                const bool has_clear = o.clear && o.clear->some_clear[f];
                 // The dense sequence where the face is not clear, then (where some of it is) a
                 // coarser one of its own where it is.
                 for (int pass = 0; pass < (has_clear ? 2 : 1); ++pass) {
