@@ -138,6 +138,14 @@ TEST(ClearSheets, EveryPointCalledClearIsValidForTheTrim)
     EXPECT_GT(expect_clear_points_valid(shapes::box_with_cavity(), 0.05, 0.01), 0.2);
     EXPECT_GT(expect_clear_points_valid(shapes::box_with_hole(), 0.05, 0.01), 0.2);
     expect_clear_points_valid(shapes::cube_nonuniform(), 0.05, 0.01);
+    // Two overlapping boxes whose tops and bottoms lie in one plane: each one's faces lie at
+    // exactly d under the other's sheet there, in front of the other's plane.
+    Mesh two = shapes::box({0, 0, 0}, {1, 1, 0.3});
+    const Mesh other = shapes::box({0.5, 0.2, 0}, {1.5, 0.8, 0.3});
+    const uint32_t first = uint32_t(two.positions.size());
+    two.positions.insert(two.positions.end(), other.positions.begin(), other.positions.end());
+    for (auto t : other.triangles) two.triangles.push_back({t[0] + first, t[1] + first, t[2] + first});
+    EXPECT_GT(expect_clear_points_valid(two, 0.1, 0.01), 0.3);
 }
 
 TEST(ClearSheets, NothingClearWhereAnotherSheetLiesWithinD)

@@ -114,14 +114,21 @@ ClearSheets clear_sheets(const Mesh& mesh, const TriangleTree& tree, const Clear
             const double points = area * in.scale * in.scale / (sp * sp);
             if (!(points >= kTryPoints)) continue;
             const glm::dvec3 lift = o.distance * (*o.normals)[f];
-            const TriangleTree::Plane3 behind{(*o.normals)[f], glm::dot((*o.normals)[f], a) + kRoundingOfMagnitude * magnitude};
+            // Triangles on or behind the face's plane are never nearer than d to its sheet, and
+            // their directions there are all within a hair of the face's own: no wall faces
+            // them. For the trim the sheet must also lie in front of their own planes (a convex
+            // neighbour has the sheet's points near the edge behind it, within d (1 + 1e-9):
+            // the trim asks the winding number there); for coarse sampling any will do.
+            const double rounding = kRoundingOfMagnitude * magnitude;
+            const TriangleTree::Plane3 behind{(*o.normals)[f], glm::dot((*o.normals)[f], a) + rounding,
+                                              o.ignore_behind ? -1.0 : rounding};
             std::vector<uint32_t>& nodes = own[f];
             // Depth first; a node's value is written once its test is done.
             auto test = [&](auto&& self, uint32_t at, const Corners& c, double part_points, int level) -> void {
                 std::array<glm::dvec3, 3> s;
                 for (int k = 0; k < 3; ++k) s[k] = a + c.p[k].x * e1 + c.p[k].y * e2 + lift;
                 ++tests[f];
-                if (!tree.any_near_triangle(s, radius, uint32_t(f), o.ignore_behind ? &behind : nullptr)) {
+                if (!tree.any_near_triangle(s, radius, uint32_t(f), &behind)) {
                     nodes[at] = ClearSheets::kClear;
                     return;
                 }

@@ -408,7 +408,9 @@ bool TriangleTree::any_near_triangle(const std::array<glm::dvec3, 3>& s, double 
         const glm::dvec3 c = 0.5 * (blo + bhi), e = 0.5 * (bhi - blo);
         const double along = glm::dot(n, c) - h0, reach = glm::dot(glm::abs(n), e);
         const double plane = std::max(0.0, std::abs(along) - reach);
-        if (behind && glm::dot(behind->normal, c) + glm::dot(glm::abs(behind->normal), e) <= behind->offset) return r2;
+        if (behind && behind->front_margin < 0 &&
+            glm::dot(behind->normal, c) + glm::dot(glm::abs(behind->normal), e) <= behind->offset)
+            return r2;
         return std::max(glm::dot(g, g), plane * plane);
     };
     uint32_t stack[kMaxDepth + 2];
@@ -424,8 +426,14 @@ bool TriangleTree::any_near_triangle(const std::array<glm::dvec3, 3>& s, double 
                 const glm::dvec3 tlo = glm::min(t[0], glm::min(t[1], t[2])), thi = glm::max(t[0], glm::max(t[1], t[2]));
                 if (box_gap2(tlo, thi) >= r2) continue;
                 if (behind && glm::dot(behind->normal, t[0]) <= behind->offset && glm::dot(behind->normal, t[1]) <= behind->offset &&
-                    glm::dot(behind->normal, t[2]) <= behind->offset)
-                    continue;
+                    glm::dot(behind->normal, t[2]) <= behind->offset) {
+                    if (behind->front_margin < 0) continue;
+                    const Plane& pl = planes_[k];
+                    const double need = pl.offset + pl.slack + behind->front_margin;
+                    if (pl.normal != glm::dvec3(0) && glm::dot(pl.normal, s[0]) > need && glm::dot(pl.normal, s[1]) > need &&
+                        glm::dot(pl.normal, s[2]) > need)
+                        continue;
+                }
                 if (triangle_distance2(s, t) < r2) return true;
             }
             continue;

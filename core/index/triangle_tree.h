@@ -77,10 +77,13 @@ public:
     bool behind_plane(uint32_t t, const glm::dvec3& p, const ClosestPoint& cp) const;
     //! True if a triangle other than \p except is strictly closer than \p radius to the closed
     //! triangle \p s (early exit; exact up to the rounding of the distance). With \p behind, a
-    //! plane (unit normal, offset), triangles with no corner above it (n.c > offset) do not count.
+    //! plane (unit normal, offset), triangles with no corner above it (n.c > offset) do not count;
+    //! where front_margin >= 0, only those of them whose own plane has every corner of \p s in
+    //! front of it by more than front_margin (and its rounding).
     struct Plane3 {
         glm::dvec3 normal;
         double offset;
+        double front_margin = -1;
     };
     bool any_near_triangle(const std::array<glm::dvec3, 3>& s, double radius, uint32_t except,
                            const Plane3* behind = nullptr) const;
