@@ -336,10 +336,10 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
         timer.begin("clear face sheets");
         const std::vector<glm::dvec3> normals = face_normals(mesh);
         clear = clear_sheets(mesh, tree_of_mesh(), {.distance = s.distance, .gather = gather, .spacing = s.dense,
-                                                    .face_spacing = &dense_face, .normals = &normals, .topology = &topo});
+                                                    .face_spacing = &dense_face, .normals = &normals});
         coarse = clear_sheets(mesh, tree_of_mesh(), {.distance = s.distance, .gather = kCoarseMarginOfSpacing * s.final,
                                                      .spacing = s.dense, .face_spacing = &dense_face, .normals = &normals,
-                                                     .topology = &topo, .ignore_behind = true, .within = &clear});
+                                                     .ignore_behind = true, .within = &clear});
         st.clear_tests = clear.tests + coarse.tests;
         timer.end(st.clear_tests, std::to_string(clear.tried_faces) + " faces tried, " + std::to_string(st.clear_tests) + " tests");
     }

@@ -106,21 +106,16 @@ double expect_clear_points_valid(const Mesh& m, double d, double spacing)
     const OffsetCloud sheets = make_offset_sheets(m, topo, samples, {.distance = d, .spacing = spacing}).cloud;
     const TrimResult trim = trim_exact(tree, sheets, {}, {.distance = d, .slack = slack, .search = 2 * spacing, .gather = gather});
     const std::vector<glm::dvec3> normals = face_normals(m);
-    // Without the topology every edge has its band; with it, edges within a plane have none.
-    const ClearSheets banded = clear_sheets(m, tree, {.distance = d, .gather = gather, .spacing = spacing, .normals = &normals});
-    const ClearSheets clear =
-        clear_sheets(m, tree, {.distance = d, .gather = gather, .spacing = spacing, .normals = &normals, .topology = &topo});
-    size_t plane = 0, clear_points = 0, banded_points = 0, wrong = 0;
+    const ClearSheets clear = clear_sheets(m, tree, {.distance = d, .gather = gather, .spacing = spacing, .normals = &normals});
+    size_t plane = 0, clear_points = 0, wrong = 0;
     for (size_t i = 0; i < sheets.size(); ++i) {
         if (sheets.sheet[i].kind != SheetKind::plane) continue;
         ++plane;
-        const bool in_banded = banded.contains(m, sheets.sheet[i].entity, sheets.base[i]);
-        const bool in_clear = clear.contains(m, sheets.sheet[i].entity, sheets.base[i]);
-        banded_points += in_banded, clear_points += in_clear;
-        wrong += (in_banded || in_clear) && (!trim.valid[i] || trim.closer[i]);
+        if (!clear.contains(m, sheets.sheet[i].entity, sheets.base[i])) continue;
+        ++clear_points;
+        wrong += !trim.valid[i] || trim.closer[i];
     }
     EXPECT_EQ(wrong, 0u);
-    EXPECT_GE(clear_points, banded_points);
     return double(clear_points) / double(std::max<size_t>(plane, 1));
 }
 
@@ -128,8 +123,8 @@ double expect_clear_points_valid(const Mesh& m, double d, double spacing)
 
 TEST(ClearSheets, EveryPointCalledClearIsValidForTheTrim)
 {
-    // A cube: faces clear but for the band along their edges (none along the diagonals).
-    EXPECT_GT(expect_clear_points_valid(shapes::cube(), 0.1, 0.02), 0.85);
+    // A cube: faces clear but for the band along their edges.
+    EXPECT_GT(expect_clear_points_valid(shapes::cube(), 0.1, 0.02), 0.8);
     // Concave edges and corners: the sheets trimmed within them are not clear.
     EXPECT_GT(expect_clear_points_valid(shapes::staircase(), 0.05, 0.01), 0.3);
     EXPECT_GT(expect_clear_points_valid(shapes::l_block(), 0.1, 0.01), 0.3);

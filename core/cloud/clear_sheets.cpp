@@ -64,8 +64,8 @@ bool ClearSheets::contains_uv(uint32_t face, double u0, double v0) const
     uint32_t at = root[face];
     if (at == kNone) return false;
     const Inset& in = inset[face];
-    // In the inset triangle's own coordinates (its corners origin + scale corner).
-    const glm::dvec2 q = (glm::dvec2(u0, v0) - in.origin) * in.inverse;
+    // In the inset triangle's own coordinates (its corners I + scale (corner - I)).
+    const glm::dvec2 q = in.centre + (glm::dvec2(u0, v0) - in.centre) * in.inverse;
     double u = q.x, v = q.y;
     if (!(u >= 0 && v >= 0 && u + v <= 1)) return false;
     // The same halving as the split: each step exact in binary arithmetic.
@@ -105,29 +105,12 @@ ClearSheets clear_sheets(const Mesh& mesh, const TriangleTree& tree, const Clear
             // for 43 k points clear).
             if (sp < o.spacing) continue;
             // The face less a band of kInsetOfSpacing dense spacings along its edges (a
-            // neighbour meets its sheet at distance d at the edge), but along an edge to a face
-            // in the same plane, facing the same way, none (that face does not count, as below):
-            // lines parallel to the edges, so the part is the face scaled, in barycentric u, v the
-            // triangle u >= alpha, v >= beta, u + v <= 1 - gamma.
-            auto band_of = [&](int k) {
-                if (!o.topology) return kInsetOfSpacing * sp;
-                const MeshTopology::Edge& ed = o.topology->edges[o.topology->face_edges[f][k]];
-                if (ed.face_count != 2) return kInsetOfSpacing * sp;
-                const uint32_t g = ed.faces[0] == f ? ed.faces[1] : ed.faces[0];
-                const glm::dvec3 n = (*o.normals)[f];
-                const auto& tg = mesh.triangles[g];
-                bool flat = glm::dot(n, (*o.normals)[g]) > 1 - 1e-12;
-                for (int j = 0; j < 3 && flat; ++j) flat = std::abs(glm::dot(n, mesh.positions[tg[j]] - a)) <= kRoundingOfMagnitude * magnitude;
-                return flat ? 0.0 : kInsetOfSpacing * sp;
-            };
-            const double la = glm::length(e2 - e1), lb = std::sqrt(d11), lc = std::sqrt(d00);
-            // Edges 0, 1, 2: a-b (v = 0), b-c (u + v = 1), c-a (u = 0); heights over them.
-            const double alpha = band_of(2) * lb / (2 * area), beta = band_of(0) * lc / (2 * area),
-                         gamma = band_of(1) * la / (2 * area);
+            // neighbour meets its sheet at distance d at the edge), scaled about its incentre.
+            const double la = glm::length(e2 - e1), lb = std::sqrt(d11), lc = std::sqrt(d00), perimeter = la + lb + lc;
+            const double inradius = 2 * area / perimeter, band = kInsetOfSpacing * sp;
+            if (!(inradius > 2 * band)) continue;
             ClearSheets::Inset& in = insets[f];
-            in.origin = glm::dvec2(alpha, beta), in.scale = 1 - alpha - beta - gamma;
-            if (!(in.scale > 0.5)) continue;
-            in.inverse = 1 / in.scale;
+            in.centre = glm::dvec2(lb, lc) / perimeter, in.scale = 1 - band / inradius, in.inverse = 1 / in.scale;
             const double points = area * in.scale * in.scale / (sp * sp);
             if (!(points >= kTryPoints)) continue;
             const glm::dvec3 lift = o.distance * (*o.normals)[f];
@@ -161,7 +144,7 @@ ClearSheets clear_sheets(const Mesh& mesh, const TriangleTree& tree, const Clear
             // Node 1 unused: child indices must differ from kClear.
             nodes.assign(2, ClearSheets::kNotClear);
             Corners root;
-            for (int k = 0; k < 3; ++k) root.p[k] = in.origin + in.scale * glm::dvec2(k == 1, k == 2);
+            for (int k = 0; k < 3; ++k) root.p[k] = in.centre + in.scale * (glm::dvec2(k == 1, k == 2) - in.centre);
             test(test, 0, root, points, 0);
         }
     }, 16);

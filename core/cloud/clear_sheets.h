@@ -16,7 +16,6 @@
 
 #include "index/triangle_tree.h"
 #include "types/mesh.h"
-#include "types/topology.h"
 
 namespace meshoffset {
 
@@ -28,8 +27,6 @@ struct ClearSheetOptions {
     double spacing = 0;  // dense sample spacing, world units; faces sampled finer are not tried
     const std::vector<double>* face_spacing = nullptr; // per face, dense sample spacing
     const std::vector<glm::dvec3>* normals = nullptr;  // unit face normals (face_normals()); required
-    //! Where given, edges to a face in the same plane facing the same way get no band.
-    const MeshTopology* topology = nullptr;
     //! Triangles wholly on or behind a face's plane do not count: they never come nearer than d
     //! to its sheet and make no crease on it, but the trim may still find a point behind one of
     //! them within d (at a convex edge), so such parts are not what the trim finds (only for
@@ -45,10 +42,9 @@ struct ClearSheets {
     //! Per node: kNotClear, kClear, or the first of its four children (corner 0, 1, 2, middle).
     std::vector<uint32_t> nodes;
     static constexpr uint32_t kNotClear = 0, kClear = 1;
-    //! Per face: the part tried, the face scaled by \p scale and moved to \p origin (barycentric
-    //! u, v: its corners origin, origin + (scale, 0), origin + (0, scale)).
+    //! Per face: the part tried, the face scaled by \p scale about \p centre (barycentric u, v).
     struct Inset {
-        glm::dvec2 origin{0};
+        glm::dvec2 centre{0};
         double scale = 0, inverse = 0; // inverse = 1 / scale
     };
     std::vector<Inset> inset;
