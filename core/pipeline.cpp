@@ -166,6 +166,18 @@ std::vector<glm::dvec3> one_per_cell(const std::vector<glm::dvec3>& points, doub
     return kept;
 }
 
+//! Plane points on parts of their face certified clear skip the trim: it would find each valid,
+//! with nothing behind it (clear_sheets.h). A mask over all of \p c, set in b .. e - 1.
+ValidMask clear_mask(const Mesh& mesh, const ClearSheets& clear, const OffsetCloud& c, size_t b, size_t e)
+{
+    ValidMask mask(c.size(), 0);
+    parallel_for(e - b, [&](size_t i0, size_t i1) {
+        for (size_t i = b + i0; i < b + i1; ++i)
+            mask[i] = c.sheet[i].kind == SheetKind::plane && clear.contains(mesh, c.sheet[i].entity, c.base[i]);
+    });
+    return mask;
+}
+
 //! What sheets_trimmed_in_blocks() kept.
 struct TrimmedSheets {
     OffsetCloud cloud; // the sheet points the trim did not find deep, in sample order
@@ -199,14 +211,8 @@ TrimmedSheets sheets_trimmed_in_blocks(const Mesh& mesh, const MeshTopology& top
     size_t total = 0;
     for (const uint32_t c : counts) total += c;
     OffsetCloud carry; // the last few of a block, whose group of 16 the next block completes
-    // Plane points on parts of their face certified clear skip the trim: it would find each
-    // valid, with nothing behind it (clear_sheets.h). A mask over all of \p c, set in b .. e - 1.
     auto clear_points = [&](const OffsetCloud& c, size_t b, size_t e) {
-        ValidMask mask(c.size(), 0);
-        parallel_for(e - b, [&](size_t i0, size_t i1) {
-            for (size_t i = b + i0; i < b + i1; ++i)
-                mask[i] = c.sheet[i].kind == SheetKind::plane && clear.contains(mesh, c.sheet[i].entity, c.base[i]);
-        });
+        ValidMask mask = clear_mask(mesh, clear, c, b, e);
         for (size_t i = b; i < e; ++i) out.clear += mask[i];
         return mask;
     };
@@ -381,10 +387,10 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
         }
         for (uint8_t b : surely) st.prefilter_valid += b;
         if (surely.empty()) surely.assign(cloud.size(), 0);
+        const ValidMask is_clear = clear_mask(mesh, clear, cloud, 0, cloud.size());
         for (size_t i = 0; i < cloud.size(); ++i) {
-            const bool is_clear = cloud.sheet[i].kind == SheetKind::plane && clear.contains(mesh, cloud.sheet[i].entity, cloud.base[i]);
-            st.clear_points += is_clear && !surely[i];
-            surely[i] |= is_clear;
+            st.clear_points += is_clear[i] && !surely[i];
+            surely[i] |= is_clear[i];
         }
         timer.end(st.prefilter_valid, std::to_string(st.prefilter_valid) + " points surely valid");
         drop_points(cloud, sheets.repeat, surely);

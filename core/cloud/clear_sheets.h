@@ -27,10 +27,11 @@ struct ClearSheetOptions {
     double spacing = 0;  // dense sample spacing, world units; faces sampled finer are not tried
     const std::vector<double>* face_spacing = nullptr; // per face, dense sample spacing
     const std::vector<glm::dvec3>* normals = nullptr;  // unit face normals (face_normals()); required
-    //! Triangles wholly on or behind a face's plane do not count: they never come nearer than d
-    //! to its sheet and make no crease on it, but the trim may still find a point behind one of
-    //! them within d (at a convex edge), so such parts are not what the trim finds (only for
-    //! choosing where to sample coarsely).
+    //! Triangles wholly on or behind a face's plane never come nearer than d to its sheet and make
+    //! no crease on it. Without this flag only those of them with the sheet's part in front of
+    //! their own plane do not count (nothing of the part is behind them: what the trim finds);
+    //! with it none of them count, though the trim may find a point behind one of them within d
+    //! (at a convex edge): only for choosing where to sample coarsely.
     bool ignore_behind = false;
     //! Where given, only the faces with some part clear in it are tried.
     const ClearSheets* within = nullptr;

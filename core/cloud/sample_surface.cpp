@@ -22,30 +22,27 @@ Samples sample_surface(const Mesh& mesh, const MeshTopology& topo, const SampleO
         if (o.edge_spacing) sp = std::min(sp, (*o.edge_spacing)[size_t(&e - topo.edges.data())]);
         return sp;
     };
-    double expected = double(mesh.positions.size());
-    for (uint32_t f = 0; f < mesh.triangles.size(); ++f) {
-        const auto& t = mesh.triangles[f];
-        const glm::dvec3 a = mesh.positions[t[0]], b = mesh.positions[t[1]], c = mesh.positions[t[2]];
-        expected += 0.5 * glm::length(glm::cross(b - a, c - a)) / (face_sp(f) * face_sp(f));
-    }
-    for (const auto& e : topo.edges) expected += glm::length(mesh.positions[e.v[1]] - mesh.positions[e.v[0]]) / edge_sp(e);
-    if (expected > kMaxSamples)
-        throw InputError(ExitCode::bad_distance, "tolerance too fine for this part: about " +
-                                                     std::to_string(size_t(expected)) + " samples needed");
-
     // Faces in chunks of about kChunkSamples samples (fixed by the mesh), each chunk's samples in
     // its own arrays, then joined in order: the same samples whatever the thread count.
     constexpr double kChunkSamples = 1 << 15;
     const uint32_t nf = uint32_t(mesh.triangles.size());
     std::vector<uint32_t> chunk_first{0};
     std::vector<double> chunk_expected{0};
+    double expected = double(mesh.positions.size());
     for (uint32_t f = 0; f < nf; ++f) {
         const auto& t = mesh.triangles[f];
         const glm::dvec3 a = mesh.positions[t[0]], b = mesh.positions[t[1]], c = mesh.positions[t[2]];
-        chunk_expected.back() += 0.5 * glm::length(glm::cross(b - a, c - a)) / (face_sp(f) * face_sp(f)) + 1;
+        const double want = 0.5 * glm::length(glm::cross(b - a, c - a)) / (face_sp(f) * face_sp(f));
+        expected += want;
+        chunk_expected.back() += want + 1;
         if (chunk_expected.back() >= kChunkSamples && f + 1 < nf) chunk_first.push_back(f + 1), chunk_expected.push_back(0);
     }
     chunk_first.push_back(nf);
+    for (const auto& e : topo.edges) expected += glm::length(mesh.positions[e.v[1]] - mesh.positions[e.v[0]]) / edge_sp(e);
+    if (expected > kMaxSamples)
+        throw InputError(ExitCode::bad_distance, "tolerance too fine for this part: about " +
+                                                     std::to_string(size_t(expected)) + " samples needed");
+
     const size_t chunks = chunk_first.size() - 1;
     std::vector<Samples> part(chunks);
     parallel_for(chunks, [&](size_t cb, size_t ce) {
