@@ -129,7 +129,7 @@ std::string OffsetStats::json() const
         {"near_points", near_points}, {"crease_points", crease_points}, {"crease_seeds", crease_seeds},
         {"crease_bisections", crease_bisections}, {"shallow_seeds", shallow_seeds}, {"dropped_opposed", dropped_opposed},
         {"solid_faces_off", solid_faces_off}, {"solid_faces_crossed", solid_faces_crossed},
-        {"closer_points", closer_points}, {"inside_points", inside_points}, {"cloud_points", cloud_points}, {"prefilter", prefilter},
+        {"closer_points", closer_points}, {"inside_points", inside_points}, {"own_face_points", own_face_points}, {"cloud_points", cloud_points}, {"prefilter", prefilter},
         {"prefilter_valid", prefilter_valid}, {"triangles", triangles}, {"failed_edges", failed_edges},
         {"holes_patched", holes_patched}, {"largest_hole", largest_hole}, {"patch_splits", patch_splits},
         {"vertices_split", vertices_split}, {"boundary_edges", boundary_edges}, {"components", components},
@@ -182,7 +182,7 @@ ValidMask clear_mask(const Mesh& mesh, const ClearSheets& clear, const OffsetClo
 struct TrimmedSheets {
     OffsetCloud cloud; // the sheet points the trim did not find deep, in sample order
     TrimResult trim;   // of those points
-    size_t made = 0, repeats = 0, clear = 0;
+    size_t made = 0, repeats = 0, clear = 0, own_faces = 0;
     double trim_seconds = 0; // of the work, the trim's share
 };
 
@@ -254,8 +254,15 @@ TrimmedSheets sheets_trimmed_in_blocks(const Mesh& mesh, const MeshTopology& top
         block.first = first, block.last = last, block.counts = &counts;
         SheetResult sheets = make_offset_sheets(mesh, topo, samples, block, &geometry);
         first = last, out.made += points, out.repeats += sheets.repeats;
+        // Left out with the repeats: what a face around the point's own vertex or edge makes
+        // invalid (the trim would say so, and no crease is found from there).
+        std::vector<uint8_t> drop = invalid_by_own_faces(mesh, topo, sheets.cloud, trim_options);
+        for (size_t i = 0; i < drop.size(); ++i) {
+            out.own_faces += drop[i] && !sheets.repeat[i];
+            drop[i] |= sheets.repeat[i];
+        }
         ValidMask no_mask;
-        drop_points(sheets.cloud, sheets.repeat, no_mask);
+        drop_points(sheets.cloud, drop, no_mask);
         const auto t0 = std::chrono::steady_clock::now();
         const OffsetCloud& block_cloud = sheets.cloud;
         const bool last_block = first >= samples.size();
@@ -393,7 +400,12 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
             surely[i] |= is_clear[i];
         }
         timer.end(st.prefilter_valid, std::to_string(st.prefilter_valid) + " points surely valid");
-        drop_points(cloud, sheets.repeat, surely);
+        std::vector<uint8_t> drop = invalid_by_own_faces(mesh, topo, cloud, trim_options);
+        for (size_t i = 0; i < drop.size(); ++i) {
+            st.own_face_points += drop[i] && !sheets.repeat[i];
+            drop[i] |= sheets.repeat[i];
+        }
+        drop_points(cloud, drop, surely);
         timer.begin("exact trim");
         trim = trim_exact(tree_of_mesh(), cloud, surely, trim_options);
     } else {
@@ -405,6 +417,7 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
         st.clear_points = sheets.clear;
         cloud = std::move(sheets.cloud), trim = std::move(sheets.trim);
         st.dense_points = sheets.made, st.repeat_points = sheets.repeats, trim_seconds += sheets.trim_seconds;
+        st.own_face_points = sheets.own_faces;
         timer.end(st.dense_points, std::to_string(st.dense_points) + " sheet points, " + std::to_string(st.repeat_points) +
                                        " repeats", -trim_seconds);
         timer.begin("exact trim");

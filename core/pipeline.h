@@ -47,6 +47,7 @@ struct OffsetStats {
     // valid by distance that lie inside it; closer_points: valid points behind a triangle within
     // d, each asked by the winding number (TrimResult::closer).
     size_t solid_faces_off = 0, solid_faces_crossed = 0, inside_points = 0, closer_points = 0;
+    size_t own_face_points = 0; // sphere and cylinder points invalid by a face at their own vertex or edge, not trimmed
     std::string prefilter; // what ran, or why none did
     size_t triangles = 0, failed_edges = 0, holes_patched = 0, largest_hole = 0, patch_splits = 0, vertices_split = 0, components = 0;
     size_t boundary_edges = 0, nonmanifold_edges = 0, nonmanifold_vertices = 0;

@@ -11,6 +11,7 @@
 #include "geom/point_triangle.h"
 #include "types/topology.h"
 #include "index/triangle_tree.h"
+#include "io/load_mesh.h"
 #include "pipeline.h"
 #include "shapes.h"
 #include "cloud/assign_normals.h"
@@ -398,6 +399,49 @@ TEST(Cloud, RepeatsLieNextToAPointTheirSampleKeeps)
         OffsetCloud dropped = marked.cloud;
         drop_points(dropped, marked.repeat, none);
         EXPECT_EQ(dropped.size(), marked.cloud.size() - marked.repeats);
+    }
+}
+
+TEST(Cloud, PointsInvalidByTheirOwnFacesAreInvalidForTheTrim)
+{
+    // Clean parts (convex and concave edges and corners, round caps wider than their vertices'
+    // normal cones) and two cubes touching at one corner, whose shared vertex gets a full sphere.
+    Mesh corner = shapes::cube();
+    const Mesh upper = shapes::box({1, 1, 1}, {2, 2, 2});
+    const uint32_t base = uint32_t(corner.positions.size());
+    corner.positions.insert(corner.positions.end(), upper.positions.begin(), upper.positions.end());
+    for (auto t : upper.triangles) corner.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+    weld_exact(corner);
+    for (const Mesh& m : {shapes::cube(), shapes::l_block(), shapes::staircase(), shapes::torus(), corner}) {
+        const double d = 0.1, spacing = 0.01, slack = 1e-9 * d;
+        const MeshTopology topo = build_topology(m);
+        const TriangleTree tree(m);
+        const Samples samples = sample_surface(m, topo, {.spacing = spacing, .seed = 1});
+        const OffsetCloud sheets = make_offset_sheets(m, topo, samples, {.distance = d, .spacing = spacing}).cloud;
+        const TrimOptions o{.distance = d, .slack = slack, .search = 2 * spacing, .gather = 4e-6};
+        const TrimResult trim = trim_exact(tree, sheets, {}, o);
+        const std::vector<uint8_t> own = invalid_by_own_faces(m, topo, sheets, o);
+        ASSERT_EQ(own.size(), sheets.size());
+        size_t flagged = 0, full_sphere = 0, full_sphere_flagged = 0;
+        for (size_t i = 0; i < sheets.size(); ++i) {
+            flagged += own[i];
+            // The same distance to the same triangle as the trim's: never a valid point.
+            if (own[i]) ASSERT_NE(trim.state[i], TrimState::valid) << "point " << i;
+            if (own[i]) EXPECT_NE(sheets.sheet[i].kind, SheetKind::plane);
+            // Brute force: a flagged point is nearer than d - slack to M.
+            if (own[i] && i % 97 == 0) EXPECT_LT(brute_distance(m, sheets.position[i]), d - slack);
+            const SheetRef sh = sheets.sheet[i];
+            if (sh.kind == SheetKind::sphere && m.positions[sh.entity] == glm::dvec3(1, 1, 1) && m.triangles.size() == 24)
+                ++full_sphere, full_sphere_flagged += own[i];
+        }
+        if (m.triangles.size() == 24) {
+            // The sphere at the shared corner: each cube's corner cone there points into the
+            // other cube, and every other direction passes a face at that corner nearer than d.
+            ASSERT_GT(full_sphere, 1000u);
+            EXPECT_GT(double(full_sphere_flagged), 0.95 * double(full_sphere));
+        } else {
+            EXPECT_LT(flagged, sheets.size() / 4);
+        }
     }
 }
 

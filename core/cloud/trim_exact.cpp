@@ -94,6 +94,32 @@ TrimResult trim_exact(const TriangleTree& grid, const OffsetCloud& cloud, const 
     return r;
 }
 
+std::vector<uint8_t> invalid_by_own_faces(const Mesh& mesh, const MeshTopology& topo, const OffsetCloud& cloud,
+                                          const TrimOptions& o)
+{
+    const double limit = o.distance - o.slack, l2 = limit * limit;
+    std::vector<uint8_t> out(cloud.size(), 0);
+    parallel_for(cloud.size(), [&](size_t b, size_t e) {
+        for (size_t i = b; i < e; ++i) {
+            const SheetRef sh = cloud.sheet[i];
+            if (sh.kind == SheetKind::plane) continue;
+            // The faces around the vertex, or around the edge's first end that hold its second.
+            const uint32_t v = sh.kind == SheetKind::sphere ? sh.entity : topo.edges[sh.entity].v[0];
+            const uint32_t w = sh.kind == SheetKind::sphere ? kNone : topo.edges[sh.entity].v[1];
+            for (uint32_t k = topo.vertex_offsets[v]; k < topo.vertex_offsets[v + 1]; ++k) {
+                const auto& t = mesh.triangles[topo.vertex_faces[k]];
+                if (w != kNone && t[0] != w && t[1] != w && t[2] != w) continue;
+                if (closest_point_on_triangle(cloud.position[i], mesh.positions[t[0]], mesh.positions[t[1]], mesh.positions[t[2]])
+                        .distance2 < l2) {
+                    out[i] = 1;
+                    break;
+                }
+            }
+        }
+    });
+    return out;
+}
+
 OffsetPoints onto_offset(const TriangleTree& grid, const std::vector<glm::dvec3>& points, const TrimOptions& o)
 {
     const double d = o.distance;

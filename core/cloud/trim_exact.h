@@ -5,6 +5,7 @@
 #include "geom/meeting.h"
 #include "index/triangle_tree.h"
 #include "types/clouds.h"
+#include "types/topology.h"
 
 namespace meshoffset {
 
@@ -62,5 +63,17 @@ OffsetPoints onto_offset(const TriangleTree& grid, const std::vector<glm::dvec3>
 //! tree together start at begin
 TrimResult trim_exact(const TriangleTree& grid, const OffsetCloud& cloud, const ValidMask& surely_valid,
                       const TrimOptions& options, size_t begin = 0, size_t end = SIZE_MAX);
+
+//! 1 for each point of a vertex's sphere or an edge's cylinder that is nearer than d - slack to
+//! a face holding that vertex or edge: invalid, as trim_exact() finds it (the same distance to
+//! the same triangle), and of no use as a seed of the crease search, so that it need not be
+//! trimmed at all. Where such a point's sheet turns valid, it meets the sheets of the face's own
+//! features tangentially (a vertex's sphere touches its faces' planes and its edges' cylinders),
+//! and no crease lies between two features of one face: a point at d from both is nearer than d
+//! to the segment between them, which lies in the face. Most points of full spheres and
+//! cylinders (vertices and edges where the faces make no single fan) are of this kind: cat_01.stl
+//! at 2 %, 7.3 M of its 10.6 M sheet points, 1.9 M of them near.
+std::vector<uint8_t> invalid_by_own_faces(const Mesh& mesh, const MeshTopology& topo, const OffsetCloud& cloud,
+                                          const TrimOptions& options);
 
 } // namespace meshoffset
