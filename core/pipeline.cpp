@@ -207,6 +207,7 @@ TrimmedSheets sheets_trimmed_in_blocks(const Mesh& mesh, const MeshTopology& top
     OffsetCloud& cloud = out.cloud;
     TrimResult& trim = out.trim;
     const SheetGeometry geometry = sheet_geometry(mesh, topo);
+    const std::vector<uint8_t> full_vertex = generous_vertices(mesh, topo);
     const std::vector<uint32_t> counts = sheet_counts(mesh, topo, samples, sheet_options, geometry);
     size_t total = 0;
     for (const uint32_t c : counts) total += c;
@@ -254,9 +255,10 @@ TrimmedSheets sheets_trimmed_in_blocks(const Mesh& mesh, const MeshTopology& top
         block.first = first, block.last = last, block.counts = &counts;
         SheetResult sheets = make_offset_sheets(mesh, topo, samples, block, &geometry);
         first = last, out.made += points, out.repeats += sheets.repeats;
-        // Left out with the repeats: what a face around the point's own vertex or edge makes
-        // invalid (the trim would say so, and no crease is found from there).
-        std::vector<uint8_t> drop = invalid_by_own_faces(mesh, topo, sheets.cloud, trim_options);
+        // Left out with the repeats: the points of full spheres and cylinders that a face at
+        // their own vertex or edge makes invalid (the trim would say so, and no crease is found
+        // from there).
+        std::vector<uint8_t> drop = invalid_by_own_faces(mesh, topo, full_vertex, sheets.cloud, trim_options);
         for (size_t i = 0; i < drop.size(); ++i) {
             out.own_faces += drop[i] && !sheets.repeat[i];
             drop[i] |= sheets.repeat[i];
@@ -400,7 +402,7 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
             surely[i] |= is_clear[i];
         }
         timer.end(st.prefilter_valid, std::to_string(st.prefilter_valid) + " points surely valid");
-        std::vector<uint8_t> drop = invalid_by_own_faces(mesh, topo, cloud, trim_options);
+        std::vector<uint8_t> drop = invalid_by_own_faces(mesh, topo, generous_vertices(mesh, topo), cloud, trim_options);
         for (size_t i = 0; i < drop.size(); ++i) {
             st.own_face_points += drop[i] && !sheets.repeat[i];
             drop[i] |= sheets.repeat[i];

@@ -405,7 +405,8 @@ TEST(Cloud, RepeatsLieNextToAPointTheirSampleKeeps)
 TEST(Cloud, PointsInvalidByTheirOwnFacesAreInvalidForTheTrim)
 {
     // Clean parts (convex and concave edges and corners, round caps wider than their vertices'
-    // normal cones) and two cubes touching at one corner, whose shared vertex gets a full sphere.
+    // normal cones), where nothing is flagged, and two cubes touching at one corner, whose shared
+    // vertex gets a full sphere.
     Mesh corner = shapes::cube();
     const Mesh upper = shapes::box({1, 1, 1}, {2, 2, 2});
     const uint32_t base = uint32_t(corner.positions.size());
@@ -420,7 +421,7 @@ TEST(Cloud, PointsInvalidByTheirOwnFacesAreInvalidForTheTrim)
         const OffsetCloud sheets = make_offset_sheets(m, topo, samples, {.distance = d, .spacing = spacing}).cloud;
         const TrimOptions o{.distance = d, .slack = slack, .search = 2 * spacing, .gather = 4e-6};
         const TrimResult trim = trim_exact(tree, sheets, {}, o);
-        const std::vector<uint8_t> own = invalid_by_own_faces(m, topo, sheets, o);
+        const std::vector<uint8_t> own = invalid_by_own_faces(m, topo, generous_vertices(m, topo), sheets, o);
         ASSERT_EQ(own.size(), sheets.size());
         size_t flagged = 0, full_sphere = 0, full_sphere_flagged = 0;
         for (size_t i = 0; i < sheets.size(); ++i) {
@@ -440,7 +441,9 @@ TEST(Cloud, PointsInvalidByTheirOwnFacesAreInvalidForTheTrim)
             ASSERT_GT(full_sphere, 1000u);
             EXPECT_GT(double(full_sphere_flagged), 0.95 * double(full_sphere));
         } else {
-            EXPECT_LT(flagged, sheets.size() / 4);
+            // Round caps and arcs (one fan at every vertex, two faces at every edge) are left
+            // alone, their points past the normal cone included.
+            EXPECT_EQ(flagged, 0u);
         }
     }
 }

@@ -94,8 +94,8 @@ TrimResult trim_exact(const TriangleTree& grid, const OffsetCloud& cloud, const 
     return r;
 }
 
-std::vector<uint8_t> invalid_by_own_faces(const Mesh& mesh, const MeshTopology& topo, const OffsetCloud& cloud,
-                                          const TrimOptions& o)
+std::vector<uint8_t> invalid_by_own_faces(const Mesh& mesh, const MeshTopology& topo, const std::vector<uint8_t>& full_vertex,
+                                          const OffsetCloud& cloud, const TrimOptions& o)
 {
     const double limit = o.distance - o.slack, l2 = limit * limit;
     std::vector<uint8_t> out(cloud.size(), 0);
@@ -103,6 +103,7 @@ std::vector<uint8_t> invalid_by_own_faces(const Mesh& mesh, const MeshTopology& 
         for (size_t i = b; i < e; ++i) {
             const SheetRef sh = cloud.sheet[i];
             if (sh.kind == SheetKind::plane) continue;
+            if (sh.kind == SheetKind::sphere ? !full_vertex[sh.entity] : topo.edges[sh.entity].face_count == 2) continue;
             // The faces around the vertex, or around the edge's first end that hold its second.
             const uint32_t v = sh.kind == SheetKind::sphere ? sh.entity : topo.edges[sh.entity].v[0];
             const uint32_t w = sh.kind == SheetKind::sphere ? kNone : topo.edges[sh.entity].v[1];

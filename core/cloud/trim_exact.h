@@ -64,16 +64,20 @@ OffsetPoints onto_offset(const TriangleTree& grid, const std::vector<glm::dvec3>
 TrimResult trim_exact(const TriangleTree& grid, const OffsetCloud& cloud, const ValidMask& surely_valid,
                       const TrimOptions& options, size_t begin = 0, size_t end = SIZE_MAX);
 
-//! 1 for each point of a vertex's sphere or an edge's cylinder that is nearer than d - slack to
-//! a face holding that vertex or edge: invalid, as trim_exact() finds it (the same distance to
-//! the same triangle), and of no use as a seed of the crease search, so that it need not be
-//! trimmed at all. Where such a point's sheet turns valid, it meets the sheets of the face's own
-//! features tangentially (a vertex's sphere touches its faces' planes and its edges' cylinders),
-//! and no crease lies between two features of one face: a point at d from both is nearer than d
-//! to the segment between them, which lies in the face. Most points of full spheres and
-//! cylinders (vertices and edges where the faces make no single fan) are of this kind: cat_01.stl
-//! at 2 %, 7.3 M of its 10.6 M sheet points, 1.9 M of them near.
-std::vector<uint8_t> invalid_by_own_faces(const Mesh& mesh, const MeshTopology& topo, const OffsetCloud& cloud,
-                                          const TrimOptions& options);
+//! 1 for each point of a full sphere or cylinder (at a vertex whose faces make no single fan,
+//! generous_vertices(), or an edge without exactly two faces) that is nearer than d - slack to a
+//! face holding that vertex or edge: invalid, as trim_exact() finds it (the same distance to the
+//! same triangle), so that it need not be trimmed at all. Where such a point's sheet turns
+//! valid, it meets the sheets of that face's own features tangentially (a vertex's sphere
+//! touches its faces' planes and its edges' cylinders), and no crease lies between two features
+//! of one face: a point at d from both is nearer than d to the segment between them, which lies
+//! in the face. cat_01.stl at 2 %: 2.36 M of its 10.6 M sheet points, 0.45 M of them near
+//! (crease seeds 2.83 M -> 2.38 M), the valid ones the same. The round caps and arcs of other
+//! vertices and edges are left alone: their points past the polyhedral normal cone (part at
+//! 2 %: every near point of its spheres) did find crease points that mattered (spot.obj at 2 %,
+//! seeds 1-3: eval's crease error 0.32-0.41 t with them, 0.37-0.61 t without).
+//! \param full_vertex generous_vertices(mesh, topo)
+std::vector<uint8_t> invalid_by_own_faces(const Mesh& mesh, const MeshTopology& topo, const std::vector<uint8_t>& full_vertex,
+                                          const OffsetCloud& cloud, const TrimOptions& options);
 
 } // namespace meshoffset
