@@ -178,6 +178,21 @@ ValidMask clear_mask(const Mesh& mesh, const ClearSheets& clear, const OffsetClo
     return mask;
 }
 
+//! The sheet points left out before the trim: the repeats, and the points of full spheres and
+//! cylinders that a face at their own vertex or edge makes invalid (the trim would say so, and
+//! no crease is found from there), these counted into \p own.
+std::vector<uint8_t> left_out(const Mesh& mesh, const MeshTopology& topo, const std::vector<uint8_t>& full_vertex,
+                              const OffsetCloud& cloud, const std::vector<uint8_t>& repeat, const TrimOptions& trim_options,
+                              size_t& own)
+{
+    std::vector<uint8_t> drop = invalid_by_own_faces(mesh, topo, full_vertex, cloud, trim_options);
+    for (size_t i = 0; i < drop.size(); ++i) {
+        own += drop[i] && !repeat[i];
+        drop[i] |= repeat[i];
+    }
+    return drop;
+}
+
 //! What sheets_trimmed_in_blocks() kept.
 struct TrimmedSheets {
     OffsetCloud cloud; // the sheet points the trim did not find deep, in sample order
@@ -207,7 +222,8 @@ TrimmedSheets sheets_trimmed_in_blocks(const Mesh& mesh, const MeshTopology& top
     OffsetCloud& cloud = out.cloud;
     TrimResult& trim = out.trim;
     const SheetGeometry geometry = sheet_geometry(mesh, topo);
-    const std::vector<uint8_t> full_vertex = generous_vertices(mesh, topo);
+    std::vector<uint8_t> full_vertex(geometry.caps.size());
+    for (size_t v = 0; v < full_vertex.size(); ++v) full_vertex[v] = geometry.caps[v].full;
     const std::vector<uint32_t> counts = sheet_counts(mesh, topo, samples, sheet_options, geometry);
     size_t total = 0;
     for (const uint32_t c : counts) total += c;
@@ -255,16 +271,8 @@ TrimmedSheets sheets_trimmed_in_blocks(const Mesh& mesh, const MeshTopology& top
         block.first = first, block.last = last, block.counts = &counts;
         SheetResult sheets = make_offset_sheets(mesh, topo, samples, block, &geometry);
         first = last, out.made += points, out.repeats += sheets.repeats;
-        // Left out with the repeats: the points of full spheres and cylinders that a face at
-        // their own vertex or edge makes invalid (the trim would say so, and no crease is found
-        // from there).
-        std::vector<uint8_t> drop = invalid_by_own_faces(mesh, topo, full_vertex, sheets.cloud, trim_options);
-        for (size_t i = 0; i < drop.size(); ++i) {
-            out.own_faces += drop[i] && !sheets.repeat[i];
-            drop[i] |= sheets.repeat[i];
-        }
         ValidMask no_mask;
-        drop_points(sheets.cloud, drop, no_mask);
+        drop_points(sheets.cloud, left_out(mesh, topo, full_vertex, sheets.cloud, sheets.repeat, trim_options, out.own_faces), no_mask);
         const auto t0 = std::chrono::steady_clock::now();
         const OffsetCloud& block_cloud = sheets.cloud;
         const bool last_block = first >= samples.size();
@@ -402,12 +410,7 @@ CloudResult make_offset_cloud(const Mesh& mesh, const OffsetOptions& o, const Ho
             surely[i] |= is_clear[i];
         }
         timer.end(st.prefilter_valid, std::to_string(st.prefilter_valid) + " points surely valid");
-        std::vector<uint8_t> drop = invalid_by_own_faces(mesh, topo, generous_vertices(mesh, topo), cloud, trim_options);
-        for (size_t i = 0; i < drop.size(); ++i) {
-            st.own_face_points += drop[i] && !sheets.repeat[i];
-            drop[i] |= sheets.repeat[i];
-        }
-        drop_points(cloud, drop, surely);
+        drop_points(cloud, left_out(mesh, topo, generous_vertices(mesh, topo), cloud, sheets.repeat, trim_options, st.own_face_points), surely);
         timer.begin("exact trim");
         trim = trim_exact(tree_of_mesh(), cloud, surely, trim_options);
     } else {

@@ -14,6 +14,7 @@
 #include "io/load_mesh.h"
 #include "pipeline.h"
 #include "shapes.h"
+#include "support/test_util.h"
 #include "cloud/assign_normals.h"
 #include "cloud/offset_sheets.h"
 #include "cloud/poisson_decimate.h"
@@ -407,11 +408,7 @@ TEST(Cloud, PointsInvalidByTheirOwnFacesAreInvalidForTheTrim)
     // Clean parts (convex and concave edges and corners, round caps wider than their vertices'
     // normal cones), where nothing is flagged, and two cubes touching at one corner, whose shared
     // vertex gets a full sphere.
-    Mesh corner = shapes::cube();
-    const Mesh upper = shapes::box({1, 1, 1}, {2, 2, 2});
-    const uint32_t base = uint32_t(corner.positions.size());
-    corner.positions.insert(corner.positions.end(), upper.positions.begin(), upper.positions.end());
-    for (auto t : upper.triangles) corner.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+    Mesh corner = test::joined(shapes::cube(), shapes::box({1, 1, 1}, {2, 2, 2}));
     weld_exact(corner);
     for (const Mesh& m : {shapes::cube(), shapes::l_block(), shapes::staircase(), shapes::torus(), corner}) {
         const double d = 0.1, spacing = 0.01, slack = 1e-9 * d;

@@ -31,14 +31,7 @@ using namespace meshoffset;
 
 namespace {
 
-Mesh joined(const Mesh& a, const Mesh& b)
-{
-    Mesh m = a;
-    const uint32_t base = uint32_t(m.positions.size());
-    m.positions.insert(m.positions.end(), b.positions.begin(), b.positions.end());
-    for (auto t : b.triangles) m.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
-    return m;
-}
+using test::joined;
 
 struct Offset {
     OffsetResult result;

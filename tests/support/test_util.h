@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "types/mesh.h"
+
 namespace meshoffset::test {
 
 //! A fresh folder under the system temp dir, removed with everything in it on destruction.
@@ -31,6 +33,9 @@ struct CliRun {
 CliRun run_cli(const std::string& args);
 
 void write_file(const std::string& path, const std::string& bytes);
+
+//! The triangles of \p a and \p b in one mesh, b's vertices after a's (nothing welded).
+Mesh joined(const Mesh& a, const Mesh& b);
 std::string read_file(const std::string& path);
 
 } // namespace meshoffset::test
